@@ -1,0 +1,18 @@
+# gaitstats: from a folder of gait-lab raw data to the dissertation's tables and figures.
+# Run `snakemake --cores 2` in the activated environment (or `./dev.sh run`); see README.md.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/ingest.smk"
+
+
+rule all:
+    input:
+        all_outputs(),
+    default_target: True

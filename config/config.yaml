@@ -1,0 +1,58 @@
+# gaitstats analysis choices. Every key is described, with its unit and bounds, in
+# workflow/schemas/config.schema.yaml; a misspelt key stops the run.
+raw_dir: raw                      # folder of subject folders (docs/raw-data.md); never written
+
+# Readers: declared sampling rates, and the rename map / scale factors for another lab's columns.
+controller_log: {rate_hz: 200.0, rate_tolerance_pct: 1.0, rename: {}, scale: {}}
+treadmill: {rate_hz: 1000.0, rate_tolerance_pct: 1.0, rename: {}, scale: {}}
+brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}}
+
+filter:                           # zero-lag Butterworth: -3 dB point of ONE pass, Hz; order of one pass
+  kinematics: {cutoff_hz: 20.0, order: 2}    # thesis ch. 4: 20 Hz for angles
+  kinetics: {cutoff_hz: 20.0, order: 2}      # thesis ch. 4: 20 Hz for torques and moments
+  grf: {cutoff_hz: 20.0, order: 2}           # thesis ch. 4: 20 Hz for ground reaction forces
+  brace_force: {cutoff_hz: 10.0, order: 2}   # thesis ch. 5: 10 Hz for strap forces
+
+events:
+  toe_off_fraction_of_body_weight: 0.10      # thesis §2.1: toe-off when vertical GRF < 10 % BW
+  min_contact_s: 0.20                        # shorter loaded intervals are chatter, not steps
+  min_swing_s: 0.10                          # shorter unloaded gaps are chatter, not swings
+
+cycles:
+  n_points: 101                              # samples per gait cycle, 0-100 % inclusive
+  outlier_max_robust_z: 3.5                  # flag a cycle whose duration is this many MADs from the median
+
+stats:
+  alpha: 0.05
+  lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)
+
+studies:
+  reference_angle_sets:
+    title: Ankle reference-angle sets A-D (thesis §3.2)
+    within: set
+    conditions:
+      set: {type: string, levels: [A, B, C, D]}
+      speed_m_s: {type: number}
+      slope_deg: {type: number}
+      device: {type: string}
+  continuous_vs_discrete:
+    title: Continuous vs discrete control parameters (thesis §3.3)
+    within: controller
+    conditions:
+      controller: {type: string, levels: [discrete, continuous]}
+      speed_m_s: {type: number}
+      slope_deg: {type: number}
+      device: {type: string}
+  slopes:
+    title: Sloped walking with AMPRO II and a microprocessor knee (thesis ch. 4)
+    within: slope_deg
+    conditions:
+      device: {type: string, levels: [AMPRO II, microprocessor knee]}
+      slope_deg: {type: number}
+      speed_m_s: {type: number}
+  brace:
+    title: Knee braces - strap forces and migration (thesis ch. 5)
+    within: brace
+    baseline: Control
+    conditions:
+      brace: {type: string, levels: [Control, SA, PPC, PSC]}

@@ -1,0 +1,346 @@
+"""Subject discovery and the raw-data format (docs/raw-data.md).
+
+The Snakefile calls :func:`find_subjects` and :func:`find_trials` when it parses
+the workflow, so every subject folder under ``raw/`` with a ``subject.yaml`` joins
+the run without editing anything else.  Metadata are checked here, once, at the
+boundary: a folder that does not follow the format stops the run with a message
+naming the file and the field.  The contents of the data files are checked by
+the readers in :mod:`gaitstats.io` (see :func:`gaitstats.validation.validate_raw`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from gaitstats.errors import GaitDataError
+
+__all__ = [
+    "FILE_KINDS",
+    "Subject",
+    "Trial",
+    "check_config",
+    "find_subjects",
+    "find_trials",
+    "load_config",
+    "load_subject",
+    "load_yaml",
+    "subject_problems",
+]
+
+#: The file kinds a trial can have, in the order the pipeline uses them.
+FILE_KINDS = ("c3d", "treadmill", "controller_log", "brace_force")
+_AMPUTEE_GROUPS = {"transfemoral amputee", "transtibial amputee"}
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial of a subject, as its manifest entry describes it."""
+
+    subject: str
+    id: str
+    study: str
+    conditions: Mapping[str, Any]
+    files: Mapping[str, Path]
+    measurements: Mapping[str, Any] = field(default_factory=dict)
+    notes: str = ""
+
+
+@dataclass(frozen=True)
+class Subject:
+    """A subject folder: the contents of ``subject.yaml`` with absolute file paths."""
+
+    id: str
+    folder: Path
+    sex: str
+    height_m: float
+    mass_kg: float
+    group: str
+    device_side: str | None
+    age_years: float | None
+    knee_width_m: float | None
+    simulated: bool
+    notes: str
+    trials: tuple[Trial, ...]
+
+    def trial(self, trial_id: str) -> Trial:
+        """Return the trial called ``trial_id``; GaitDataError if there is none."""
+        for t in self.trials:
+            if t.id == trial_id:
+                return t
+        raise GaitDataError(
+            f"{self.folder / 'subject.yaml'}: no trial {trial_id!r}; "
+            f"the manifest lists {[t.id for t in self.trials]}."
+        )
+
+
+@functools.cache
+def _schema(name: str) -> dict:
+    text = resources.files("gaitstats").joinpath("schemas", name).read_text(encoding="utf-8")
+    return yaml.safe_load(text)
+
+
+def load_yaml(path: Path) -> Any:
+    """Read a YAML file; a syntax error becomes a GaitDataError with line and column."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise GaitDataError(f"{path}: file not found.") from None
+    except UnicodeDecodeError as exc:
+        raise GaitDataError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start}).") from None
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise GaitDataError(f"{path}:{where}: not valid YAML ({problem}).") from None
+
+
+def _field_path(error) -> str:
+    parts = []
+    for p in error.absolute_path:
+        parts.append(f"[{p}]" if isinstance(p, int) else (f".{p}" if parts else str(p)))
+    return "".join(parts) or "(top level)"
+
+
+def _schema_problems(data: Any, schema: dict, where: Path, *, label: str = "") -> list[str]:
+    import jsonschema  # imported here: importing gaitstats stays cheap
+
+    validator = jsonschema.Draft202012Validator(schema)
+    problems = []
+    for error in sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path))):
+        found = error.instance
+        shown = repr(found) if not isinstance(found, (dict, list)) else type(found).__name__
+        if error.validator == "required":
+            missing = error.message.split("'")[1] if "'" in error.message else error.message
+            problems.append(f"{where}: field {_field_path(error)}: missing required field {missing!r}.")
+        elif error.validator == "additionalProperties":
+            problems.append(f"{where}: field {_field_path(error)}: {error.message}.")
+        else:
+            expected = _describe_expected(error)
+            problems.append(f"{where}: field {_field_path(error)}: expected {expected}; found {shown}.")
+    return problems
+
+
+def _describe_expected(error) -> str:
+    v, s = error.validator, error.schema
+    if v == "enum":
+        return f"one of {s['enum']}"
+    if v == "const":
+        return repr(s["const"])
+    if v == "type":
+        return f"type {s['type']}"
+    if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
+        parts = []
+        for key, sym in (("exclusiveMinimum", ">"), ("minimum", ">="), ("exclusiveMaximum", "<"), ("maximum", "<=")):
+            if key in s:
+                parts.append(f"{sym} {s[key]}")
+        unit = f" ({s['description']})" if "description" in s else ""
+        return "a number " + " and ".join(parts) + unit
+    if v == "pattern":
+        return f"text matching {s['pattern']!r}"
+    if v == "minItems":
+        return f"at least {s['minItems']} item(s)"
+    if v == "minProperties":
+        return f"at least {s['minProperties']} entry(ies)"
+    return error.message
+
+
+def check_config(config: Any, *, source: str = "config/config.yaml") -> dict:
+    """Validate a config mapping against ``config.schema.yaml``; return it unchanged.
+
+    Raises
+    ------
+    GaitDataError
+        Naming ``source`` and every key that does not follow the schema.
+    """
+    problems = _schema_problems(config, _schema("config.schema.yaml"), Path(source))
+    if problems:
+        raise GaitDataError("\n".join(problems))
+    return config
+
+
+def load_config(path: Path) -> dict:
+    """Read and validate ``config/config.yaml`` against its schema.
+
+    Raises
+    ------
+    GaitDataError
+        Naming the file and every key that does not follow the schema.
+    """
+    return check_config(load_yaml(Path(path)), source=str(path))
+
+
+def _condition_problems(where: Path, index: int, trial: Mapping, studies: Mapping) -> list[str]:
+    study_name = trial.get("study")
+    prefix = f"{where}: field trials[{index}]"
+    if study_name not in studies:
+        return [
+            f"{prefix}.study: unknown study {study_name!r}; expected one of {sorted(studies)} "
+            "(studies are declared under `studies:` in config/config.yaml)."
+        ]
+    declared = studies[study_name]["conditions"]
+    problems = []
+    for label, value in (trial.get("conditions") or {}).items():
+        if label not in declared:
+            problems.append(
+                f"{prefix}.conditions.{label}: unknown condition label for study {study_name!r}; "
+                f"expected one of {sorted(declared)}."
+            )
+            continue
+        spec = declared[label]
+        is_number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if spec["type"] == "number" and not (is_number and math.isfinite(value)):
+            problems.append(f"{prefix}.conditions.{label}: expected a number; found {value!r}.")
+        elif spec["type"] == "string" and not isinstance(value, str):
+            problems.append(f"{prefix}.conditions.{label}: expected text; found {value!r}.")
+        elif "levels" in spec and value not in spec["levels"]:
+            problems.append(f"{prefix}.conditions.{label}: expected one of {spec['levels']}; found {value!r}.")
+    within = studies[study_name]["within"]
+    if within not in (trial.get("conditions") or {}):
+        problems.append(
+            f"{prefix}.conditions: missing {within!r}, the within-subject factor of study {study_name!r}."
+        )
+    return problems
+
+
+def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) -> list[str]:
+    """Return every problem of a subject folder's metadata, one message per problem.
+
+    Parameters
+    ----------
+    folder : Path
+        The subject folder, holding ``subject.yaml``.
+    studies : mapping, optional
+        The ``studies`` section of the config; when given, each trial's study and
+        condition labels are checked against it.
+
+    Returns
+    -------
+    list of str
+        Empty when the folder follows docs/raw-data.md.  Each message names the file
+        and the field, says what was expected and what was found.
+    """
+    folder = Path(folder)
+    where = folder / "subject.yaml"
+    try:
+        data = load_yaml(where)
+    except GaitDataError as exc:
+        return [str(exc)]
+    if not isinstance(data, dict):
+        return [f"{where}: expected a mapping of fields (id, sex, mass_kg, ..., trials); found {type(data).__name__}."]
+    problems = _schema_problems(data, _schema("subject.schema.yaml"), where)
+    if data.get("id") is not None and data.get("id") != folder.name:
+        problems.append(f"{where}: field id: expected the folder name {folder.name!r}; found {data.get('id')!r}.")
+    if data.get("group") in _AMPUTEE_GROUPS and not data.get("device_side"):
+        problems.append(f"{where}: field device_side: expected left or right for group {data['group']!r}; found none.")
+    trials = data.get("trials") if isinstance(data.get("trials"), list) else []
+    seen: dict[str, int] = {}
+    for i, trial in enumerate(trials):
+        if not isinstance(trial, dict):
+            continue
+        tid = trial.get("id")
+        if tid in seen:
+            problems.append(f"{where}: field trials[{i}].id: duplicate trial id {tid!r} (also trials[{seen[tid]}]).")
+        else:
+            seen[tid] = i
+        for kind, rel in (trial.get("files") or {}).items():
+            if not isinstance(rel, str):
+                continue
+            target = (folder / rel).resolve()
+            if not target.is_relative_to(folder.resolve()):
+                problems.append(f"{where}: field trials[{i}].files.{kind}: {rel!r} points outside the subject folder.")
+            elif not target.is_file():
+                problems.append(f"{where}: field trials[{i}].files.{kind}: file {rel!r} does not exist in {folder}.")
+        if studies is not None:
+            problems.extend(_condition_problems(where, i, trial, studies))
+        if trial.get("study") == "brace":
+            meas = trial.get("measurements") or {}
+            for key in ("brace_f0_top_N", "brace_f0_bottom_N", "migration_mm"):
+                if key not in meas:
+                    problems.append(f"{where}: field trials[{i}].measurements.{key}: required for a brace trial; missing.")
+    return problems
+
+
+def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | None = None) -> Subject:
+    """Read and check ``raw_dir/subject/subject.yaml``.
+
+    Raises
+    ------
+    GaitDataError
+        With every problem :func:`subject_problems` finds, one per line.
+    """
+    folder = Path(raw_dir) / subject
+    problems = subject_problems(folder, studies=studies)
+    if problems:
+        raise GaitDataError("\n".join(problems))
+    data = load_yaml(folder / "subject.yaml")
+    trials = tuple(
+        Trial(
+            subject=data["id"],
+            id=t["id"],
+            study=t["study"],
+            conditions=dict(t.get("conditions") or {}),
+            files={kind: folder / rel for kind, rel in t["files"].items()},
+            measurements=dict(t.get("measurements") or {}),
+            notes=t.get("notes") or "",
+        )
+        for t in data["trials"]
+    )
+    return Subject(
+        id=data["id"],
+        folder=folder,
+        sex=data["sex"],
+        height_m=float(data["height_m"]),
+        mass_kg=float(data["mass_kg"]),
+        group=data["group"],
+        device_side=data.get("device_side"),
+        age_years=data.get("age_years"),
+        knee_width_m=data.get("knee_width_m"),
+        simulated=bool(data.get("simulated", False)),
+        notes=data.get("notes") or "",
+        trials=trials,
+    )
+
+
+def _subject_folders(raw_dir: Path) -> list[Path]:
+    raw_dir = Path(raw_dir)
+    if not raw_dir.is_dir():
+        raise GaitDataError(f"{raw_dir}: raw-data folder not found (set raw_dir in config/config.yaml).")
+    return sorted(
+        p for p in raw_dir.iterdir() if p.is_dir() and not p.name.startswith((".", "_")) and (p / "subject.yaml").is_file()
+    )
+
+
+def find_subjects(raw_dir: Path, *, studies: Mapping[str, Any] | None = None) -> list[str]:
+    """Return the ids of the subject folders under ``raw_dir``, sorted.
+
+    A subject folder is a directory holding ``subject.yaml``; other folders and
+    files (``README.md``) are ignored.
+
+    Raises
+    ------
+    GaitDataError
+        If any subject folder does not follow the format, naming the file and the
+        field of every problem found; or if no subject folder exists.
+    """
+    folders = _subject_folders(raw_dir)
+    problems = [msg for folder in folders for msg in subject_problems(folder, studies=studies)]
+    if problems:
+        raise GaitDataError("\n".join(problems))
+    if not folders:
+        raise GaitDataError(f"{raw_dir}: no subject folders (expected {raw_dir}/<SUBJECT>/subject.yaml).")
+    return [p.name for p in folders]
+
+
+def find_trials(raw_dir: Path, subject: str) -> list[str]:
+    """Return the trial ids of one subject in manifest order."""
+    return [t.id for t in load_subject(raw_dir, subject).trials]

@@ -1,0 +1,83 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: gaitstats config/config.yaml
+type: object
+additionalProperties: false
+required: [raw_dir, studies]
+$defs:
+  reader:
+    type: object
+    additionalProperties: false
+    properties:
+      rate_hz: {type: number, exclusiveMinimum: 0, description: "Declared sampling rate of the file kind, Hz."}
+      rate_tolerance_pct: {type: number, minimum: 0, maximum: 50, default: 1.0,
+                           description: "Largest accepted difference between measured and declared rate, %."}
+      rename: {type: object, additionalProperties: {type: string}, default: {},
+               description: "Map from a lab's column name to the gaitstats column name (docs/raw-data.md §5)."}
+      scale: {type: object, additionalProperties: {type: number}, default: {},
+              description: "Factor applied to a gaitstats column after renaming, to reach SI units."}
+    required: [rate_hz]
+  lowpass:
+    type: object
+    additionalProperties: false
+    required: [cutoff_hz]
+    properties:
+      cutoff_hz: {type: number, exclusiveMinimum: 0,
+                  description: "-3 dB frequency of one Butterworth pass, Hz; must be below Nyquist."}
+      order: {type: integer, minimum: 1, maximum: 8, default: 2, description: "Order of one pass."}
+  study:
+    type: object
+    additionalProperties: false
+    required: [title, within, conditions]
+    properties:
+      title: {type: string}
+      within: {type: string, description: "Condition label used as the within-subject factor of the statistics."}
+      baseline: {type: string, description: "Level of `within` that other levels are normalised to (not tested)."}
+      conditions:
+        type: object
+        minProperties: 1
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [type]
+          properties:
+            type: {enum: [string, number]}
+            levels: {type: array, minItems: 1}
+properties:
+  raw_dir: {type: string, default: raw, description: "Folder holding one folder per subject; read-only."}
+  controller_log: {$ref: "#/$defs/reader", description: "Prosthesis controller logs (200 Hz)."}
+  treadmill: {$ref: "#/$defs/reader", description: "Treadmill GRF CSV exports."}
+  brace_force: {$ref: "#/$defs/reader", description: "Brace strap-force logs (90 Hz)."}
+  filter:
+    type: object
+    additionalProperties: false
+    properties:
+      kinematics: {$ref: "#/$defs/lowpass"}
+      kinetics: {$ref: "#/$defs/lowpass"}
+      grf: {$ref: "#/$defs/lowpass"}
+      brace_force: {$ref: "#/$defs/lowpass"}
+  events:
+    type: object
+    additionalProperties: false
+    properties:
+      toe_off_fraction_of_body_weight: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1,
+                                        description: "Toe-off when the vertical GRF falls below this fraction of body weight (thesis §2.1)."}
+      min_contact_s: {type: number, minimum: 0, default: 0.2, description: "Shortest accepted contact, s."}
+      min_swing_s: {type: number, minimum: 0, default: 0.1, description: "Shortest accepted swing, s."}
+  cycles:
+    type: object
+    additionalProperties: false
+    properties:
+      n_points: {type: integer, minimum: 11, maximum: 1001, default: 101, description: "Samples per cycle, 0-100 % inclusive."}
+      outlier_max_robust_z: {type: number, exclusiveMinimum: 0, default: 3.5,
+                             description: "Cycle-duration outlier rule: |duration - median| / (1.4826 MAD) above this flags a cycle."}
+  stats:
+    type: object
+    additionalProperties: false
+    properties:
+      alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level."}
+      lsd: {enum: [paired, pooled], default: paired, description: "Fisher LSD definition (see README)."}
+  studies:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[a-z0-9_]+$"}
+    additionalProperties: {$ref: "#/$defs/study"}

@@ -1,0 +1,96 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+$id: "https://gaitstats.example/schemas/subject.schema.yaml"
+title: gaitstats subject.yaml (gaitstats-raw/1)
+description: One subject of a gait-lab study and the manifest of its trials. See docs/raw-data.md.
+type: object
+additionalProperties: false
+required: [format, id, sex, height_m, mass_kg, group, trials]
+properties:
+  format:
+    const: gaitstats-raw/1
+    description: Version of the raw-data format.
+  id:
+    type: string
+    pattern: "^[A-Za-z0-9]+$"
+    description: Subject id; must equal the folder name.
+  simulated:
+    type: boolean
+    default: false
+    description: True for data made by `gaitstats simulate`.
+  sex:
+    enum: [F, M, X]
+    description: F (female), M (male) or X (other / not stated).
+  age_years:
+    type: [number, "null"]
+    minimum: 0
+    maximum: 120
+    description: Age in years.
+  height_m:
+    type: number
+    exclusiveMinimum: 0.5
+    maximum: 2.5
+    description: Standing height, m.
+  mass_kg:
+    type: number
+    exclusiveMinimum: 10
+    maximum: 300
+    description: Body mass, kg (with the prosthesis). Used for W/kg and the 10 % body-weight toe-off rule.
+  group:
+    enum: [able-bodied, transfemoral amputee, transtibial amputee, other]
+    description: Subject group.
+  device_side:
+    enum: [left, right, null]
+    description: Side of the prosthesis, L-shape simulator or brace.
+  knee_width_m:
+    type: [number, "null"]
+    exclusiveMinimum: 0.03
+    maximum: 0.25
+    description: Knee width at the joint line, m (brace studies).
+  notes:
+    type: [string, "null"]
+  trials:
+    type: array
+    minItems: 1
+    items: {$ref: "#/$defs/trial"}
+$defs:
+  path:
+    type: string
+    pattern: "^[^/][^\\\\]*$"
+    description: Path relative to the subject folder.
+  trial:
+    type: object
+    additionalProperties: false
+    required: [id, study, conditions, files]
+    properties:
+      id:
+        type: string
+        pattern: "^[A-Za-z0-9_]+$"
+      study:
+        type: string
+        pattern: "^[a-z0-9_]+$"
+        description: A study declared under `studies:` in config/config.yaml.
+      conditions:
+        type: object
+        additionalProperties: {type: [string, number]}
+        description: Condition labels of the trial, as the study declares them.
+      files:
+        type: object
+        additionalProperties: false
+        minProperties: 1
+        properties:
+          c3d: {$ref: "#/$defs/path"}
+          treadmill: {$ref: "#/$defs/path"}
+          controller_log: {$ref: "#/$defs/path"}
+          brace_force: {$ref: "#/$defs/path"}
+      measurements:
+        type: object
+        additionalProperties: false
+        properties:
+          time_offset_s: {type: [number, "null"], description: "Controller-log time minus C3D time, s."}
+          sync_channel: {type: [string, "null"], description: "C3D analog label of the sync pulse."}
+          brace_f0_top_N: {type: number, exclusiveMinimum: 0, description: "Fit force, top strap, N."}
+          brace_f0_bottom_N: {type: number, exclusiveMinimum: 0, description: "Fit force, bottom strap, N."}
+          migration_mm: {type: number, minimum: 0, description: "Brace migration after the trial, mm."}
+          n_cycles_expected: {type: integer, minimum: 1}
+      notes:
+        type: [string, "null"]

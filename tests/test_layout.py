@@ -1,0 +1,154 @@
+"""Subject discovery and metadata checks (gaitstats.layout)."""
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from gaitstats.errors import GaitDataError
+from gaitstats.layout import check_config, find_subjects, find_trials, load_config, load_subject
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = load_config(ROOT / "config" / "config.yaml")
+STUDIES = CONFIG["studies"]
+
+
+def _subject(**overrides):
+    data = {
+        "format": "gaitstats-raw/1",
+        "id": "S01",
+        "sex": "F",
+        "age_years": 30,
+        "height_m": 1.64,
+        "mass_kg": 66.0,
+        "group": "able-bodied",
+        "device_side": "right",
+        "knee_width_m": 0.1,
+        "notes": "",
+        "trials": [
+            {
+                "id": "brace_sa",
+                "study": "brace",
+                "conditions": {"brace": "SA"},
+                "files": {"brace_force": "brace/brace_sa.csv"},
+                "measurements": {"brace_f0_top_N": 20.0, "brace_f0_bottom_N": 18.0, "migration_mm": 9.0},
+            }
+        ],
+    }
+    data.update(overrides)
+    return data
+
+
+def _write(raw: Path, data: dict, folder: str | None = None) -> Path:
+    sub = raw / (folder or data["id"])
+    (sub / "brace").mkdir(parents=True, exist_ok=True)
+    (sub / "brace" / "brace_sa.csv").write_text("time_s,strap_top_N,strap_bottom_N\n")
+    (sub / "subject.yaml").write_text(yaml.safe_dump(data, sort_keys=False))
+    return sub
+
+
+def test_find_subjects_returns_sorted_ids_and_ignores_other_entries(tmp_path):
+    for sid in ("S10", "S02", "S01"):
+        _write(tmp_path, _subject(id=sid))
+    (tmp_path / "README.md").write_text("simulated")
+    (tmp_path / "notes").mkdir()
+    assert find_subjects(tmp_path, studies=STUDIES) == ["S01", "S02", "S10"]
+
+
+def test_find_trials_lists_manifest_order(tmp_path):
+    _write(tmp_path, _subject())
+    assert find_trials(tmp_path, "S01") == ["brace_sa"]
+
+
+def test_load_subject_gives_absolute_paths_and_typed_fields(tmp_path):
+    _write(tmp_path, _subject())
+    subject = load_subject(tmp_path, "S01", studies=STUDIES)
+    assert subject.mass_kg == 66.0
+    assert subject.trial("brace_sa").files["brace_force"] == tmp_path / "S01" / "brace" / "brace_sa.csv"
+
+
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        ({"mass_kg": 0}, r"subject\.yaml: field mass_kg: expected a number > 10.*found 0"),
+        ({"height_m": -1.7}, r"field height_m: expected a number > 0\.5.*found -1\.7"),
+        ({"sex": "female"}, r"field sex: expected one of \['F', 'M', 'X'\]; found 'female'"),
+        ({"mass_kg": "66 kg"}, r"field mass_kg: expected type number; found '66 kg'"),
+        ({"id": "S99"}, r"field id: expected the folder name 'S01'; found 'S99'"),
+        ({"group": "transfemoral amputee", "device_side": None}, r"field device_side: expected left or right"),
+    ],
+)
+def test_bad_subject_field_is_named_with_expected_and_found(tmp_path, overrides, message):
+    data = _subject(**overrides)
+    _write(tmp_path, data, folder="S01")
+    with pytest.raises(GaitDataError, match=message):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_missing_mass_is_reported_as_missing_field(tmp_path):
+    data = _subject()
+    del data["mass_kg"]
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"S01/subject\.yaml: field \(top level\): missing required field 'mass_kg'"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_manifest_naming_a_missing_file_is_refused(tmp_path):
+    data = _subject()
+    data["trials"][0]["files"]["brace_force"] = "brace/nothere.csv"
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"trials\[0\]\.files\.brace_force: file 'brace/nothere\.csv' does not exist"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_duplicate_trial_id_is_refused(tmp_path):
+    data = _subject()
+    data["trials"].append(dict(data["trials"][0]))
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"trials\[1\]\.id: duplicate trial id 'brace_sa' \(also trials\[0\]\)"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_unknown_study_and_condition_level_are_refused(tmp_path):
+    data = _subject()
+    data["trials"][0]["study"] = "stairs"
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"trials\[0\]\.study: unknown study 'stairs'"):
+        find_subjects(tmp_path, studies=STUDIES)
+    data["trials"][0]["study"] = "brace"
+    data["trials"][0]["conditions"] = {"brace": "XYZ"}
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"conditions\.brace: expected one of \['Control', 'SA', 'PPC', 'PSC'\]; found 'XYZ'"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_brace_trial_without_fit_forces_is_refused(tmp_path):
+    data = _subject()
+    data["trials"][0]["measurements"] = {"migration_mm": 5.0}
+    _write(tmp_path, data)
+    with pytest.raises(GaitDataError, match=r"measurements\.brace_f0_top_N: required for a brace trial"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_yaml_syntax_error_names_line_and_column(tmp_path):
+    sub = _write(tmp_path, _subject())
+    (sub / "subject.yaml").write_text("format: gaitstats-raw/1\nid: [S01\n")
+    with pytest.raises(GaitDataError, match=r"subject\.yaml: line \d+, column \d+: not valid YAML"):
+        find_subjects(tmp_path, studies=STUDIES)
+
+
+def test_empty_raw_folder_is_an_error(tmp_path):
+    with pytest.raises(GaitDataError, match="no subject folders"):
+        find_subjects(tmp_path)
+
+
+def test_misspelt_config_key_is_refused():
+    bad = dict(CONFIG, filtr={})
+    with pytest.raises(GaitDataError, match=r"Additional properties are not allowed \('filtr' was unexpected\)"):
+        check_config(bad)
+
+
+def test_cutoff_must_be_positive_in_config():
+    bad = dict(CONFIG, filter={"kinematics": {"cutoff_hz": 0}})
+    with pytest.raises(GaitDataError, match=r"field filter\.kinematics\.cutoff_hz: expected a number > 0"):
+        check_config(bad)

@@ -1,0 +1,1 @@
+../../src/gaitstats/schemas/subject.schema.yaml
