@@ -28,6 +28,7 @@ __all__ = [
     "check_config",
     "find_subjects",
     "find_trials",
+    "inspect_table",
     "load_config",
     "load_subject",
     "load_yaml",
@@ -344,3 +345,58 @@ def find_subjects(raw_dir: Path, *, studies: Mapping[str, Any] | None = None) ->
 def find_trials(raw_dir: Path, subject: str) -> list[str]:
     """Return the trial ids of one subject in manifest order."""
     return [t.id for t in load_subject(raw_dir, subject).trials]
+
+
+# Column that identifies each CSV kind (docs/raw-data.md section 3).
+_KIND_MARKERS = {
+    "controller_log": "ankle_angle_rad",
+    "treadmill": "belt1_Fz_N",
+    "brace_force": "strap_top_N",
+}
+
+
+def inspect_table(path: Path) -> dict:
+    """Describe a CSV raw file: detected kind, columns, sampling rate and duration.
+
+    Parameters
+    ----------
+    path : Path
+        A ``.csv`` or ``.csv.gz`` file of one of the kinds in docs/raw-data.md.
+
+    Returns
+    -------
+    dict
+        ``kind``, ``columns``, ``n_samples``, ``rate_hz`` (from the median time step),
+        ``duration_s``, ``time_start_s``.
+
+    Raises
+    ------
+    GaitDataError
+        If the file cannot be parsed, has no ``time_s`` column or matches no kind.
+    """
+    import numpy as np
+    import pandas as pd
+
+    path = Path(path)
+    try:
+        table = pd.read_csv(path)
+    except (OSError, UnicodeDecodeError, pd.errors.ParserError, pd.errors.EmptyDataError, EOFError) as exc:
+        raise GaitDataError(f"{path}: cannot be read as CSV ({exc}).") from None
+    columns = [str(c) for c in table.columns]
+    kinds = [kind for kind, marker in _KIND_MARKERS.items() if marker in columns]
+    if len(kinds) != 1 or "time_s" not in columns:
+        raise GaitDataError(
+            f"{path}: unknown file kind; expected a time_s column and one of "
+            f"{sorted(_KIND_MARKERS.values())} (docs/raw-data.md); found columns {columns}."
+        )
+    time = pd.to_numeric(table["time_s"], errors="coerce").to_numpy(dtype=float)
+    step = float(np.nanmedian(np.diff(time))) if time.size > 1 else float("nan")
+    return {
+        "file": str(path),
+        "kind": kinds[0],
+        "columns": columns,
+        "n_samples": int(time.size),
+        "rate_hz": round(1.0 / step, 6) if step > 0 else None,
+        "time_start_s": float(time[0]) if time.size else None,
+        "duration_s": float(time[-1] - time[0]) if time.size > 1 else 0.0,
+    }
