@@ -22,7 +22,7 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -81,11 +81,18 @@ CORRECTIONS = {
 
 _MIN_SUBJECTS = 3  # Shapiro-Wilk needs n >= 3; the ANOVA is not reported below that either
 _ZERO_ERROR_RTOL = 1e-10  # SS_error below this fraction of SS_total counts as zero (F unbounded)
+_EQUAL_RTOL = 1e-12  # values spread less than this fraction of their magnitude count as equal
 _CROSS_CHECK_RTOL = 1e-8  # own F against statsmodels AnovaRM: both are exact sums of squares
 
 
 def _not_computed(reason):
     return f"not computed: {reason}"
+
+
+def _all_equal(x):
+    """True when the values are equal up to floating-point rounding (so spread-based tests are undefined)."""
+    x = np.asarray(x, dtype=float)
+    return bool(np.ptp(x) <= _EQUAL_RTOL * np.max(np.abs(x)))
 
 
 # --------------------------------------------------------------------------- preparation
@@ -179,9 +186,7 @@ def prepare_repeated_measures(table, *, subject, within, dv, conditions=None, so
         raise TypeError(f"table must be a pandas DataFrame, not {type(table).__name__}")
     names = {"subject": subject, "within": within, "dv": dv}
     if len(set(names.values())) < 3:
-        raise GaitDataError(
-            f"{source}: the subject, within and dv columns must differ; got {names}."
-        )
+        raise GaitDataError(f"{source}: the subject, within and dv columns must differ; got {names}.")
     missing = [col for col in names.values() if col not in table.columns]
     if missing:
         raise GaitDataError(
@@ -210,7 +215,9 @@ def prepare_repeated_measures(table, *, subject, within, dv, conditions=None, so
     not_numeric = long["value"].isna() & long["raw"].notna()
     if not_numeric.any():
         bad = long[not_numeric]
-        shown = ", ".join(f"{s}/{c}: {r!r}" for s, c, r in bad[["subject", "condition", "raw"]].to_numpy()[:5])
+        shown = ", ".join(
+            f"{s}/{c}: {r!r}" for s, c, r in bad[["subject", "condition", "raw"]].to_numpy()[:5]
+        )
         raise GaitDataError(
             f"{source}: column {dv!r} must be numeric; found {shown}. "
             "Leave a missing value empty (NaN) instead."
@@ -221,6 +228,9 @@ def prepare_repeated_measures(table, *, subject, within, dv, conditions=None, so
         raise GaitDataError(f"{source}: column {dv!r} is infinite for {_format_cells(cells)}.")
 
     present = list(pd.unique(long["condition"]))
+    subjects = list(
+        pd.unique(long["subject"])
+    )  # before filtering: a subject lacking all requested cells is dropped
     if conditions is None:
         levels = present
     else:
@@ -250,7 +260,6 @@ def prepare_repeated_measures(table, *, subject, within, dv, conditions=None, so
         )
 
     wide = long.pivot(index="subject", columns="condition", values="value")
-    subjects = list(pd.unique(long["subject"]))
     wide = wide.reindex(index=subjects, columns=levels)
     has_row = long.assign(one=1).pivot(index="subject", columns="condition", values="one")
     has_row = has_row.reindex(index=subjects, columns=levels).notna()
@@ -365,7 +374,7 @@ def _shapiro_sample(x, *, label, alpha):
     n = x.size
     if n < _MIN_SUBJECTS:
         reason = f"n = {n} values, Shapiro-Wilk needs at least {_MIN_SUBJECTS}"
-    elif np.ptp(x) == 0.0:
+    elif _all_equal(x):
         reason = f"all {n} values are equal ({x[0]:g}), so W is undefined"
     else:
         res = stats.shapiro(x)
@@ -398,9 +407,7 @@ def shapiro_wilk(data, *, alpha=0.05):
     """
     _check_data(data)
     alpha = _check_alpha(alpha)
-    return tuple(
-        _shapiro_sample(data.values[c].to_numpy(), label=c, alpha=alpha) for c in data.conditions
-    )
+    return tuple(_shapiro_sample(data.values[c].to_numpy(), label=c, alpha=alpha) for c in data.conditions)
 
 
 def _pairs(conditions):
@@ -536,9 +543,7 @@ def _mauchly(cov, *, n_subjects):
     # Second-order term of the chi-square expansion.  R's car/afex write the cubic as
     # 2q^3 + 6q^2 + 3k + 2 (k = number of conditions) where Anderson's expansion has 3q;
     # we follow car so that p matches R.  The term vanishes for 3 conditions (q = 2).
-    omega2 = (
-        (q + 2) * (q - 1) * (q - 2) * (2 * q**3 + 6 * q**2 + 3 * k + 2) / (288.0 * (nu * q * rho) ** 2)
-    )
+    omega2 = (q + 2) * (q - 1) * (q - 2) * (2 * q**3 + 6 * q**2 + 3 * k + 2) / (288.0 * (nu * q * rho) ** 2)
     p1, p2 = stats.chi2.sf(chi2, dof), stats.chi2.sf(chi2, dof + 4)
     return {
         "status": COMPUTED,
@@ -639,7 +644,7 @@ def rm_anova(data):
     n, k = x.shape
     if n < _MIN_SUBJECTS:
         return RmAnovaResult(n, k, _not_computed(f"{n} subject(s); the ANOVA needs at least {_MIN_SUBJECTS}"))
-    if np.ptp(x) == 0.0:
+    if _all_equal(x):
         return RmAnovaResult(n, k, _not_computed(f"all values are equal ({x.flat[0]:g})"))
 
     grand = x.mean()
@@ -668,7 +673,9 @@ def rm_anova(data):
     )
     row = AnovaRM(long, "value", "subject", within=["condition"]).fit().anova_table.iloc[0]
     f, p = float(row["F Value"]), float(row["Pr > F"])
-    if not (math.isclose(f, f_own, rel_tol=_CROSS_CHECK_RTOL) and row["Num DF"] == df1 and row["Den DF"] == df2):
+    if not (
+        math.isclose(f, f_own, rel_tol=_CROSS_CHECK_RTOL) and row["Num DF"] == df1 and row["Den DF"] == df2
+    ):
         raise RuntimeError(
             f"statsmodels AnovaRM gives F({row['Num DF']}, {row['Den DF']}) = {f!r}; the sums of "
             f"squares give F({df1}, {df2}) = {f_own!r}. Please report this with the data."
@@ -841,14 +848,16 @@ def lsd_posthoc(data, *, definition="paired", alpha=0.05, anova=None, correction
             df = n - 1
             se = float(d.std(ddof=1) / math.sqrt(n)) if n >= 2 else None
             why = f"{n} subject(s); a paired t-test needs at least 2"
+            if se is not None and _all_equal(d):
+                se, why = None, "the difference is the same for every subject (SE = 0), so t is undefined"
         else:
             df = anova.df2
             se = math.sqrt(2.0 * anova.ms_error / n) if anova.status == COMPUTED else None
             why = f"the pooled error needs the ANOVA, which was {anova.status}"
-        if se is not None and se == 0.0:
-            se, why = None, "the difference is the same for every subject (SE = 0), so t is undefined"
         if se is None:
-            rows.append(dict(contrast=label, condition_a=a, condition_b=b, status=_not_computed(why), flag=flag))
+            rows.append(
+                dict(contrast=label, condition_a=a, condition_b=b, status=_not_computed(why), flag=flag)
+            )
             continue
         t = estimate / se
         p = float(2.0 * stats.t.sf(abs(t), df))

@@ -27,7 +27,10 @@ def add_arguments(parser):
         help="comma-separated conditions to analyse, in order (default: all, in order of appearance)",
     )
     parser.add_argument(
-        "--lsd", choices=sorted(stats.LSD_DEFINITIONS), default="paired", help="Fisher LSD definition (default: paired)"
+        "--lsd",
+        choices=sorted(stats.LSD_DEFINITIONS),
+        default="paired",
+        help="Fisher LSD definition (default: paired)",
     )
     parser.add_argument(
         "--correction",
