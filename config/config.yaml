@@ -25,6 +25,7 @@ cycles:
 stats:
   alpha: 0.05
   lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)
+  correction: none                           # p that protects the LSD: none (as the thesis), greenhouse-geisser, huynh-feldt
 
 studies:
   reference_angle_sets:

@@ -76,6 +76,8 @@ properties:
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level."}
       lsd: {enum: [paired, pooled], default: paired, description: "Fisher LSD definition (see README)."}
+      correction: {enum: [none, greenhouse-geisser, huynh-feldt], default: none,
+                   description: "Sphericity correction whose p protects the LSD post-hoc; all are reported."}
   studies:
     type: object
     minProperties: 1
