@@ -1,0 +1,62 @@
+"""Shared, print-ready styling of gaitstats figures."""
+
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+
+__all__ = ["COLORS", "figure_style", "mean_sd_band", "new_figure", "save_figure"]
+
+#: One colour per condition level, colour-blind safe (Okabe-Ito).
+COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
+
+_RC = {
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.grid": False,
+    "lines.linewidth": 1.2,
+    "figure.dpi": 100,
+    "savefig.dpi": 200,
+    "pdf.fonttype": 42,
+    "svg.fonttype": "none",
+    "figure.constrained_layout.use": True,
+}
+
+
+@contextlib.contextmanager
+def figure_style():
+    """Apply the gaitstats style inside a ``with`` block only."""
+    import matplotlib
+
+    with matplotlib.rc_context(_RC):
+        yield
+
+
+def new_figure(nrows: int = 1, ncols: int = 1, *, width_in: float = 6.5, height_in: float = 4.0, **kwargs):
+    """Return ``(figure, axes)`` built with the object API (no pyplot state)."""
+    from matplotlib.figure import Figure
+
+    with figure_style():
+        fig = Figure(figsize=(width_in, height_in))
+        axes = fig.subplots(nrows, ncols, squeeze=False, **kwargs)
+    return fig, axes
+
+
+def mean_sd_band(ax, x, mean, sd, *, color, label=None, alpha=0.2):
+    """Draw a mean line with a +-1 SD band."""
+    ax.fill_between(x, mean - sd, mean + sd, color=color, alpha=alpha, linewidth=0)
+    ax.plot(x, mean, color=color, label=label)
+
+
+def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
+    """Save a figure as vector PDF and 200-dpi PNG (deterministic PDF metadata)."""
+    with figure_style():
+        fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
+        if png_path is not None:
+            fig.savefig(png_path, dpi=200, metadata={"Software": None})

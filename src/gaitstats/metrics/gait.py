@@ -1,0 +1,282 @@
+"""Gait metrics per cycle and per trial (dissertation §3.2.4, §3.3.4, §4.5).
+
+The input is the normalised cycle table of one trial (one row per cycle x point,
+columns ``cycle``, ``cycle_pct`` and signals with unit suffixes, SI units) and
+its per-cycle table (``cycle``, ``stance_pct``).  Windows are expressed in
+percent of the gait cycle and, where the event matters, relative to that cycle's
+toe-off (``stance_pct``), so a slower or faster stance moves the window with it.
+
+Which peaks, and where (each row of :data:`GAIT_METRICS`):
+
+* peak ankle push-off power, W/kg: largest generated ankle power from heel-off
+  (30 % of the cycle) to 10 % after toe-off;
+* peak ankle dorsiflexion, deg: largest ankle angle from 10 % to toe-off
+  (mid and terminal stance);
+* peak ankle plantarflexion at push-off, deg: smallest ankle angle within 15 % of toe-off;
+* peak knee flexion in early stance, deg: largest knee angle from 0 to 30 %;
+* peak vertical GRF at initial stance and at push-off, N and body weights: largest
+  vertical force in the first and the second half of stance;
+* peak knee power generated in stance, W/kg, where the knee is recorded.
+
+A metric whose signal is absent from the table (a controller log without a knee,
+a trial without GRF) is simply not computed; a metric whose window is empty or
+NaN for a cycle is an error, never a silent NaN.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Callable, Sequence
+
+import numpy as np
+import pandas as pd
+
+from gaitstats.errors import GaitDataError
+
+__all__ = [
+    "GAIT_METRICS",
+    "GaitMetric",
+    "gait_cycle_metrics",
+    "load_healthy_reference",
+    "normalize_to_healthy",
+    "select_cycles",
+    "summarize_trial_metrics",
+]
+
+_G = 9.80665  # standard gravity, m/s^2: converts body mass to body weight
+
+
+@dataclass(frozen=True)
+class GaitMetric:
+    """One peak metric: which signal, which window, max or min, and its output unit."""
+
+    name: str
+    column: str
+    mode: str  # "max" or "min"
+    window: Callable[[float], tuple[float, float]]  # stance_pct -> (start_pct, end_pct)
+    convert: str  # "deg", "per_kg", "N" (also writes _BW)
+    description: str
+
+
+def _pushoff(stance):
+    return 30.0, min(100.0, stance + 10.0)
+
+
+def _mid_terminal(stance):
+    return 10.0, stance
+
+
+def _around_toe_off(stance):
+    return max(0.0, stance - 15.0), min(100.0, stance + 15.0)
+
+
+def _early_stance(stance):
+    return 0.0, 30.0
+
+
+def _first_half(stance):
+    return 0.0, stance / 2.0
+
+
+def _second_half(stance):
+    return stance / 2.0, stance
+
+
+def _stance(stance):
+    return 0.0, stance
+
+
+#: The gait metrics gaitstats computes, in report order.
+GAIT_METRICS: tuple[GaitMetric, ...] = (
+    GaitMetric("peak_ankle_power_W_per_kg", "ankle_power_W", "max", _pushoff, "per_kg",
+               "peak ankle push-off power (heel-off to 10 % after toe-off)"),
+    GaitMetric("peak_dorsiflexion_deg", "ankle_angle_rad", "max", _mid_terminal, "deg",
+               "peak ankle dorsiflexion in mid and terminal stance"),
+    GaitMetric("peak_plantarflexion_deg", "ankle_angle_rad", "min", _around_toe_off, "deg",
+               "peak ankle plantarflexion at push-off (within 15 % of toe-off)"),
+    GaitMetric("peak_ankle_moment_Nm_per_kg", "ankle_moment_Nm", "max", _stance, "per_kg",
+               "peak plantarflexor moment in stance"),
+    GaitMetric("peak_knee_flexion_stance_deg", "knee_angle_rad", "max", _early_stance, "deg",
+               "peak knee flexion in early stance (0-30 %)"),
+    GaitMetric("peak_knee_power_W_per_kg", "knee_power_W", "max", _stance, "per_kg",
+               "peak knee power generated in stance"),
+    GaitMetric("grf_peak1_N", "grf_vertical_N", "max", _first_half, "N",
+               "peak vertical GRF at initial stance (first half of stance)"),
+    GaitMetric("grf_peak2_N", "grf_vertical_N", "max", _second_half, "N",
+               "peak vertical GRF at push-off (second half of stance)"),
+)
+
+
+def _window_peak(pct: np.ndarray, values: np.ndarray, start: float, end: float, mode: str) -> float:
+    inside = (pct >= start) & (pct <= end)
+    if not inside.any():
+        return float("nan")
+    chosen = values[inside]
+    return float(np.max(chosen) if mode == "max" else np.min(chosen))
+
+
+def gait_cycle_metrics(cycles: pd.DataFrame, cycle_table: pd.DataFrame, *, mass_kg: float,
+                       source: str = "cycle table") -> pd.DataFrame:
+    """Return the peak metrics of every cycle of one trial.
+
+    Parameters
+    ----------
+    cycles : DataFrame
+        Long table, one row per cycle x point: ``cycle``, ``cycle_pct`` (0-100) and
+        signals in SI units (``ankle_angle_rad``, ``ankle_moment_Nm``,
+        ``ankle_power_W``, ``knee_angle_rad``, ``knee_power_W``, ``grf_vertical_N``...).
+    cycle_table : DataFrame
+        One row per cycle: ``cycle`` and ``stance_pct`` (toe-off, % of the cycle).
+    mass_kg : float
+        Body mass, kg, for W/kg, N*m/kg and body weights.
+    source : str
+        Name of the table in error messages.
+
+    Returns
+    -------
+    DataFrame
+        One row per cycle: ``cycle`` and one column per metric whose signal is present
+        (GRF peaks also in body weights, ``grf_peak1_BW``).
+
+    Raises
+    ------
+    GaitDataError
+        If a required column is missing, the mass is not positive, or a cycle's window
+        holds no finite sample.
+    """
+    if not (np.isfinite(mass_kg) and mass_kg > 0):
+        raise GaitDataError(f"{source}: body mass must be a positive number of kg; found {mass_kg!r}.")
+    for col in ("cycle", "cycle_pct"):
+        if col not in cycles.columns:
+            raise GaitDataError(f"{source}: missing column {col!r}; found {list(cycles.columns)}.")
+    if "stance_pct" not in cycle_table.columns:
+        raise GaitDataError(f"{source}: per-cycle table has no 'stance_pct' column.")
+    stance = cycle_table.set_index("cycle")["stance_pct"]
+    metrics = [m for m in GAIT_METRICS if m.column in cycles.columns]
+    rows = []
+    for cycle, group in cycles.groupby("cycle", sort=True):
+        if cycle not in stance.index or not np.isfinite(stance[cycle]):
+            raise GaitDataError(f"{source}: cycle {cycle} has no toe-off (stance_pct) in the per-cycle table.")
+        pct = group["cycle_pct"].to_numpy(dtype=float)
+        row = {"cycle": int(cycle)}
+        for m in metrics:
+            start, end = m.window(float(stance[cycle]))
+            value = _window_peak(pct, group[m.column].to_numpy(dtype=float), start, end, m.mode)
+            if not np.isfinite(value):
+                raise GaitDataError(
+                    f"{source}: cycle {cycle}: no finite {m.column} between {start:.0f} and {end:.0f} % "
+                    f"for {m.description}."
+                )
+            if m.convert == "deg":
+                row[m.name] = float(np.rad2deg(value))
+            elif m.convert == "per_kg":
+                row[m.name] = value / mass_kg
+            else:
+                row[m.name] = value
+                row[m.name.replace("_N", "_BW")] = value / (mass_kg * _G)
+        rows.append(row)
+    if not rows:
+        raise GaitDataError(f"{source}: no complete gait cycles.")
+    return pd.DataFrame(rows)
+
+
+def select_cycles(per_cycle: pd.DataFrame, *, first: int = 0, count: int | None = None,
+                  exclude: Sequence[int] = (), source: str = "trial") -> pd.DataFrame:
+    """Return ``count`` consecutive usable cycles starting at the ``first``-th one.
+
+    Parameters
+    ----------
+    per_cycle : DataFrame
+        Per-cycle metrics with a ``cycle`` column.
+    first : int
+        Index (0-based, in cycle order) of the first cycle to keep.
+    count : int, optional
+        How many cycles to keep (the dissertation used 10, 15-20 or 30 consecutive
+        cycles); all remaining cycles when None.
+    exclude : sequence of int
+        Cycle numbers not to use (outliers flagged by the cycle stage).
+
+    Raises
+    ------
+    GaitDataError
+        If fewer than ``count`` usable cycles exist.
+    """
+    usable = per_cycle[~per_cycle["cycle"].isin(list(exclude))].sort_values("cycle")
+    chosen = usable.iloc[first:] if count is None else usable.iloc[first:first + count]
+    if count is not None and len(chosen) < count:
+        raise GaitDataError(
+            f"{source}: {count} consecutive usable cycles requested from cycle index {first}; "
+            f"only {len(chosen)} available ({len(per_cycle)} cycles, {len(exclude)} excluded)."
+        )
+    return chosen
+
+
+def summarize_trial_metrics(per_cycle: pd.DataFrame) -> pd.DataFrame:
+    """Return mean, SD and n of every metric column: one row per metric."""
+    rows = []
+    for col in per_cycle.columns:
+        if col == "cycle":
+            continue
+        values = per_cycle[col].to_numpy(dtype=float)
+        rows.append({
+            "metric": col,
+            "mean": float(np.mean(values)),
+            "sd": float(np.std(values, ddof=1)) if values.size > 1 else float("nan"),
+            "n_cycles": int(values.size),
+        })
+    return pd.DataFrame(rows, columns=["metric", "mean", "sd", "n_cycles"])
+
+
+def load_healthy_reference(path: Path | None = None) -> pd.DataFrame:
+    """Read a healthy-reference table (``metric, speed_group, mean, sd``; ``#`` comments).
+
+    With no path, the bundled table (Schwartz et al. 2008, children; see the
+    comment lines of ``gaitstats/data/healthy_reference.csv``).
+    """
+    if path is None:
+        with resources.files("gaitstats").joinpath("data", "healthy_reference.csv").open("r") as fh:
+            table = pd.read_csv(fh, comment="#")
+        source = "gaitstats/data/healthy_reference.csv"
+    else:
+        table = pd.read_csv(path, comment="#")
+        source = str(path)
+    missing = {"metric", "speed_group", "mean"} - set(table.columns)
+    if missing:
+        raise GaitDataError(f"{source}: missing column(s) {sorted(missing)}; found {list(table.columns)}.")
+    return table
+
+
+def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, speed_group: str) -> pd.DataFrame:
+    """Divide trial means and SDs by the healthy mean (dissertation figure 3.8).
+
+    Parameters
+    ----------
+    summary : DataFrame
+        Output of :func:`summarize_trial_metrics` (``metric, mean, sd, n_cycles``).
+    reference : DataFrame
+        Healthy table (``metric, speed_group, mean``).
+    speed_group : str
+        Which reference group to use.
+
+    Returns
+    -------
+    DataFrame
+        ``metric, mean_norm, sd_norm, healthy_mean`` for the metrics the reference holds.
+    """
+    ref = reference[reference["speed_group"] == speed_group].set_index("metric")["mean"]
+    if ref.empty:
+        raise GaitDataError(
+            f"healthy reference: no rows for speed group {speed_group!r}; "
+            f"found {sorted(reference['speed_group'].unique())}."
+        )
+    rows = []
+    for _, r in summary.iterrows():
+        if r["metric"] in ref.index:
+            healthy = float(ref[r["metric"]])
+            if healthy == 0:
+                raise GaitDataError(f"healthy reference: {r['metric']} is 0 for {speed_group!r}; cannot normalise.")
+            rows.append({"metric": r["metric"], "mean_norm": r["mean"] / healthy,
+                         "sd_norm": r["sd"] / abs(healthy), "healthy_mean": healthy})
+    return pd.DataFrame(rows, columns=["metric", "mean_norm", "sd_norm", "healthy_mean"])
