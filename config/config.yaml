@@ -22,6 +22,11 @@ cycles:
   n_points: 101                              # samples per gait cycle, 0-100 % inclusive
   outlier_max_robust_z: 3.5                  # flag a cycle whose duration is this many MADs from the median
 
+lyapunov:
+  scale: sd                                  # toe-off axes scaled by the SD of angle / velocity over the analysed cycles
+  fit_window: null                           # all pairs; or [a, b]
+healthy_reference: null                      # null: bundled Schwartz 2008 table (children's data; see its header)
+
 stats:
   alpha: 0.05
   lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)
@@ -31,6 +36,7 @@ studies:
   reference_angle_sets:
     title: Ankle reference-angle sets A-D (thesis §3.2)
     within: set
+    cycles: {first: 0, count: 20}            # thesis: 15-20 consecutive cycles
     conditions:
       set: {type: string, levels: [A, B, C, D]}
       speed_m_s: {type: number}
@@ -39,6 +45,9 @@ studies:
   continuous_vs_discrete:
     title: Continuous vs discrete control parameters (thesis §3.3)
     within: controller
+    cycles: {first: 0, count: 30}            # thesis: 30 cycles, split in halves for the Lyapunov exponent
+    lyapunov: true
+    healthy_speed_group: Slow
     conditions:
       controller: {type: string, levels: [discrete, continuous]}
       speed_m_s: {type: number}
@@ -47,6 +56,7 @@ studies:
   slopes:
     title: Sloped walking with AMPRO II and a microprocessor knee (thesis ch. 4)
     within: slope_deg
+    cycles: {first: 0, count: 10}            # thesis ch. 4: 10 cycles
     conditions:
       device: {type: string, levels: [AMPRO II, microprocessor knee]}
       slope_deg: {type: number}
@@ -55,5 +65,6 @@ studies:
     title: Knee braces - strap forces and migration (thesis ch. 5)
     within: brace
     baseline: Control
+    stats_metrics: [migration_norm, force_top_norm, force_bottom_norm]
     conditions:
       brace: {type: string, levels: [Control, SA, PPC, PSC]}

@@ -32,6 +32,22 @@ $defs:
       title: {type: string}
       within: {type: string, description: "Condition label used as the within-subject factor of the statistics."}
       baseline: {type: string, description: "Level of `within` that other levels are normalised to (not tested)."}
+      cycles:
+        type: object
+        additionalProperties: false
+        description: "Which cycles of each trial the metrics use: `count` consecutive usable cycles from index `first`."
+        properties:
+          first: {type: integer, minimum: 0, default: 0}
+          count: {type: [integer, "null"], minimum: 1, default: null, description: "null: all usable cycles."}
+      lyapunov: {type: boolean, default: false, description: "Estimate the toe-off Lyapunov exponent of each trial (thesis §3.3.4)."}
+      stats_metrics:
+        type: array
+        items: {type: string}
+        default: []
+        description: "Metric columns tested with Shapiro-Wilk, RM-ANOVA and Fisher LSD across subjects."
+      healthy_speed_group:
+        enum: [VerySlow, Slow, Free, Fast, VeryFast]
+        description: "Speed group of the healthy reference used to normalise gait metrics (thesis fig. 3.8)."
       conditions:
         type: object
         minProperties: 1
@@ -70,6 +86,18 @@ properties:
       n_points: {type: integer, minimum: 11, maximum: 1001, default: 101, description: "Samples per cycle, 0-100 % inclusive."}
       outlier_max_robust_z: {type: number, exclusiveMinimum: 0, default: 3.5,
                              description: "Cycle-duration outlier rule: |duration - median| / (1.4826 MAD) above this flags a cycle."}
+  lyapunov:
+    type: object
+    additionalProperties: false
+    properties:
+      scale: {enum: [sd, raw], default: sd,
+              description: "Scale each toe-off axis by the SD of its continuous signal over the analysed cycles (sd) or use rad and rad/s (raw)."}
+      fit_window: {type: [array, "null"], items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2, default: null,
+                   description: "Pair indices [a, b] (inclusive) of the ln d_k fit; null: all pairs."}
+  healthy_reference:
+    type: [string, "null"]
+    default: null
+    description: "CSV of healthy reference values (metric, speed_group, mean, sd); null: the bundled Schwartz 2008 table (children)."
   stats:
     type: object
     additionalProperties: false

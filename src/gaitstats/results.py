@@ -1,0 +1,56 @@
+"""Writing result tables: deterministic bytes, so two runs give identical files."""
+
+from __future__ import annotations
+
+import gzip
+import io
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+__all__ = ["read_table", "write_json", "write_table"]
+
+_FLOAT_FORMAT = "%.10g"
+
+
+def write_table(table: pd.DataFrame, path: Path) -> None:
+    """Write a table as CSV (or gzip-compressed CSV for ``.csv.gz``) with fixed float formatting.
+
+    Gzip output carries no time stamp or file name, so identical tables give identical bytes.
+    """
+    path = Path(path)
+    text = table.to_csv(index=False, float_format=_FLOAT_FORMAT, lineterminator="\n")
+    data = text.encode("utf-8")
+    if path.name.endswith(".gz"):
+        buffer = io.BytesIO()
+        with gzip.GzipFile(filename="", mode="wb", fileobj=buffer, mtime=0) as gz:
+            gz.write(data)
+        data = buffer.getvalue()
+    path.write_bytes(data)
+
+
+def read_table(path: Path) -> pd.DataFrame:
+    """Read a table written by :func:`write_table`."""
+    return pd.read_csv(path)
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, Path):
+        return str(value)
+    return value
+
+
+def write_json(data: Any, path: Path) -> None:
+    """Write strict JSON (NaN becomes null), sorted keys, 2-space indent, trailing newline."""
+    Path(path).write_text(json.dumps(_plain(data), indent=2, sort_keys=True, allow_nan=False) + "\n", encoding="utf-8")
