@@ -390,13 +390,14 @@ def inspect_table(path: Path) -> dict:
             f"{sorted(_KIND_MARKERS.values())} (docs/raw-data.md); found columns {columns}."
         )
     time = pd.to_numeric(table["time_s"], errors="coerce").to_numpy(dtype=float)
-    step = float(np.nanmedian(np.diff(time))) if time.size > 1 else float("nan")
+    # mean step over the whole file: robust to time stamps rounded to a few decimals
+    step = float((time[-1] - time[0]) / (time.size - 1)) if time.size > 1 else float("nan")
     return {
         "file": str(path),
         "kind": kinds[0],
         "columns": columns,
         "n_samples": int(time.size),
-        "rate_hz": round(1.0 / step, 6) if step > 0 else None,
+        "rate_hz": round(1.0 / step, 3) if step > 0 else None,
         "time_start_s": float(time[0]) if time.size else None,
         "duration_s": float(time[-1] - time[0]) if time.size > 1 else 0.0,
     }
