@@ -1,0 +1,502 @@
+"""Simulated knee-brace study in the raw-data format (docs/raw-data.md), with its ground truth.
+
+The study of thesis chapter 5: each participant wore four knee braces, a
+Control compression sleeve and the same sleeve with a single-axis (SA), a
+predefined-centrode polycentric (PPC) or a self-aligning polycentric (PSC)
+mechanism (§5.4.1).  After the fit, the top and bottom strap forces ``f0`` were
+recorded; the constrained braces were fitted within 1 N of each other and the
+Control brace, fitted to comfort, read lower (§5.4.1).  A trial was 20 leg
+raises, 7 min of treadmill walking at 1.23 m/s and another 20 leg raises, with
+the strap forces logged at 90 Hz; the brace migration was measured after the
+trial (§5.4.2).  The group result (§5.5, figure 5.8) is that PSC migrated least
+and PPC loaded the straps most.
+
+:func:`write_brace_study` writes one folder per participant with
+``subject.yaml`` and ``brace/<trial>.csv.gz``, and a JSON file per trial with the
+values the analysis should recover.  **The walking bout is shortened** to
+``walking_s`` (default 60 s instead of the thesis' 7 min) to keep the files
+small; the truth files record both durations.
+
+What is simulated, and which numbers are assumptions (not thesis results):
+
+* participants 1-10 are those of table A.4 (``gaitstats/data/brace_participants.csv``);
+  participants 11 and up are drawn from the ranges of that table;
+* strap force = fit force + leg-raise and stride loading + slight linear drift +
+  white sensor noise whose SD grows with the load, quantised to 0.01 N;
+* a leg raise is a raised-cosine load of 2.4-3.2 s; a stride has a small
+  loading-response and a larger swing-flexion bump; stride time is
+  ``0.75 * height_m / 1.23 m/s`` (an assumed stride length of 0.75 body heights)
+  with 2 % stride-to-stride variation; walking loads are 45-65 % of the largest
+  leg-raise load, so the trial's peak falls in a leg raise;
+* the brace effects are drawn per participant around assumed group means
+  (:data:`_FORCE_NORM_MEAN`, :data:`_MIGRATION_NORM_MEAN`) chosen to give the
+  direction of figure 5.8, not its p-values.
+
+Randomness comes from :class:`numpy.random.SeedSequence` children of ``seed``
+keyed by participant and trial (``spawn_key``), so a participant's data do not
+depend on how many participants are written, and regeneration is byte-identical
+(gzip with ``mtime=0`` and no file name, fixed number formats, YAML and JSON
+written in a fixed key order).
+"""
+
+from __future__ import annotations
+
+import csv
+import gzip
+import io
+import json
+import math
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from gaitstats.metrics.brace import peak_strap_force
+
+__all__ = ["BRACES", "RATE_HZ", "WALKING_SPEED_M_S", "load_participants", "study_participants", "write_brace_study"]
+
+#: Braces in the order the thesis tested them (Control first, §5.4.2).
+BRACES = ("Control", "SA", "PPC", "PSC")
+#: Logger rate, Hz (thesis §5.4.1).
+RATE_HZ = 90.0
+#: Treadmill speed, m/s (thesis §5.4.2).
+WALKING_SPEED_M_S = 1.23
+#: Leg raises before and after walking (thesis §5.4.2).
+N_LEG_RAISES = 20
+#: Walking time of the thesis protocol, s (7 min, §5.4.2).
+THESIS_WALKING_S = 420.0
+#: Low-pass used for the filtered truth, as in the analysis (thesis §5.4.2, config filter.brace_force).
+_FILTER = {"cutoff_hz": 10.0, "order": 2}
+
+# Assumed group means of the normalised peak force F* = (f* - f0) / f0 per brace, (top, bottom).
+# Direction as in figure 5.8 (PPC highest at both straps; PSC below PPC); magnitudes are not from the thesis.
+_FORCE_NORM_MEAN = {"Control": (0.45, 0.55), "SA": (0.85, 0.95), "PPC": (1.35, 1.55), "PSC": (0.95, 1.00)}
+_FORCE_NORM_SD = 0.20  # within-participant spread of F* around the brace mean
+_FORCE_SUBJECT_SD = 0.15  # log-SD of a participant factor scaling all of that participant's F*
+# Assumed group means of M_i = (m_i - m_Control) / m_Control (figure 5.8: PSC least, SA below PPC).
+_MIGRATION_NORM_MEAN = {"SA": 0.90, "PPC": 1.20, "PSC": 0.25}
+_MIGRATION_NORM_SD = 0.40
+_MIGRATION_SUBJECT_SD = 0.15
+_CONTROL_MIGRATION_MM = (4.0, 9.0)  # uniform range; below the 1 cm refit threshold of §5.4.2
+
+# Sensor model (assumptions): noise SD = base + per_N * force; drift over the trial ~ N(0, sd).
+_NOISE_BASE_N = 0.15
+_NOISE_PER_N = 0.01
+_DRIFT_SD_N = 0.4
+
+_QUIET_START_S, _QUIET_GAP_S, _QUIET_END_S = 5.0, 4.0, 3.0
+_ROW_FORMAT = "%.4f,%.2f,%.2f\n"  # time to 0.1 ms, forces to 0.01 N
+
+# SeedSequence spawn-key streams under (participant number, stream, ...).
+_STREAM_PARTICIPANT, _STREAM_EFFECTS, _STREAM_TRIAL = 0, 1, 2
+
+
+# --------------------------------------------------------------------------- participants
+
+
+def load_participants() -> list[dict]:
+    """Return the ten participants of thesis table A.4 (from ``gaitstats/data/brace_participants.csv``).
+
+    Returns
+    -------
+    list of dict
+        Keys ``participant`` (1-10), ``subject`` (BR01-BR10), ``sex``, ``age_years``,
+        ``height_m``, ``mass_kg``, ``bmi_kg_per_m2``, ``knee_width_m``.
+    """
+    text = resources.files("gaitstats").joinpath("data", "brace_participants.csv").read_text(encoding="utf-8")
+    rows = csv.DictReader(line for line in text.splitlines() if line and not line.startswith("#"))
+    out = []
+    for row in rows:
+        out.append(
+            {
+                "participant": int(row["participant"]),
+                "subject": row["subject"],
+                "sex": row["sex"],
+                "age_years": int(row["age_years"]),
+                "height_m": float(row["height_m"]),
+                "mass_kg": float(row["mass_kg"]),
+                "bmi_kg_per_m2": float(row["bmi_kg_per_m2"]),
+                "knee_width_m": float(row["knee_width_m"]),
+            }
+        )
+    return out
+
+
+def _extra_participant(number: int, *, seed: int, table: list[dict]) -> dict:
+    """Draw participant ``number`` (> 10) uniformly from the ranges of table A.4."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(number, _STREAM_PARTICIPANT)))
+
+    def span(key):
+        values = [p[key] for p in table]
+        return min(values), max(values)
+
+    height_m = round(float(rng.uniform(*span("height_m"))), 3)
+    mass_kg = round(float(rng.uniform(*span("mass_kg"))), 1)
+    lo, hi = span("age_years")
+    n_male = sum(p["sex"] == "M" for p in table)
+    return {
+        "participant": number,
+        "subject": f"BR{number:02d}",
+        "sex": "M" if rng.uniform() < n_male / len(table) else "F",
+        "age_years": int(rng.integers(lo, hi + 1)),
+        "height_m": height_m,
+        "mass_kg": mass_kg,
+        "bmi_kg_per_m2": round(mass_kg / height_m**2, 1),
+        "knee_width_m": round(float(rng.uniform(*span("knee_width_m"))), 3),
+    }
+
+
+def study_participants(n_participants: int, *, seed: int) -> list[dict]:
+    """Return the participants of a simulated study of ``n_participants``.
+
+    Parameters
+    ----------
+    n_participants : int
+        Number of participants, >= 1.
+    seed : int
+        Entropy of the random draws (used only for participants beyond the ten of table A.4).
+
+    Returns
+    -------
+    list of dict
+        The first ``min(n_participants, 10)`` are table A.4 (:func:`load_participants`);
+        participant ``k > 10`` (subject ``BRk``) has sex, age, height, mass and knee
+        width drawn uniformly within the ranges of that table (male with the table's
+        7/10 probability), from a random stream that depends only on ``seed`` and ``k``.
+    """
+    for name, value in (("seed", seed), ("n_participants", n_participants)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            raise TypeError(f"{name} must be an integer, not {type(value).__name__}")
+    if n_participants < 1:
+        raise ValueError(f"n_participants must be at least 1; got {n_participants}")
+    table = load_participants()
+    return [
+        table[k - 1] if k <= len(table) else _extra_participant(k, seed=int(seed), table=table)
+        for k in range(1, int(n_participants) + 1)
+    ]
+
+
+# --------------------------------------------------------------------------- brace effects
+
+
+def _brace_effects(number: int, *, seed: int) -> dict:
+    """Draw one participant's fit forces, normalised peak forces and migrations per brace."""
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(number, _STREAM_EFFECTS)))
+    # Fit forces of the constrained braces, N; Control, fitted to comfort, reads lower (§5.4.1): >= 10.5 N.
+    base_top, base_bottom = float(rng.uniform(18.0, 38.0)), float(rng.uniform(15.0, 32.0))
+    control_factor = float(rng.uniform(0.7, 0.9))
+    force_factor = float(np.exp(rng.normal(0.0, _FORCE_SUBJECT_SD)))
+    migration_shift = float(rng.normal(0.0, _MIGRATION_SUBJECT_SD))
+    m_control = round(float(rng.uniform(*_CONTROL_MIGRATION_MM)), 1)
+    out = {}
+    for brace in BRACES:
+        if brace == "Control":
+            f0 = (base_top * control_factor, base_bottom * control_factor)
+        else:  # constrained braces fitted within +-1 N of each other (§5.4.1): +-0.5 N about a common value
+            f0 = (base_top + rng.uniform(-0.5, 0.5), base_bottom + rng.uniform(-0.5, 0.5))
+        norm = tuple(
+            max(0.15, force_factor * mean + float(rng.normal(0.0, _FORCE_NORM_SD))) for mean in _FORCE_NORM_MEAN[brace]
+        )
+        if brace == "Control":
+            m = m_control
+        else:
+            m_norm = max(
+                -0.8, _MIGRATION_NORM_MEAN[brace] + migration_shift + float(rng.normal(0.0, _MIGRATION_NORM_SD))
+            )
+            m = round(m_control * (1.0 + m_norm), 1)
+        out[brace] = {
+            "f0_top_N": round(float(f0[0]), 1),
+            "f0_bottom_N": round(float(f0[1]), 1),
+            "force_top_norm_target": float(norm[0]),
+            "force_bottom_norm_target": float(norm[1]),
+            "migration_mm": float(m),
+        }
+    return out
+
+
+# --------------------------------------------------------------------------- signals
+
+
+def _raised_cosine(tau: np.ndarray) -> np.ndarray:
+    """0 -> 1 -> 0 over tau in [0, 1], zero outside."""
+    inside = (tau >= 0.0) & (tau <= 1.0)
+    return np.where(inside, 0.5 * (1.0 - np.cos(2.0 * np.pi * np.clip(tau, 0.0, 1.0))), 0.0)
+
+
+def _stride_shape(phase: np.ndarray, *, peak_phase: float) -> np.ndarray:
+    """Stride loading, max 1: a loading-response bump and a larger swing-flexion bump."""
+
+    def bump(center, width):
+        d = (phase - center + 0.5) % 1.0 - 0.5  # periodic distance
+        return np.exp(-0.5 * (d / width) ** 2)
+
+    return 0.5 * bump(0.12, 0.05) + bump(peak_phase, 0.07)
+
+
+def _trial_signals(participant: dict, effects: dict, *, rng: np.random.Generator, walking_s: float) -> dict:
+    """Return the noiseless and noisy strap forces of one trial, and its timeline."""
+    raise_period_s = float(rng.uniform(2.4, 3.2))
+
+    def raise_block(t_start):
+        starts, durations = [], []
+        t = t_start
+        for _ in range(N_LEG_RAISES):
+            d = raise_period_s * float(1.0 + rng.normal(0.0, 0.05))
+            starts.append(t)
+            durations.append(d)
+            t += d + float(rng.uniform(0.6, 1.0))
+        return starts, durations, t
+
+    r1_start = _QUIET_START_S
+    s1, d1, t = raise_block(r1_start)
+    r1_end = t
+    walk_start = t + _QUIET_GAP_S
+    walk_end = walk_start + walking_s
+    s2, d2, t = raise_block(walk_end + _QUIET_GAP_S)
+    r2_start, r2_end = walk_end + _QUIET_GAP_S, t
+    duration_s = t + _QUIET_END_S
+    n = int(math.floor(duration_s * RATE_HZ)) + 1
+    time_s = np.arange(n) / RATE_HZ
+    raise_starts, raise_durations = s1 + s2, d1 + d2
+
+    stride_s = 0.75 * participant["height_m"] / WALKING_SPEED_M_S
+    stride_times = [walk_start]
+    while stride_times[-1] < walk_end:
+        stride_times.append(stride_times[-1] + stride_s * float(1.0 + rng.normal(0.0, 0.02)))
+    stride_times = np.asarray(stride_times)
+    envelope = np.clip(np.minimum(time_s - walk_start, walk_end - time_s) / 2.0, 0.0, 1.0)
+    envelope = 0.5 * (1.0 - np.cos(np.pi * envelope))  # 2 s ramps at the start and end of walking
+
+    signals = {}
+    for sensor, f0_key, norm_key, peak_phase in (
+        ("top", "f0_top_N", "force_top_norm_target", 0.72),
+        ("bottom", "f0_bottom_N", "force_bottom_norm_target", 0.75),
+    ):
+        f0 = effects[f0_key]
+        amplitude = effects[norm_key] * f0  # the largest leg-raise load, N
+        fractions = 1.0 - rng.uniform(0.03, 0.12, size=len(raise_starts))
+        fractions[int(rng.integers(len(raise_starts)))] = 1.0  # one raise reaches the full load
+        load = np.zeros(n)
+        for start, dur, frac in zip(raise_starts, raise_durations, fractions):
+            window = slice(int(start * RATE_HZ), min(n, int((start + dur) * RATE_HZ) + 2))
+            load[window] += amplitude * frac * _raised_cosine((time_s[window] - start) / dur)
+        walk_fraction = float(rng.uniform(0.45, 0.65))
+        k = np.clip(np.searchsorted(stride_times, time_s, side="right") - 1, 0, len(stride_times) - 2)
+        phase = (time_s - stride_times[k]) / (stride_times[k + 1] - stride_times[k])
+        stride_gain = np.clip(1.0 + rng.normal(0.0, 0.05, size=len(stride_times)), 0.85, 1.15)[k]
+        walking = (time_s >= walk_start) & (time_s <= walk_end)
+        load += np.where(walking, amplitude * walk_fraction * stride_gain * envelope, 0.0) * _stride_shape(
+            phase, peak_phase=peak_phase
+        )
+        drift_N = float(rng.normal(0.0, _DRIFT_SD_N))
+        clean = f0 + load + drift_N * time_s / time_s[-1]
+        noise = rng.normal(0.0, 1.0, size=n) * (_NOISE_BASE_N + _NOISE_PER_N * clean)
+        noisy = np.maximum(clean + noise, 0.0)
+        signals[sensor] = {"clean": clean, "noisy": noisy, "drift_N": drift_N, "walk_fraction": walk_fraction}
+    return {
+        "time_s": time_s,
+        "signals": signals,
+        "duration_s": float(time_s[-1]),
+        "raise_period_s": raise_period_s,
+        "stride_s": stride_s,
+        "n_strides": int(len(stride_times) - 1),
+        "phases_s": {
+            "leg_raises_before": [r1_start, r1_end],
+            "walking": [walk_start, walk_end],
+            "leg_raises_after": [r2_start, r2_end],
+        },
+    }
+
+
+# --------------------------------------------------------------------------- writing
+
+
+def _gzip_bytes(data: bytes) -> bytes:
+    buffer = io.BytesIO()
+    with gzip.GzipFile(filename="", mode="wb", fileobj=buffer, mtime=0, compresslevel=6) as gz:
+        gz.write(data)
+    return buffer.getvalue()
+
+
+def _write_if_changed(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not (path.is_file() and path.read_bytes() == data):
+        path.write_bytes(data)
+
+
+def _round(x, digits=6):
+    if isinstance(x, dict):
+        return {k: _round(v, digits) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_round(v, digits) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return round(float(x), digits)
+    return x
+
+
+def _trial_id(brace: str) -> str:
+    return f"brace_{brace.lower()}"
+
+
+def write_brace_study(
+    out_dir: Path, truth_dir: Path, *, seed: int, n_participants: int = 10, walking_s: float = 60.0
+) -> list[str]:
+    """Write a simulated knee-brace study and its ground truth.
+
+    Parameters
+    ----------
+    out_dir : Path
+        Raw-data folder; one subject folder ``BRnn/`` per participant is written in it
+        (``subject.yaml`` and ``brace/brace_<brace>.csv.gz`` for Control, SA, PPC, PSC).
+    truth_dir : Path
+        Folder for the truth; ``<truth_dir>/<subject>/<trial>.json`` per trial.
+    seed : int
+        Entropy of the :class:`numpy.random.SeedSequence`; the same seed gives
+        byte-identical files.
+    n_participants : int, optional
+        Number of participants (>= 1).  Up to 10 they are BR01-BR10 of thesis table A.4;
+        beyond that BR11, BR12, ... are drawn from the ranges of that table.
+    walking_s : float, optional
+        Duration of the walking bout, s.  **Shortened** from the thesis' 7 min (420 s)
+        to 60 s by default; must be at least 10 s.
+
+    Returns
+    -------
+    list of str
+        The subject ids written, in order.
+
+    Raises
+    ------
+    ValueError
+        If ``n_participants`` < 1 or ``walking_s`` < 10 s.
+    TypeError
+        If ``seed`` or ``n_participants`` is not an integer.
+
+    Notes
+    -----
+    Each truth JSON holds: the subject, trial and brace; the seed (``entropy`` and
+    ``spawn_key``); the rate, the simulated and the thesis walking time; the timeline
+    (phase start/end times, stride time, leg-raise period, sample count); per sensor
+    the fit force ``f0_*_N``, the peak of the noiseless signal ``peak_*_N_noiseless``,
+    the peak of the written signal after the 10 Hz low-pass ``peak_*_N_filtered``
+    (what :func:`gaitstats.metrics.brace.peak_strap_force` returns on the file), the
+    drawn target ``force_*_norm_target`` and the resulting
+    ``force_*_norm_noiseless`` / ``force_*_norm_filtered``; the migration
+    ``migration_mm``, the Control migration ``migration_control_mm`` and
+    ``migration_norm_expected`` (eq. 5.1 from the written values; null for Control);
+    and the noise and drift parameters.
+    """
+    if isinstance(walking_s, bool) or not isinstance(walking_s, (int, float)) or not walking_s >= 10.0:
+        raise ValueError(f"walking_s must be a number of seconds >= 10; got {walking_s!r}")
+    if not math.isfinite(walking_s):
+        raise ValueError(f"walking_s must be finite; got {walking_s!r}")
+    participants = study_participants(n_participants, seed=seed)
+    out_dir, truth_dir = Path(out_dir), Path(truth_dir)
+    return [
+        _write_participant(p, out_dir=out_dir, truth_dir=truth_dir, seed=int(seed), walking_s=float(walking_s))
+        for p in participants
+    ]
+
+
+def _write_participant(participant: dict, *, out_dir: Path, truth_dir: Path, seed: int, walking_s: float) -> str:
+    number, subject = participant["participant"], participant["subject"]
+    effects = _brace_effects(number, seed=seed)
+    m_control = effects["Control"]["migration_mm"]
+    folder = out_dir / subject
+    trials = []
+    for index, brace in enumerate(BRACES):
+        trial = _trial_id(brace)
+        spawn_key = (number, _STREAM_TRIAL, index)
+        rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=spawn_key))
+        sim = _trial_signals(participant, effects[brace], rng=rng, walking_s=walking_s)
+        sig = sim["signals"]
+        samples = np.column_stack([sim["time_s"], sig["top"]["noisy"], sig["bottom"]["noisy"]])
+        body = (_ROW_FORMAT * len(samples)) % tuple(samples.ravel().tolist())
+        csv_text = "time_s,strap_top_N,strap_bottom_N\n" + body
+        # The values exactly as a reader parses them back from the text.
+        as_written = np.asarray(body.replace("\n", ",").split(",")[:-1], dtype=float).reshape(-1, 3)
+        rel = f"brace/{trial}.csv.gz"
+        _write_if_changed(folder / rel, _gzip_bytes(csv_text.encode("ascii")))
+
+        e = effects[brace]
+        truth = {
+            "subject": subject,
+            "trial": trial,
+            "brace": brace,
+            "simulated": True,
+            "seed": {"entropy": seed, "spawn_key": list(spawn_key)},
+            "rate_hz": RATE_HZ,
+            "walking_s": walking_s,
+            "walking_s_thesis": THESIS_WALKING_S,
+            "note": (
+                f"Walking bout shortened to {walking_s:g} s from the thesis' {THESIS_WALKING_S:g} s (7 min); "
+                "brace effect sizes are assumptions chosen for the direction of figure 5.8."
+            ),
+            "walking_speed_m_s": WALKING_SPEED_M_S,
+            "n_leg_raises_before": N_LEG_RAISES,
+            "n_leg_raises_after": N_LEG_RAISES,
+            "n_samples": int(sim["time_s"].size),
+            "duration_s": sim["duration_s"],
+            "phases_s": sim["phases_s"],
+            "stride_s": sim["stride_s"],
+            "n_strides": sim["n_strides"],
+            "leg_raise_period_s": sim["raise_period_s"],
+            "filter": dict(_FILTER),
+        }
+        for sensor in ("top", "bottom"):
+            f0 = e[f"f0_{sensor}_N"]
+            written = as_written[:, 1 if sensor == "top" else 2]
+            peak_filtered = peak_strap_force(written, sampling_rate_hz=RATE_HZ, **_FILTER)
+            peak_clean = float(np.max(sig[sensor]["clean"]))
+            truth[f"f0_{sensor}_N"] = f0
+            truth[f"peak_{sensor}_N_noiseless"] = peak_clean
+            truth[f"peak_{sensor}_N_filtered"] = peak_filtered
+            truth[f"force_{sensor}_norm_target"] = e[f"force_{sensor}_norm_target"]
+            truth[f"force_{sensor}_norm_noiseless"] = (peak_clean - f0) / f0
+            truth[f"force_{sensor}_norm_filtered"] = (peak_filtered - f0) / f0
+            truth[f"drift_{sensor}_N"] = sig[sensor]["drift_N"]
+            truth[f"walking_load_fraction_{sensor}"] = sig[sensor]["walk_fraction"]
+        truth["migration_mm"] = e["migration_mm"]
+        truth["migration_control_mm"] = m_control
+        truth["migration_norm_expected"] = None if brace == "Control" else (e["migration_mm"] - m_control) / m_control
+        truth["noise_sd_N"] = {"base_N": _NOISE_BASE_N, "per_N_of_force": _NOISE_PER_N}
+        truth["quantization_N"] = 0.01
+        truth_text = json.dumps(_round(truth, 9), indent=2, sort_keys=False) + "\n"
+        _write_if_changed(truth_dir / subject / f"{trial}.json", truth_text.encode("utf-8"))
+
+        trials.append(
+            {
+                "id": trial,
+                "study": "brace",
+                "conditions": {"brace": brace},
+                "files": {"brace_force": rel},
+                "measurements": {
+                    "brace_f0_top_N": e["f0_top_N"],
+                    "brace_f0_bottom_N": e["f0_bottom_N"],
+                    "migration_mm": e["migration_mm"],
+                },
+                "notes": f"simulated; walking bout {walking_s:g} s instead of 7 min",
+            }
+        )
+    manifest = {
+        "format": "gaitstats-raw/1",
+        "id": subject,
+        "simulated": True,
+        "sex": participant["sex"],
+        "age_years": participant["age_years"],
+        "height_m": participant["height_m"],
+        "mass_kg": participant["mass_kg"],
+        "group": "able-bodied",
+        "device_side": "right",
+        "knee_width_m": participant["knee_width_m"],
+        "notes": (
+            f"Simulated knee-brace participant {number} "
+            + ("(thesis table A.4). " if number <= 10 else "(drawn from the ranges of thesis table A.4). ")
+            + "Made by gaitstats.simulate.brace; not real data."
+        ),
+        "trials": trials,
+    }
+    text = yaml.safe_dump(manifest, sort_keys=False, default_flow_style=False, allow_unicode=True, width=100)
+    _write_if_changed(folder / "subject.yaml", text.encode("utf-8"))
+    return subject
