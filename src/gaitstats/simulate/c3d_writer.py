@@ -1,0 +1,212 @@
+"""Write Vicon-Nexus-like C3D files of a dual-belt treadmill trial with ezc3d.
+
+What a written file holds
+-------------------------
+* POINT at ``point_rate_hz`` (100 Hz): markers in mm, plus optional Plug-in Gait style
+  model outputs listed in POINT:ANGLES / MOMENTS / POWERS, with POINT:ANGLE_UNITS
+  ``deg``, MOMENT_UNITS ``Nmm``, POWER_UNITS ``W``.  Model outputs are sagittal only:
+  component x holds the sagittal value (angles: ankle dorsiflexion +, knee flexion +;
+  moments: internal, plantarflexor / knee extensor +, N*mm; powers: + generated, W),
+  y is 0, and powers repeat the value in z (Plug-in Gait stores the total joint power
+  in z), so a reader taking either x or z gets the same number.
+* ANALOG at ``analog_rate_hz`` (1000 Hz): per belt ``Force.Fx<n>``, ``Force.Fy<n>``,
+  ``Force.Fz<n>`` (N) and ``Moment.Mx<n>``... (N*mm) in the plate frame, as Vicon Nexus
+  writes them (loaded plates read negative ``Force.Fz``), then extra channels such as
+  ``Voltage.Sync`` (V).
+* FORCE_PLATFORM: one type-2 plate per belt, laid out like the AMTI tandem treadmill of
+  the shared ``treadmill_events.c3d`` (Nexus 2.14): plate 1 corners x 0..500 mm, plate 2
+  x -500..0 mm, both y -850..850 mm, ORIGIN (+-250, 0, 0.001) mm, so the lab frame has
+  z up, the belts side by side along x (plate 1 at +x, the left side when walking
+  towards -y).  USED, TYPE, ZERO and CHANNEL are stored as INT parameters.
+* EVENT: Nexus style ``Foot Strike`` / ``Foot Off`` entries with context ``Left`` /
+  ``Right``; EVENT:TIMES is 2 x N (minutes, seconds) counted from the start of the
+  capture; the header's first frame (and TRIAL:ACTUAL_START_FIELD) says where the
+  stored data start, so data index ``i`` is at ``(first_frame - 1 + i) / point_rate_hz``.
+
+ezc3d's ``c3d.add_parameter`` turns integer lists into floats, which ezc3d itself then
+refuses for FORCE_PLATFORM:USED on reading; integer parameters are therefore built as
+``ezc3d.ezc3d.Parameter`` objects set from ``VecInt`` and added to the parameter store
+directly (:func:`_int_parameter`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import ezc3d
+import numpy as np
+
+__all__ = ["PLATE_CORNERS_MM", "PLATE_ORIGINS_MM", "plate_analog_channels", "write_c3d"]
+
+#: Corners of the two belts in the lab frame, mm, shape (n_plates, 4, 3) (treadmill_events.c3d).
+PLATE_CORNERS_MM = np.array(
+    [
+        [[0.0, 850.0, 0.0], [500.0, 850.0, 0.0], [500.0, -850.0, 0.0], [0.0, -850.0, 0.0]],
+        [[-500.0, 850.0, 0.0], [0.0, 850.0, 0.0], [0.0, -850.0, 0.0], [-500.0, -850.0, 0.0]],
+    ]
+)
+#: FORCE_PLATFORM:ORIGIN per plate, mm (plate frame), as Vicon Nexus writes it for this treadmill.
+PLATE_ORIGINS_MM = np.array([[250.0, 0.0, 0.001], [-250.0, 0.0, 0.001]])
+# Plate frame -> lab frame for these corners: x and z flipped (checked against ezc3d).
+_PLATE_TO_LAB = np.diag([-1.0, 1.0, -1.0])
+
+
+def plate_analog_channels(force_lab_N, cop_lab_mm, free_moment_Nmm, *, plate_index):
+    """Return the six plate-frame analog channels of a type-2 plate for a given load.
+
+    Parameters
+    ----------
+    force_lab_N : ndarray, shape (n, 3)
+        Ground reaction force on the foot in the lab frame (z up), N.
+    cop_lab_mm : ndarray, shape (n, 3)
+        Centre of pressure in the lab frame, mm (z = 0 on the belt surface).
+    free_moment_Nmm : ndarray, shape (n,)
+        Free moment about the vertical axis, N*mm.
+    plate_index : int
+        0 or 1 (plate 1 or 2 of :data:`PLATE_CORNERS_MM`).
+
+    Returns
+    -------
+    ndarray, shape (6, n)
+        Fx, Fy, Fz (N) and Mx, My, Mz (N*mm) in the plate frame, i.e. the force the foot
+        exerts on the plate about the plate's sensor origin.
+    """
+    center = PLATE_CORNERS_MM[plate_index].mean(axis=0)
+    sensor_lab = center + _PLATE_TO_LAB @ PLATE_ORIGINS_MM[plate_index]
+    # ezc3d (and Vicon) give the lab-frame force as R @ channels, R = diag(-1, 1, -1)
+    force_plate = (_PLATE_TO_LAB.T @ np.asarray(force_lab_N, dtype=float).T).T
+    r_plate = (_PLATE_TO_LAB.T @ (np.asarray(cop_lab_mm, dtype=float) - sensor_lab).T).T
+    moment_plate = np.cross(r_plate, force_plate)
+    moment_plate[:, 2] += (_PLATE_TO_LAB.T @ np.array([0.0, 0.0, 1.0]))[2] * np.asarray(free_moment_Nmm, dtype=float)
+    return np.vstack([force_plate.T, moment_plate.T])
+
+
+def _int_parameter(c3d, group: str, name: str, values, dims=None) -> None:
+    values = np.asarray(values, dtype=int)
+    dims = list(values.shape) if dims is None else list(dims)
+    param = ezc3d.ezc3d.Parameter(name, "")
+    param.set(ezc3d.ezc3d.VecInt([int(v) for v in values.ravel(order="F")]), ezc3d.ezc3d.VecUInt(dims))
+    c3d["parameters"].add_parameter(group, param)
+
+
+def write_c3d(
+    path: Path,
+    *,
+    point_rate_hz: float,
+    analog_rate_hz: float,
+    first_frame: int,
+    n_frames: int,
+    markers_mm: dict,
+    model_outputs: dict | None,
+    plate_channels: list,
+    extra_analogs: dict,
+    events: list,
+    subject: str,
+) -> None:
+    """Write one trial to ``path`` as C3D (Intel byte order, floating point).
+
+    Parameters
+    ----------
+    path : Path
+        Output ``.c3d`` file; parent folders are created.
+    point_rate_hz, analog_rate_hz : float
+        Rates, Hz; ``analog_rate_hz`` is an integer multiple of ``point_rate_hz``.
+    first_frame : int
+        1-based number of the first stored frame in the capture (header first frame).
+    n_frames : int
+        Number of stored point frames.
+    markers_mm : dict of str to ndarray, shape (n_frames, 3)
+        Marker trajectories, mm.
+    model_outputs : dict or None
+        ``{'ANGLES': {label: ndarray (n_frames, 3)}, 'MOMENTS': {...}, 'POWERS': {...}}``,
+        deg, N*mm, W.
+    plate_channels : list of ndarray, each shape (6, n_frames * ratio)
+        Per plate, the channels of :func:`plate_analog_channels` plus any offset or noise.
+    extra_analogs : dict of str to (ndarray (n_frames * ratio,), str)
+        Further analog channels: label to (values, unit).
+    events : list of tuple (str, str, float)
+        (context, label, time in s from the capture start).
+    subject : str
+        Subject name for EVENT:SUBJECTS and SUBJECTS:NAMES.
+    """
+    ratio = int(round(analog_rate_hz / point_rate_hz))
+    c3d = ezc3d.c3d()
+    c3d["header"]["points"]["first_frame"] = int(first_frame - 1)
+    c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([float(point_rate_hz)])
+    c3d["parameters"]["ANALOG"]["RATE"]["value"] = np.array([float(analog_rate_hz)])
+
+    point_labels = list(markers_mm)
+    point_data = [markers_mm[k] for k in point_labels]
+    groups = {}
+    for kind in ("ANGLES", "MOMENTS", "POWERS"):
+        labels = list((model_outputs or {}).get(kind, {}))
+        groups[kind] = labels
+        point_labels += labels
+        point_data += [model_outputs[kind][k] for k in labels]
+    points = np.ones((4, len(point_labels), n_frames))
+    for i, values in enumerate(point_data):
+        points[:3, i, :] = np.asarray(values, dtype=float).T
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = point_labels
+    c3d["parameters"]["POINT"]["DESCRIPTIONS"]["value"] = [""] * len(point_labels)
+    c3d["data"]["points"] = points
+    c3d.add_parameter("POINT", "UNITS", ["mm"])
+    if model_outputs:
+        for kind, unit in (("ANGLES", "deg"), ("MOMENTS", "Nmm"), ("POWERS", "W")):
+            c3d.add_parameter("POINT", kind, groups[kind])
+        c3d.add_parameter("POINT", "ANGLE_UNITS", ["deg"])
+        c3d.add_parameter("POINT", "MOMENT_UNITS", ["Nmm"])
+        c3d.add_parameter("POINT", "POWER_UNITS", ["W"])
+        c3d.add_parameter("POINT", "FORCE_UNITS", ["N"])
+
+    analog_labels, analog_units, analog_rows = [], [], []
+    for n, channels in enumerate(plate_channels, start=1):
+        for j, (name, unit) in enumerate(
+            (("Force.Fx", "N"), ("Force.Fy", "N"), ("Force.Fz", "N"),
+             ("Moment.Mx", "Nmm"), ("Moment.My", "Nmm"), ("Moment.Mz", "Nmm"))
+        ):
+            analog_labels.append(f"{name}{n}")
+            analog_units.append(unit)
+            analog_rows.append(channels[j])
+    for label, (values, unit) in extra_analogs.items():
+        analog_labels.append(label)
+        analog_units.append(unit)
+        analog_rows.append(values)
+    c3d["parameters"]["ANALOG"]["LABELS"]["value"] = analog_labels
+    c3d["parameters"]["ANALOG"]["DESCRIPTIONS"]["value"] = [""] * len(analog_labels)
+    c3d.add_parameter("ANALOG", "UNITS", analog_units)
+    c3d.add_parameter("ANALOG", "SCALE", np.ones(len(analog_labels)))
+    c3d.add_parameter("ANALOG", "GEN_SCALE", np.array([1.0]))
+    c3d["data"]["analogs"] = np.asarray(analog_rows, dtype=float)[np.newaxis, :, :]
+
+    n_plates = len(plate_channels)
+    _int_parameter(c3d, "FORCE_PLATFORM", "USED", [n_plates])
+    _int_parameter(c3d, "FORCE_PLATFORM", "TYPE", [2] * n_plates)
+    _int_parameter(c3d, "FORCE_PLATFORM", "ZERO", [1, 0])
+    _int_parameter(c3d, "FORCE_PLATFORM", "CHANNEL", np.arange(1, 6 * n_plates + 1).reshape(n_plates, 6).T)
+    c3d.add_parameter("FORCE_PLATFORM", "CORNERS", PLATE_CORNERS_MM[:n_plates].transpose(2, 1, 0).copy())
+    c3d.add_parameter("FORCE_PLATFORM", "ORIGIN", PLATE_ORIGINS_MM[:n_plates].T.copy())
+
+    events = sorted(events, key=lambda e: (e[2], e[0], e[1]))
+    times = np.array([[0.0] * len(events), [float(e[2]) for e in events]])
+    _int_parameter(c3d, "EVENT", "USED", [len(events)])
+    c3d.add_parameter("EVENT", "TIMES", times)
+    c3d.add_parameter("EVENT", "CONTEXTS", [e[0] for e in events])
+    c3d.add_parameter("EVENT", "LABELS", [e[1] for e in events])
+    c3d.add_parameter("EVENT", "DESCRIPTIONS", [""] * len(events))
+    c3d.add_parameter("EVENT", "SUBJECTS", [subject] * len(events))
+    _int_parameter(c3d, "EVENT", "ICON_IDS", [1 if e[1] == "Foot Strike" else 2 for e in events])
+    _int_parameter(c3d, "EVENT", "GENERIC_FLAGS", [0] * len(events))
+
+    _int_parameter(c3d, "TRIAL", "ACTUAL_START_FIELD", [first_frame, 0])
+    _int_parameter(c3d, "TRIAL", "ACTUAL_END_FIELD", [first_frame + n_frames - 1, 0])
+    c3d.add_parameter("TRIAL", "CAMERA_RATE", np.array([float(point_rate_hz)]))
+    c3d.add_parameter("SUBJECTS", "NAMES", [subject])
+    c3d.add_parameter("SUBJECTS", "USES_PREFIXES", np.array([0.0]))
+    c3d.add_parameter("MANUFACTURER", "COMPANY", ["gaitstats"])
+    c3d.add_parameter("MANUFACTURER", "SOFTWARE", ["gaitstats simulate (simulated data)"])
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    c3d.write(str(path))
+    if ratio * n_frames != c3d["data"]["analogs"].shape[2]:  # pragma: no cover
+        raise RuntimeError(f"{path}: analog frames are not {ratio} x point frames")
