@@ -1,0 +1,140 @@
+"""Tests for gaitstats.alignment: controller <-> C3D clock offset."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gaitstats.alignment import estimate_clock_offset, offset_from_sync, sync_rising_edges
+from gaitstats.errors import GaitDataError
+
+
+def _walk(rng, n=40, stride_s=1.05, stride_sd_s=0.02, start_s=2.0):
+    """Heel strikes of one foot with stride-to-stride variability."""
+    return start_s + np.cumsum(rng.normal(stride_s, stride_sd_s, n))
+
+
+def test_recovers_known_offset_with_jitter():
+    rng = np.random.default_rng(1)
+    c3d = _walk(rng)
+    controller = c3d + 7.321 + rng.normal(0.0, 0.003, c3d.size)  # 3 ms sensor jitter
+    fit = estimate_clock_offset(controller, c3d)
+    # median of 40 differences with 3 ms jitter: error well below 2 ms
+    assert fit.offset_s == pytest.approx(7.321, abs=2e-3)
+    assert fit.n_matched == 40
+    assert fit.residual_rms_s == pytest.approx(0.003, abs=0.0015)
+    np.testing.assert_allclose(fit.to_c3d_time(controller), c3d, atol=0.015)
+
+
+def test_longer_controller_log_with_missing_and_extra_events():
+    rng = np.random.default_rng(2)
+    strikes = _walk(rng, n=80)                  # the controller logs the whole session
+    c3d = strikes[20:50]                         # the C3D captures 30 of them
+    controller = np.delete(strikes, [3, 33]) + rng.normal(0.0, 0.004, 78) - 12.5
+    controller = np.sort(np.append(controller, [controller[10] + 0.3]))  # a spurious edge
+    fit = estimate_clock_offset(controller, c3d)
+    assert fit.offset_s == pytest.approx(-12.5, abs=3e-3)
+    assert fit.n_matched == 29                  # one of the 30 was missed by the heel sensor
+
+
+def test_refuses_when_too_few_events_match():
+    rng = np.random.default_rng(3)
+    with pytest.raises(GaitDataError, match="need at least 3"):
+        estimate_clock_offset([1.0, 2.0], _walk(rng))
+
+
+def test_refuses_unrelated_event_trains():
+    rng = np.random.default_rng(4)
+    controller = np.sort(rng.uniform(0.0, 60.0, 40))
+    c3d = np.sort(rng.uniform(0.0, 60.0, 40))
+    with pytest.raises(GaitDataError, match="cannot align the clocks|do not line up"):
+        estimate_clock_offset(controller, c3d, match_tolerance_s=0.02, min_matched=10,
+                              max_residual_rms_s=0.005)
+
+
+def test_refuses_large_residual():
+    rng = np.random.default_rng(5)
+    c3d = _walk(rng)
+    controller = c3d + 1.0 + rng.normal(0.0, 0.03, c3d.size)  # 30 ms jitter
+    with pytest.raises(GaitDataError, match="ms apart"):
+        estimate_clock_offset(controller, c3d, match_tolerance_s=0.15, max_residual_rms_s=0.01)
+
+
+def test_sync_pulse_single_edge():
+    t_c = np.arange(0.0, 10.0, 1 / 200)
+    t_3 = np.arange(0.0, 12.0, 1 / 1000)
+    pulse_c = ((t_c >= 4.2) & (t_c < 4.4)).astype(float)
+    pulse_3 = 5.0 * ((t_3 >= 6.0) & (t_3 < 6.2))  # volts
+    edges = sync_rising_edges(t_c, pulse_c, interpolate=False)
+    fit = offset_from_sync(edges, t_3, pulse_3)
+    # controller 4.2 s = C3D 6.0 s; the C3D edge is interpolated within its 1 ms sample
+    assert fit.offset_s == pytest.approx(-1.8, abs=1e-3)
+    assert fit.method == "sync" and fit.n_matched == 1
+
+
+def test_sync_rising_edges_interpolates():
+    t = np.arange(0.0, 1.0, 0.1)
+    x = np.array([0, 0, 0, 0.25, 1, 1, 0, 0, 1, 1], float)
+    np.testing.assert_allclose(sync_rising_edges(t, x, threshold=0.5), [0.3 + 0.1 / 3, 0.75])
+
+
+def test_sync_refuses_flat_channel():
+    t = np.arange(0.0, 1.0, 0.01)
+    with pytest.raises(GaitDataError, match="C3D sync pulse has no rising edge"):
+        offset_from_sync([0.5], t, np.zeros_like(t))
+
+
+def test_sync_rising_edges_of_a_flag_is_the_setting_sample():
+    t = np.arange(0.0, 1.0, 0.1)
+    flag = np.array([0, 0, 1, 1, 0, 0, 0, 1, 1, 1])
+    np.testing.assert_allclose(sync_rising_edges(t, flag, interpolate=False), [0.2, 0.7])
+
+
+def test_periodic_events_warn_that_the_offset_is_ambiguous():
+    from gaitstats.errors import GaitDataWarning
+
+    c3d = np.arange(30) * 1.0          # a metronome: shifts by whole strides fit as well
+    controller = np.arange(-10, 40) * 1.0 + 0.25
+    with pytest.warns(GaitDataWarning, match="ambiguous"):
+        estimate_clock_offset(controller, c3d)
+
+
+# --- simulated data with ground truth (gaitstats simulate) ---------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+#: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
+SIMULATED = [(ROOT / "tests" / "data" / "raw", ROOT / "tests" / "data" / "truth_tiny"),
+             (ROOT / "raw", ROOT / "tests" / "data" / "truth")]
+
+
+def _simulated_sync_trial():
+    import json
+
+    import yaml
+
+    for raw, truth_dir in SIMULATED:
+        for path in sorted(truth_dir.glob("*/*.json")) if truth_dir.is_dir() else ():
+            truth = json.loads(path.read_text())
+            manifest_path = raw / truth.get("subject", "") / "subject.yaml"
+            if not truth.get("sync_channel") or not manifest_path.exists():
+                continue
+            manifest = yaml.safe_load(manifest_path.read_text())
+            entry = next(t for t in manifest["trials"] if t["id"] == truth["trial"])
+            return entry, truth, manifest_path.parent
+    pytest.skip("no simulated trial with a sync channel and ground truth (gaitstats simulate)")
+
+
+def test_simulated_sync_pulse_recovers_the_offset():
+    from gaitstats.events import controller_events
+    from gaitstats.io.c3d import read_c3d
+    from gaitstats.io.controller import read_controller_log
+
+    entry, truth, folder = _simulated_sync_trial()
+    trial = read_c3d(folder / entry["files"]["c3d"])
+    log = read_controller_log(folder / entry["files"]["controller_log"])
+    # the simulated controller sends its pulse at each heel-strike detection
+    detections = controller_events(log.time_s, log.heel_contact)["time_s"]
+    fit = offset_from_sync(detections, trial.analog_time_s, trial.analogs[truth["sync_channel"]])
+    # pulse edges interpolated within a 1 ms analog sample
+    assert fit.offset_s == pytest.approx(truth["controller"]["time_offset_s"], abs=1e-3)
+    assert fit.n_matched >= truth["n_cycles"]

@@ -1,0 +1,219 @@
+"""Tests for gaitstats.io.controller and the shared CSV checks of gaitstats.io._table."""
+
+import gzip
+
+import numpy as np
+import pytest
+
+from gaitstats.errors import GaitDataError, GaitDataWarning
+from gaitstats.io.controller import JOINT_QUANTITIES, read_controller_log
+from gaitstats.io._table import nan_runs
+
+N = 400  # 2 s at 200 Hz
+
+
+def _columns(joints=("ankle",)):
+    return ["time_s", "phase", "state", "heel_contact"] + [
+        f"{j}_{q}" for j in joints for q in JOINT_QUANTITIES]
+
+
+def _rows(n=N, rate_hz=200.0, joints=("ankle",)):
+    t = np.arange(n) / rate_hz
+    phase = (t % 1.0)
+    state = np.where(phase < 0.6, 1 + (phase * 6.6).astype(int), 0)
+    contact = (phase < 0.35).astype(int)
+    rows = []
+    for i in range(n):
+        values = [f"{t[i]:.4f}", f"{phase[i]:.4f}", str(state[i]), str(contact[i])]
+        values += [f"{0.1 * np.sin(6.28 * t[i]) + k:.5f}" for k in range(6 * len(joints))]
+        rows.append(",".join(values))
+    return rows
+
+
+def _write(path, rows, columns=None, header=None):
+    text = (header or ",".join(columns or _columns())) + "\n" + "\n".join(rows) + "\n"
+    if path.name.endswith(".gz"):
+        with gzip.open(path, "wt") as handle:
+            handle.write(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+def test_reads_good_gzip_log(tmp_path):
+    log = read_controller_log(_write(tmp_path / "walk.csv.gz", _rows()))
+    assert log.joints == ("ankle",)
+    assert log.data.shape == (N, 10)
+    assert log.rate_hz_measured == pytest.approx(200.0, rel=1e-6)
+    assert log.data["state"].dtype == np.int64 and log.data["heel_contact"].dtype == np.int64
+    assert log.warnings == ()
+
+
+def test_detects_knee_group(tmp_path):
+    path = _write(tmp_path / "walk.csv", _rows(joints=("ankle", "knee")),
+                  columns=_columns(("ankle", "knee")))
+    assert read_controller_log(path).joints == ("ankle", "knee")
+
+
+def test_refuses_partial_knee_group(tmp_path):
+    columns = _columns(("ankle", "knee"))[:-1]
+    rows = [",".join(r.split(",")[:-1]) for r in _rows(joints=("ankle", "knee"))]
+    with pytest.raises(GaitDataError, match=r"knee columns are incomplete.*knee_ref_angle_rad"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows, columns=columns))
+
+
+def test_rename_then_scale(tmp_path):
+    columns = _columns()
+    columns[0], columns[4] = "t", "AnkleAngleDeg"
+    rows = _rows()
+    log = read_controller_log(_write(tmp_path / "walk.csv", rows, columns=columns),
+                              rename={"t": "time_s", "AnkleAngleDeg": "ankle_angle_rad"},
+                              scale={"ankle_angle_rad": np.pi / 180.0})
+    first = float(rows[0].split(",")[4])
+    assert log.data["ankle_angle_rad"].iloc[0] == pytest.approx(np.deg2rad(first))
+
+
+def test_missing_column_names_expected_found_and_config_key(tmp_path):
+    columns = _columns()
+    columns[1] = "gait_phase"
+    with pytest.raises(GaitDataError, match=r"missing column\(s\) \['phase'\].*found.*"
+                       r"gait_phase.*controller_log\.rename"):
+        read_controller_log(_write(tmp_path / "walk.csv", _rows(), columns=columns))
+
+
+def test_unknown_scale_key_is_refused(tmp_path):
+    with pytest.raises(GaitDataError, match=r"controller_log\.scale .* \['knee_angle_rad'\]"):
+        read_controller_log(_write(tmp_path / "walk.csv", _rows()),
+                            scale={"knee_angle_rad": 0.01})
+
+
+def test_text_in_numeric_column_names_line_column_and_text(tmp_path):
+    rows = _rows()
+    fields = rows[9].split(",")
+    fields[4] = "1;5"
+    rows[9] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"walk\.csv: text in a numeric column at line 11 "
+                       r"column 'ankle_angle_rad': '1;5'"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_non_monotonic_time_names_line(tmp_path):
+    rows = _rows()
+    rows[50], rows[51] = rows[51], rows[50]
+    with pytest.raises(GaitDataError, match=r"time_s goes backwards at line 53"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_duplicated_time_names_lines(tmp_path):
+    rows = _rows()
+    rows[100] = rows[99]
+    with pytest.raises(GaitDataError, match=r"duplicated time stamps at lines 101 and 102"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_rate_far_from_declared_is_refused(tmp_path):
+    path = _write(tmp_path / "walk.csv", _rows(rate_hz=100.0))
+    with pytest.raises(GaitDataError, match=r"sampling rate 100 Hz.*declared 200 Hz"):
+        read_controller_log(path)
+
+
+def test_gap_in_time_is_reported(tmp_path):
+    rows = _rows()
+    del rows[200:203]
+    with pytest.warns(GaitDataWarning, match=r"time gap.*line 202 \(20 ms"):
+        log = read_controller_log(_write(tmp_path / "walk.csv", rows))
+    assert len(log.warnings) == 1
+
+
+def test_nan_run_reports_first_line_and_length(tmp_path):
+    rows = _rows()
+    for i in range(30, 34):
+        fields = rows[i].split(",")
+        fields[5] = "nan" if i % 2 else ""
+        rows[i] = ",".join(fields)
+    with pytest.warns(GaitDataWarning, match=r"'ankle_velocity_rad_s' has 1 run.*line 32 "
+                      r"\(4 samples\)"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_trailing_half_line_is_dropped_with_warning(tmp_path):
+    rows = _rows()
+    rows[-1] = rows[-1][:12]
+    with pytest.warns(GaitDataWarning, match=r"line 401 \(the last\) is truncated"):
+        log = read_controller_log(_write(tmp_path / "walk.csv", rows))
+    assert len(log.data) == N - 1
+    assert "truncated" in log.warnings[0]
+
+
+def test_garbage_line_is_dropped_with_warning(tmp_path):
+    rows = _rows()
+    rows.insert(150, "\x00\xff#@!")
+    with pytest.warns(GaitDataWarning, match=r"line 152 is damaged"):
+        log = read_controller_log(_write(tmp_path / "walk.csv", rows))
+    assert len(log.data) == N  # no sample lost: the garbage was between two good lines
+
+
+def test_many_damaged_lines_are_an_error(tmp_path):
+    rows = [r.replace(",", ";") for r in _rows()]
+    with pytest.raises(GaitDataError, match=r"lines do not have the 10 fields"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_phase_outside_unit_interval_is_refused(tmp_path):
+    rows = _rows()
+    fields = rows[20].split(",")
+    fields[1] = "37.5"
+    rows[20] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"'phase' expected a gait-phase estimate in "
+                       r"\[0, 1\].*line 22 \(37.5\).*scale"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_non_integer_state_is_refused(tmp_path):
+    rows = _rows()
+    fields = rows[5].split(",")
+    fields[2] = "2.5"
+    rows[5] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"'state' expected an integer.*line 7 \(2.5\)"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_heel_contact_must_be_binary(tmp_path):
+    rows = _rows()
+    fields = rows[5].split(",")
+    fields[3] = "0.7"
+    rows[5] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"'heel_contact' expected 0 \(unloaded\) or 1"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(GaitDataError, match="file not found"):
+        read_controller_log(tmp_path / "nope.csv.gz")
+
+
+def test_nan_runs():
+    assert nan_runs(np.array([np.nan, 1.0, np.nan, np.nan])) == [(0, 1), (2, 2)]
+
+
+def test_reads_100k_rows_quickly(tmp_path):
+    import time
+
+    t = np.arange(100_000) / 200.0
+    phase = t % 1.0
+    block = np.column_stack([t, phase, np.zeros_like(t), (phase < 0.3)] +
+                            [np.sin(t)] * 6)
+    path = tmp_path / "long.csv.gz"
+    with gzip.open(path, "wt") as handle:
+        handle.write(",".join(_columns()) + "\n")
+        np.savetxt(handle, block, delimiter=",", fmt="%.6g")
+    start = time.perf_counter()
+    log = read_controller_log(path)
+    assert len(log.data) == 100_000
+    assert time.perf_counter() - start < 2.0  # pandas C parser: ~0.2 s here
+
+
+def test_unknown_column_is_refused(tmp_path):
+    rows = [r + ",12.1" for r in _rows()]
+    with pytest.raises(GaitDataError, match=r"unknown column\(s\) \['battery_V'\].*controller_log\.rename"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows, columns=_columns() + ["battery_V"]))
