@@ -4,7 +4,7 @@ from pathlib import Path
 
 from snakemake.utils import validate
 
-from gaitstats import layout
+from gaitstats import layout, pipeline
 from gaitstats.errors import GaitDataError
 
 try:
@@ -13,14 +13,24 @@ try:
     RAW = Path(config["raw_dir"])
     SUBJECTS = layout.find_subjects(RAW, studies=config["studies"])
     SUBJECT_INFO = {s: layout.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS}
+    KIND = {(s, t.id): pipeline.trial_kind(t) for s in SUBJECTS for t in SUBJECT_INFO[s].trials}
 except GaitDataError as exc:  # bad raw data or config: one clear message, no traceback
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
+
 TRIALS = {s: [t.id for t in SUBJECT_INFO[s].trials] for s in SUBJECTS}
+STUDY_OF = {(s, t.id): t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials}
+STUDIES = sorted(set(STUDY_OF.values()))
 
 
 wildcard_constraints:
     subject=r"[A-Za-z0-9]+",
     trial=r"[A-Za-z0-9_]+",
+    study=r"[a-z0-9_]+",
+    metric=r"[A-Za-z0-9_]+",
+
+
+def _trial(wildcards):
+    return SUBJECT_INFO[wildcards.subject].trial(wildcards.trial)
 
 
 def subject_inputs(wildcards):
@@ -36,6 +46,77 @@ def subject_folder(wildcards):
     return str(RAW / wildcards.subject)
 
 
+def trial_raw_files(wildcards):
+    """The raw files of one trial and its subject's validation stamp."""
+    files = {kind: str(path) for kind, path in _trial(wildcards).files.items()}
+    files["validated"] = f"results/validated/{wildcards.subject}.txt"
+    return files
+
+
+def trial_metric_inputs(wildcards):
+    """What a trial's metrics are computed from: its cycles (gait) or its filtered signals (brace)."""
+    base = f"{wildcards.subject}/{wildcards.trial}"
+    if KIND[(wildcards.subject, wildcards.trial)] == "brace":
+        return {"signals": f"results/filtered/{base}.csv.gz"}
+    return {"cycles": f"results/cycles/{base}.csv.gz", "cycle_table": f"results/cycles/{base}.table.csv"}
+
+
+def trials_of(study, kind=None):
+    """(subject, trial) pairs of a study, in subject then manifest order."""
+    out = []
+    for s in SUBJECTS:
+        for t in SUBJECT_INFO[s].trials:
+            if t.study == study and (kind is None or KIND[(s, t.id)] == kind):
+                out.append((s, t.id))
+    return out
+
+
+def _paths(pattern, pairs):
+    return [pattern.format(subject=s, trial=t) for s, t in pairs]
+
+
+def study_metric_tables(wildcards):
+    """Per-trial metric tables of a study."""
+    return _paths("results/metrics/{subject}/{trial}.csv", trials_of(wildcards.study))
+
+
+def study_cycle_tables(wildcards):
+    """Cycle tables of the gait trials of a study."""
+    pairs = trials_of(wildcards.study, kind="gait")
+    return {
+        "cycles": _paths("results/cycles/{subject}/{trial}.csv.gz", pairs),
+        "tables": _paths("results/cycles/{subject}/{trial}.table.csv", pairs),
+    }
+
+
+def study_gait_trials(wildcards):
+    """(subject, trial) keys of the gait trials of a study, matching study_cycle_tables."""
+    return trials_of(wildcards.study, kind="gait")
+
+
+def study_lyapunov_files(wildcards):
+    """Lyapunov summaries and portraits of a study's gait trials."""
+    pairs = trials_of(wildcards.study, kind="gait")
+    return {
+        "summaries": _paths("results/lyapunov/{subject}/{trial}.json", pairs),
+        "portraits": _paths("results/portrait/{subject}/{trial}.csv.gz", pairs),
+    }
+
+
+def lyapunov_studies():
+    """Studies whose config asks for the toe-off Lyapunov exponent and that have gait trials."""
+    return [s for s in STUDIES if config["studies"][s].get("lyapunov") and trials_of(s, kind="gait")]
+
+
+def stats_targets():
+    """One statistics JSON per study and tested metric."""
+    return [
+        f"results/stats/{study}/{metric}.json"
+        for study in STUDIES
+        for metric in config["studies"][study].get("stats_metrics", [])
+    ]
+
+
 def validated_subjects():
     """One validation stamp per subject."""
     return expand("results/validated/{subject}.txt", subject=SUBJECTS)
@@ -43,4 +124,12 @@ def validated_subjects():
 
 def all_outputs():
     """Everything `snakemake` builds by default."""
-    return validated_subjects()
+    gait_studies = [s for s in STUDIES if trials_of(s, kind="gait")]
+    return (
+        validated_subjects()
+        + expand("results/metrics/{study}.csv", study=STUDIES)
+        + expand("results/curves/{study}.csv", study=gait_studies)
+        + expand("results/lyapunov/{study}.csv", study=lyapunov_studies())
+        + stats_targets()
+        + figure_outputs()
+    )

@@ -1,4 +1,4 @@
-# The first rule per subject: check the folder and every file against docs/raw-data.md.
+# Per subject and per trial: validate, read onto one clock, filter.
 
 
 rule validate_subject:
@@ -12,3 +12,30 @@ rule validate_subject:
         "results/logs/validate_subject/{subject}.log",
     script:
         "../scripts/validate_subject.py"
+
+
+rule ingest_trial:
+    input:
+        unpack(trial_raw_files),
+    output:
+        signals="results/ingest/{subject}/{trial}.csv.gz",
+        grf="results/ingest/{subject}/{trial}.grf.csv.gz",
+        report="results/ingest/{subject}/{trial}.json",
+    log:
+        "results/logs/ingest_trial/{subject}/{trial}.log",
+    script:
+        "../scripts/ingest_trial.py"
+
+
+rule filter_trial:
+    input:
+        signals="results/ingest/{subject}/{trial}.csv.gz",
+        grf="results/ingest/{subject}/{trial}.grf.csv.gz",
+        report="results/ingest/{subject}/{trial}.json",
+    output:
+        signals="results/filtered/{subject}/{trial}.csv.gz",
+        grf="results/filtered/{subject}/{trial}.grf.csv.gz",
+    log:
+        "results/logs/filter_trial/{subject}/{trial}.log",
+    script:
+        "../scripts/filter_trial.py"
