@@ -12,8 +12,14 @@ try:
     validate(config, "../schemas/config.schema.yaml")
     RAW = Path(config["raw_dir"])
     SUBJECTS = layout.find_subjects(RAW, studies=config["studies"])
-    SUBJECT_INFO = {s: layout.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS}
-    KIND = {(s, t.id): pipeline.trial_kind(t) for s in SUBJECTS for t in SUBJECT_INFO[s].trials}
+    SUBJECT_INFO = {
+        s: layout.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS
+    }
+    KIND = {
+        (s, t.id): pipeline.trial_kind(t)
+        for s in SUBJECTS
+        for t in SUBJECT_INFO[s].trials
+    }
 except GaitDataError as exc:  # bad raw data or config: one clear message, no traceback
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
 
@@ -58,7 +64,10 @@ def trial_metric_inputs(wildcards):
     base = f"{wildcards.subject}/{wildcards.trial}"
     if KIND[(wildcards.subject, wildcards.trial)] == "brace":
         return {"signals": f"results/filtered/{base}.csv.gz"}
-    return {"cycles": f"results/cycles/{base}.csv.gz", "cycle_table": f"results/cycles/{base}.table.csv"}
+    return {
+        "cycles": f"results/cycles/{base}.csv.gz",
+        "cycle_table": f"results/cycles/{base}.table.csv",
+    }
 
 
 def trials_of(study, kind=None):
@@ -105,7 +114,11 @@ def study_lyapunov_files(wildcards):
 
 def lyapunov_studies():
     """Studies whose config asks for the toe-off Lyapunov exponent and that have gait trials."""
-    return [s for s in STUDIES if config["studies"][s].get("lyapunov") and trials_of(s, kind="gait")]
+    return [
+        s
+        for s in STUDIES
+        if config["studies"][s].get("lyapunov") and trials_of(s, kind="gait")
+    ]
 
 
 def stats_targets():

@@ -6,10 +6,10 @@ rule validate_subject:
         subject_inputs,
     output:
         "results/validated/{subject}.txt",
-    params:
-        folder=subject_folder,
     log:
         "results/logs/validate_subject/{subject}.log",
+    params:
+        folder=subject_folder,
     script:
         "../scripts/validate_subject.py"
 

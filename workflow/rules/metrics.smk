@@ -42,10 +42,10 @@ rule collect_curves:
         unpack(study_cycle_tables),
     output:
         "results/curves/{study}.csv",
-    params:
-        trials=study_gait_trials,
     log:
         "results/logs/collect_curves/{study}.log",
+    params:
+        trials=study_gait_trials,
     script:
         "../scripts/collect_curves.py"
 

@@ -10,30 +10,42 @@ __definitions__:
 # memory included. Rule names that do not exist (yet) are ignored by Snakemake.
 executor: slurm
 jobs: 100                        # cluster jobs queued or running at once
+cores: 8                         # CPUs of the widest cluster job (a group); caps threads too
 latency-wait: 60                 # s to wait for outputs to appear on a shared file system
 rerun-incomplete: true
 printshellcmds: true
 slurm-init-seconds-before-status-checks: 20   # s before the first sacct; plugin default 40
 slurm-logdir: results/logs/slurm               # sbatch logs; kept only for failed jobs
 
+# No cpus_per_task here: the plugin then asks for each job's threads, which `cores` caps.
+# A default cpus_per_task is summed over a group's parallel jobs with no cap (3 one-CPU
+# jobs became one 3-CPU request that a 2-CPU node can never run: PENDING, PartitionConfig).
 default-resources:
-  runtime: 15                    # min: every per-trial step takes seconds
+  runtime: 10                    # min
   mem_mb: 2000
-  cpus_per_task: 1
   ?if os.environ.get("SBATCH_PARTITION"):
     slurm_partition: ?os.environ["SBATCH_PARTITION"]
   ?if os.environ.get("SBATCH_ACCOUNT"):
     slurm_account: ?os.environ["SBATCH_ACCOUNT"]
 
-set-resources:                   # rules that read many trials at once
+set-resources:
+  # per subject / per trial: seconds each; memory is summed over a group's parallel jobs
+  validate_subject: {runtime: 5, mem_mb: 1000}
+  ingest_trial: {runtime: 5, mem_mb: 1000}
+  filter_trial: {runtime: 5, mem_mb: 1000}
+  detect_events: {runtime: 5, mem_mb: 1000}
+  normalize_cycles: {runtime: 5, mem_mb: 1000}
+  compute_trial_metrics: {runtime: 5, mem_mb: 1000}
+  # rules that read many trials at once
   collect_study_metrics: {runtime: 30, mem_mb: 4000}
   compute_stats: {runtime: 30, mem_mb: 4000}
   compute_lyapunov: {runtime: 60, mem_mb: 4000}
   render_figures: {runtime: 30, mem_mb: 4000}
 
-# The many small per-subject and per-trial jobs share one group. Each subject's chain
-# (validate, then every trial) is one connected component; group-components bundles that
-# many components into one cluster job, which runs them one after the other on its 1 CPU.
+# The many small per-subject and per-trial jobs share one group. Each connected chain of
+# them is one component; group-components bundles that many into one cluster job, which
+# asks for `cores` CPUs, runs up to that many jobs at once, and requests a runtime of
+# (jobs per step / cores, rounded up) x 5 min summed over the steps.
 groups:
   validate_subject: trials
   ingest_trial: trials
