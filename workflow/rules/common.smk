@@ -130,6 +130,33 @@ def stats_targets():
     ]
 
 
+# Thesis figures drawn by workflow/rules/figures.smk: name -> the study they need (None: coefficients).
+FIGURES = {
+    "fig3_1_ankle_impedance_by_set": None,
+    "fig3_3_ankle_curves_by_set": "reference_angle_sets",
+    "fig3_5_continuous_parameter_functions": None,
+    "fig3_7_discrete_vs_continuous_curves": "continuous_vs_discrete",
+    "fig3_8_normalized_peaks_by_scheme": "continuous_vs_discrete",
+    "fig3_9_ankle_phase_portrait": "continuous_vs_discrete",
+    "fig4_2_slope_basis_and_weights": None,
+    "fig4_5_level_walking_speeds": "slopes",
+    "fig4_6_amputee_slopes": "slopes",
+    "fig4_7_able_bodied_slopes": "slopes",
+    "fig4_8_peak_push_off_power_by_slope": "slopes",
+    "fig5_8_brace_forces_and_migration": "brace",
+    "figA_2_joint_parameters_across_slopes": None,
+}
+
+
+def figure_outputs():
+    """PDF of every figure whose study has trials in raw/ (coefficient figures always)."""
+    return [
+        f"results/figures/{name}.pdf"
+        for name, study in FIGURES.items()
+        if study is None or study in STUDIES
+    ]
+
+
 def validated_subjects():
     """One validation stamp per subject."""
     return expand("results/validated/{subject}.txt", subject=SUBJECTS)

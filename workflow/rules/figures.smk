@@ -2,32 +2,6 @@
 # README.md maps thesis figure numbers to these files and to the modules in src/gaitstats/figures/.
 
 
-FIGURES = {
-    "fig3_1_ankle_impedance_by_set": None,
-    "fig3_3_ankle_curves_by_set": "reference_angle_sets",
-    "fig3_5_continuous_parameter_functions": None,
-    "fig3_7_discrete_vs_continuous_curves": "continuous_vs_discrete",
-    "fig3_8_normalized_peaks_by_scheme": "continuous_vs_discrete",
-    "fig3_9_ankle_phase_portrait": "continuous_vs_discrete",
-    "fig4_2_slope_basis_and_weights": None,
-    "fig4_5_level_walking_speeds": "slopes",
-    "fig4_6_amputee_slopes": "slopes",
-    "fig4_7_able_bodied_slopes": "slopes",
-    "fig4_8_peak_push_off_power_by_slope": "slopes",
-    "fig5_8_brace_forces_and_migration": "brace",
-    "figA_2_joint_parameters_across_slopes": None,
-}
-
-
-def figure_outputs():
-    """PDF of every figure whose study has trials in raw/ (coefficient figures always)."""
-    return [
-        f"results/figures/{name}.pdf"
-        for name, study in FIGURES.items()
-        if study is None or study in STUDIES
-    ]
-
-
 rule render_fig3_1_ankle_impedance_by_set:
     output:
         pdf="results/figures/fig3_1_ankle_impedance_by_set.pdf",

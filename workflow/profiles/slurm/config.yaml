@@ -36,11 +36,12 @@ set-resources:
   detect_events: {runtime: 5, mem_mb: 1000}
   normalize_cycles: {runtime: 5, mem_mb: 1000}
   compute_trial_metrics: {runtime: 5, mem_mb: 1000}
+  estimate_lyapunov: {runtime: 10, mem_mb: 1000}
   # rules that read many trials at once
   collect_study_metrics: {runtime: 30, mem_mb: 4000}
   compute_stats: {runtime: 30, mem_mb: 4000}
-  compute_lyapunov: {runtime: 60, mem_mb: 4000}
-  render_figures: {runtime: 30, mem_mb: 4000}
+  collect_curves: {runtime: 30, mem_mb: 4000}
+  collect_lyapunov: {runtime: 30, mem_mb: 4000}
 
 # The many small per-subject and per-trial jobs share one group. Each connected chain of
 # them is one component; group-components bundles that many into one cluster job, which
@@ -53,5 +54,6 @@ groups:
   detect_events: trials
   normalize_cycles: trials
   compute_trial_metrics: trials
+  estimate_lyapunov: trials
 group-components:
   trials: 20

@@ -1,0 +1,145 @@
+"""The Snakemake workflow on a temporary copy of the tiny simulated dataset (tests/data/raw).
+
+One full run is shared by the tests of this module (module-scoped fixture); each test
+checks one promise: lint, dry run, outputs, a headline number against the simulator's
+ground truth, raw/ untouched, a broken subject.yaml stopping the parse with a clear
+message, and an added subject re-running only its own jobs and the group jobs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "tests" / "data" / "raw"
+TRUTH = ROOT / "tests" / "data" / "truth_tiny"
+SNAKEMAKE = Path(sys.executable).with_name("snakemake")
+
+pytestmark = pytest.mark.slow
+
+
+def _snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    env = dict(os.environ, MPLBACKEND="Agg")
+    proc = subprocess.run([str(SNAKEMAKE), *args], cwd=workdir, env=env, capture_output=True, text=True,
+                          timeout=900)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
+    return proc
+
+
+def _copy_workflow(dest: Path, raw: Path) -> Path:
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
+    shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True)
+    shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
+    shutil.copytree(raw, dest / "raw")
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    # the tiny trials hold 12 cycles: analyse all of them instead of the thesis's 30
+    config["studies"]["continuous_vs_discrete"]["cycles"] = {"first": 0, "count": None}
+    (dest / "config").mkdir()
+    (dest / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    return dest
+
+
+def _checksums(folder: Path) -> dict[str, str]:
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    if not TINY.is_dir():
+        pytest.skip("tests/data/raw is missing (regenerate with gaitstats simulate --preset tiny)")
+    work = _copy_workflow(tmp_path_factory.mktemp("wf"), TINY)
+    before = _checksums(work / "raw")
+    _snakemake(work, "--cores", "2")
+    return work, before
+
+
+def test_lint_is_clean_but_for_the_conda_notice(tmp_path):
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    proc = _snakemake(work, "--lint", check=False)
+    text = proc.stdout + proc.stderr
+    problems = [line for line in text.splitlines() if line.startswith("    * ") and "conda" not in line.lower()]
+    assert problems == [], text
+
+
+def test_dry_run_lists_the_per_trial_and_group_jobs(tmp_path):
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    out = _snakemake(work, "-n").stdout
+    for rule in ("validate_subject", "ingest_trial", "normalize_cycles", "estimate_lyapunov",
+                 "compute_stats", "render_fig3_9_ankle_phase_portrait"):
+        assert rule in out
+
+
+def test_full_run_writes_tables_and_figures(run):
+    work, _ = run
+    results = work / "results"
+    for path in ("metrics/continuous_vs_discrete.csv", "curves/continuous_vs_discrete.csv",
+                 "lyapunov/continuous_vs_discrete.csv", "metrics/brace.csv",
+                 "stats/brace/migration_norm.json", "figures/fig3_9_ankle_phase_portrait.pdf",
+                 "figures/fig3_9_ankle_phase_portrait.png", "figures/fig5_8_brace_forces_and_migration.pdf",
+                 "figures/fig3_1_ankle_impedance_by_set.pdf"):
+        assert (results / path).is_file(), path
+
+
+def test_peak_push_off_power_matches_the_simulated_law(run):
+    """Headline number: mean peak ankle push-off power vs the generating law (ground truth)."""
+    work, _ = run
+    metrics = pd.read_csv(work / "results" / "metrics" / "continuous_vs_discrete.csv")
+    for trial in ("cont_01", "disc_01"):
+        truth = json.loads((TRUTH / "AMP01" / f"{trial}.json").read_text())
+        true_peaks = [c["peak_ankle_power_W_per_kg"] for c in truth["controller"]["cycles"]]
+        row = metrics[(metrics["trial"] == trial) & (metrics["metric"] == "peak_ankle_power_W_per_kg")]
+        # the 20 Hz zero-lag filter and the 200 Hz log leave the peak within 5 % of the law's value
+        assert row["mean"].iloc[0] == pytest.approx(sum(true_peaks) / len(true_peaks), rel=0.05)
+
+
+def test_brace_stats_with_two_subjects_are_not_computed(run):
+    work, _ = run
+    summary = json.loads((work / "results" / "stats" / "brace" / "migration_norm.json").read_text())
+    assert summary["anova"]["status"].startswith("not computed")
+    assert summary["anova"]["f"] is None
+
+
+def test_raw_folder_is_unchanged_by_a_run(run):
+    work, before = run
+    assert _checksums(work / "raw") == before
+
+
+def test_broken_subject_yaml_stops_the_dry_run_naming_file_and_field(tmp_path):
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    path = work / "raw" / "BR01" / "subject.yaml"
+    data = yaml.safe_load(path.read_text())
+    data["mass_kg"] = -3
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    proc = _snakemake(work, "-n", check=False)
+    assert proc.returncode != 0
+    assert "raw/BR01/subject.yaml: field mass_kg: expected a number > 10" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
+    work, _ = run
+    shutil.copytree(work / "raw" / "BR02", work / "raw" / "BR03")
+    path = work / "raw" / "BR03" / "subject.yaml"
+    path.write_text(path.read_text().replace("id: BR02", "id: BR03"))
+    out = _snakemake(work, "-n", "--quiet", "rules").stdout
+    jobs = {line.split()[0]: int(line.split()[1]) for line in out.splitlines()
+            if len(line.split()) == 2 and line.split()[1].isdigit()}
+    assert jobs.get("validate_subject") == 1                    # only BR03
+    assert jobs.get("ingest_trial") == 4                        # BR03's four brace trials
+    assert "normalize_cycles" not in jobs                       # AMP01 untouched
+    assert jobs.get("collect_study_metrics") == 1               # the brace study only
+    assert "render_fig3_9_ankle_phase_portrait" not in jobs
+    shutil.rmtree(work / "raw" / "BR03")
