@@ -25,6 +25,7 @@ from gaitstats.figures._style import COLORS
 __all__ = [
     "CONTROLLER_COLORS",
     "CURVE_COLUMNS",
+    "add_toe_off",
     "SIGNAL_LABELS",
     "curve_rows",
     "draw_curves",
@@ -40,6 +41,7 @@ __all__ = [
     "series_subject",
     "study_rows",
     "slope_color",
+    "toe_off_handle",
     "subjects_with",
 ]
 
@@ -231,6 +233,25 @@ def curve_rows(curves: pd.DataFrame, *, conditions: Mapping, signals: Sequence[s
     return out[[*CURVE_COLUMNS, *extra]]
 
 
+def add_toe_off(data: pd.DataFrame, inputs) -> pd.DataFrame:
+    """Add ``toe_off_pct``: the mean ``stance_pct`` of each curve's trial from the metrics table.
+
+    The metrics table is optional: without it (or without a ``stance_pct`` row for a
+    trial) the column is NaN and no toe-off line is drawn for that curve.
+    """
+    out = data.copy()
+    out["toe_off_pct"] = np.nan
+    metrics = inputs.get("metrics") if inputs else None
+    if metrics is None or not {"subject", "trial", "metric", "mean"} <= set(metrics.columns):
+        return out
+    stance = metrics[metrics["metric"].astype(str) == "stance_pct"]
+    if stance.duplicated(["subject", "trial"]).any():
+        raise GaitDataError("metrics table: more than one stance_pct row for one subject and trial.")
+    lookup = {(str(a), str(b)): float(v) for a, b, v in stance[["subject", "trial", "mean"]].itertuples(index=False)}
+    out["toe_off_pct"] = [lookup.get((str(a), str(b)), np.nan) for a, b in zip(out["subject"], out["trial"])]
+    return out
+
+
 def draw_curves(ax, rows: pd.DataFrame, colors: Mapping[str, str], *, band: bool = True, linestyle="-",
                 label: bool = True) -> None:
     """Draw each series of ``rows`` (one panel) as a mean line with a +-1 SD band."""
@@ -244,6 +265,8 @@ def draw_curves(ax, rows: pd.DataFrame, colors: Mapping[str, str], *, band: bool
         if band:
             ax.fill_between(x, mean - sd, mean + sd, color=color, alpha=0.18, linewidth=0)
         ax.plot(x, mean, color=color, linestyle=linestyle, label=name if label else None)
+        if "toe_off_pct" in curve.columns and np.isfinite(curve["toe_off_pct"].iloc[0]):
+            ax.axvline(float(curve["toe_off_pct"].iloc[0]), color=color, linestyle=":", linewidth=0.7, alpha=0.9)
     ax.axhline(0.0, color="0.8", linewidth=0.5, zorder=0)
     ax.set_xlim(0.0, 100.0)
 
@@ -275,6 +298,15 @@ def n_cycles_text(rows: pd.DataFrame) -> str:
         return ""
     lo, hi = int(n.min()), int(n.max())
     return f"{lo}" if lo == hi else f"{lo}–{hi}"
+
+
+def toe_off_handle(data: pd.DataFrame) -> list:
+    """A legend entry for the dotted toe-off lines, if any are drawn."""
+    from matplotlib.lines import Line2D
+
+    if "toe_off_pct" not in data.columns or not np.isfinite(data["toe_off_pct"]).any():
+        return []
+    return [Line2D([], [], color="0.4", linestyle=":", linewidth=0.8, label="toe off (mean)")]
 
 
 def legend_label(rows: pd.DataFrame, name: str) -> str:
@@ -316,5 +348,6 @@ def draw_curve_grid(data: pd.DataFrame, layout: Sequence[Sequence[str]], colors:
                                     textcoords="offset points", ha="left", va="bottom", fontweight="bold")
         present = [name for name in colors if (data["series"] == name).any()]
         handles = [Line2D([], [], color=colors[name], label=legend_label(data, name)) for name in present]
+        handles += toe_off_handle(data)
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
     return fig

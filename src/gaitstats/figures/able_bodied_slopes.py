@@ -18,7 +18,8 @@ from __future__ import annotations
 import pandas as pd
 
 from gaitstats.figures._curves import (
-    curve_rows, draw_curve_grid, format_slope, matches, require_table, series_subject, slope_color, study_rows,
+    add_toe_off, curve_rows, draw_curve_grid, format_slope, matches, require_table, series_subject, slope_color,
+    study_rows,
 )
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -67,7 +68,8 @@ def figure_data(inputs, *, study: str | None = "slopes", device: str = "AMPRO II
         Columns ``figure_panel`` (U1 ankle angle, U2 ankle torque, U3 knee angle, U4 knee
         torque; D1-D4 the same downslope), ``signal``, ``series`` ('0°', '+5°'...),
         ``subject``, ``trial``, ``cycle_pct``, ``mean``, ``sd``, ``n_cycles``,
-        ``device``, ``slope_deg``, ``speed_m_s``.
+        ``device``, ``slope_deg``, ``speed_m_s``, ``toe_off_pct`` (mean ``stance_pct`` of the
+        trial from the optional ``metrics`` input, NaN without it; drawn as a dotted line).
 
     Raises
     ------
@@ -95,7 +97,7 @@ def figure_data(inputs, *, study: str | None = "slopes", device: str = "AMPRO II
                                                          "speed_m_s": speed_m_s},
                                      signals=signals, panels=panels, series=format_slope(s),
                                      what=f"{device} at slope {s:g} deg", figure=figure))
-    return pd.concat(frames, ignore_index=True)
+    return add_toe_off(pd.concat(frames, ignore_index=True), inputs)
 
 
 def build(data: pd.DataFrame):

@@ -17,7 +17,7 @@ from __future__ import annotations
 import pandas as pd
 
 from gaitstats.figures._curves import (
-    curve_rows, draw_curve_grid, format_slope, require_table, series_subject, slope_color, study_rows,
+    add_toe_off, curve_rows, draw_curve_grid, format_slope, require_table, series_subject, slope_color, study_rows,
 )
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -64,7 +64,9 @@ def figure_data(inputs, *, study: str | None = "slopes", devices=tuple(_DEVICES)
         Columns ``figure_panel`` (A1 ankle angle, A2 ankle torque, A3 knee angle, A4 knee
         torque; M1-M4 the same with the second device), ``signal``, ``series`` ('−5°',
         '0°', '+5°'), ``subject``, ``trial``, ``cycle_pct``, ``mean``, ``sd``,
-        ``n_cycles``, ``device``, ``slope_deg``, ``speed_m_s``.
+        ``n_cycles``, ``toe_off_pct`` (mean ``stance_pct`` of the trial from the optional
+        ``metrics`` input, NaN without it; drawn as a dotted line), ``device``, ``slope_deg``,
+        ``speed_m_s``.
 
     Raises
     ------
@@ -86,7 +88,7 @@ def figure_data(inputs, *, study: str | None = "slopes", devices=tuple(_DEVICES)
         panels = [f"{prefixes[d]}{k}" for k in range(1, len(signals) + 1)]
         frames.append(curve_rows(curves, conditions={"subject": who, **conditions}, signals=signals, panels=panels,
                                  series=format_slope(s), what=f"{d} at slope {s:g} deg", figure=figure))
-    return pd.concat(frames, ignore_index=True)
+    return add_toe_off(pd.concat(frames, ignore_index=True), inputs)
 
 
 def build(data: pd.DataFrame):

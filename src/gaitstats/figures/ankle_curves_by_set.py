@@ -15,8 +15,8 @@ import pandas as pd
 
 from gaitstats.errors import GaitDataError
 from gaitstats.figures._curves import (
-    SIGNAL_LABELS, curve_rows, draw_curves, label_panel, legend_label, one_subject,
-    require_table, subjects_with,
+    SIGNAL_LABELS, add_toe_off, curve_rows, draw_curves, label_panel, legend_label, one_subject,
+    require_table, subjects_with, toe_off_handle,
 )
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
@@ -62,7 +62,8 @@ def figure_data(inputs, *, study: str | None = "reference_angle_sets", sets=_SET
     pandas.DataFrame
         Columns ``figure_panel`` (A angle, B torque, C power), ``signal``, ``series``
         ('Set A'...), ``subject``, ``trial``, ``cycle_pct``, ``mean``, ``sd``,
-        ``n_cycles``, ``set``.
+        ``n_cycles``, ``toe_off_pct`` (mean ``stance_pct`` of the trial from the optional
+        ``metrics`` input, NaN without it; drawn as a dotted line), ``set``.
 
     Raises
     ------
@@ -86,7 +87,7 @@ def figure_data(inputs, *, study: str | None = "reference_angle_sets", sets=_SET
     signals = [_signal(stem, per_kg) for stem in _PANELS.values()]
     frames = [curve_rows(curves, conditions={"subject": who, "set": s}, signals=signals, panels=list(_PANELS),
                          series=f"Set {s}", what=f"set {s}", figure=figure) for s in sets]
-    return pd.concat(frames, ignore_index=True)
+    return add_toe_off(pd.concat(frames, ignore_index=True), inputs)
 
 
 def build(data: pd.DataFrame):
@@ -110,7 +111,8 @@ def build(data: pd.DataFrame):
             label_panel(ax, panel)
         axes[-1, 0].set_xlabel("Gait cycle [%]")
         handles = [Line2D([], [], color=colors[name], label=legend_label(data, name)) for name in series]
-        axes[0, 0].legend(handles=handles, loc="lower left", ncols=2, frameon=False)
+        handles += toe_off_handle(data)
+        fig.legend(handles=handles, loc="outside upper center", ncols=3, frameon=False)
         torque_ax = axes[1, 0]
         torque = data[data["figure_panel"] == "B"]
         for name, centre, half, where in ZOOMS:

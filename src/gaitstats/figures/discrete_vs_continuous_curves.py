@@ -14,8 +14,8 @@ import pandas as pd
 
 from gaitstats.errors import GaitDataError
 from gaitstats.figures._curves import (
-    CONTROLLER_COLORS, SIGNAL_LABELS, curve_rows, draw_curves, label_panel, legend_label, one_subject,
-    require_table, subjects_with,
+    CONTROLLER_COLORS, SIGNAL_LABELS, add_toe_off, curve_rows, draw_curves, label_panel, legend_label,
+    one_subject, require_table, subjects_with, toe_off_handle,
 )
 from gaitstats.figures._style import figure_style
 
@@ -66,7 +66,8 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
         Columns ``figure_panel`` (A ankle angle, B knee angle, C ankle torque, D knee
         torque, E ankle power, F knee power, G vertical GRF), ``signal``, ``series``
         ('Discrete', 'Continuous'), ``subject``, ``trial``, ``cycle_pct``, ``mean``,
-        ``sd``, ``n_cycles``, ``controller``.
+        ``sd``, ``n_cycles``, ``controller``, ``toe_off_pct`` (mean ``stance_pct`` of the trial
+        from the optional ``metrics`` input, NaN without it; drawn as a dotted line).
 
     Raises
     ------
@@ -90,7 +91,7 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
     frames = [curve_rows(curves, conditions={"subject": who, "controller": s}, signals=signals,
                          panels=list(_PANELS), series=s.capitalize(), what=f"controller {s}", figure=figure)
               for s in schemes]
-    return pd.concat(frames, ignore_index=True)
+    return add_toe_off(pd.concat(frames, ignore_index=True), inputs)
 
 
 def build(data: pd.DataFrame):
@@ -121,5 +122,6 @@ def build(data: pd.DataFrame):
             axes[panel].set_xlabel("Gait cycle [%]")
             axes[panel].tick_params(labelbottom=True)
         handles = [Line2D([], [], color=colors[name], label=legend_label(data, name)) for name in series]
+        handles += toe_off_handle(data)
         axes["G"].legend(handles=handles, loc="upper right", frameon=False)
     return fig

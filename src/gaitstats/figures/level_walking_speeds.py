@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import pandas as pd
 
-from gaitstats.figures._curves import curve_rows, draw_curve_grid, require_table, series_subject, study_rows
+from gaitstats.figures._curves import (
+    add_toe_off, curve_rows, draw_curve_grid, require_table, series_subject, study_rows,
+)
 from gaitstats.figures._style import COLORS
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -64,7 +66,8 @@ def figure_data(inputs, *, study: str | None = "slopes", device: str = "AMPRO II
         Columns ``figure_panel`` (A1 ankle angle, A2 ankle torque, K1 knee angle, K2
         knee torque), ``signal``, ``series`` ('0.54 m/s'...), ``subject``, ``trial``,
         ``cycle_pct``, ``mean``, ``sd``, ``n_cycles``, ``device``, ``slope_deg``,
-        ``speed_m_s``.
+        ``speed_m_s``, ``toe_off_pct`` (mean ``stance_pct`` of the trial from the optional
+        ``metrics`` input, NaN without it; drawn as a dotted line).
 
     Raises
     ------
@@ -82,7 +85,7 @@ def figure_data(inputs, *, study: str | None = "slopes", device: str = "AMPRO II
                          series=speed_label(conditions["speed_m_s"]),
                          what=f"{device} at {conditions['speed_m_s']:g} m/s, slope {slope_deg:g} deg", figure=figure)
               for conditions in series]
-    return pd.concat(frames, ignore_index=True)
+    return add_toe_off(pd.concat(frames, ignore_index=True), inputs)
 
 
 def build(data: pd.DataFrame):
