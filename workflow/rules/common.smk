@@ -47,6 +47,15 @@ def subject_inputs(wildcards):
     return [str(f) for f in files]
 
 
+def all_raw_files():
+    """Every subject.yaml and data file the run reads (for the provenance record)."""
+    files = []
+    for s in SUBJECTS:
+        files.append(str(SUBJECT_INFO[s].folder / "subject.yaml"))
+        files += [str(p) for t in SUBJECT_INFO[s].trials for p in t.files.values()]
+    return files
+
+
 def subject_folder(wildcards):
     """The raw folder of a subject."""
     return str(RAW / wildcards.subject)
@@ -172,4 +181,5 @@ def all_outputs():
         + expand("results/lyapunov/{study}.csv", study=lyapunov_studies())
         + stats_targets()
         + figure_outputs()
+        + ["results/report/methods.txt", "results/provenance.json"]
     )

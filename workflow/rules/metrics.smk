@@ -54,7 +54,11 @@ rule collect_lyapunov:
     input:
         unpack(study_lyapunov_files),
     output:
-        table="results/lyapunov/{study}.csv",
+        table=report(
+            "results/lyapunov/{study}.csv",
+            caption="../report/lyapunov_table.rst",
+            category="Lyapunov exponents",
+        ),
         portrait="results/portrait/{study}.csv",
     log:
         "results/logs/collect_lyapunov/{study}.log",
