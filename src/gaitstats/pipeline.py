@@ -39,6 +39,7 @@ __all__ = [
     "ingest_trial",
     "normalize_trial_cycles",
     "stats_conditions",
+    "stats_summary_row",
     "trial_context",
     "trial_kind",
 ]
@@ -62,8 +63,18 @@ def trial_kind(trial: Trial) -> str:
     )
 
 
-def _reader_settings(config: Mapping, kind: str) -> dict:
-    return dict(config.get(kind) or {})
+def _sha256(path) -> str:
+    from gaitstats.methods import file_sha256
+
+    return file_sha256(path)
+
+
+def _report_labels(report: Mapping, table: pd.DataFrame) -> pd.DataFrame:
+    """Prepend subject, trial, study, condition labels and side columns to a per-trial table."""
+    labels = {"subject": report["subject"], "trial": report["trial"], "study": report["study"],
+              **report.get("conditions", {}), "side": report.get("side")}
+    front = pd.DataFrame({k: [v] * len(table) for k, v in labels.items()})
+    return pd.concat([front, table.reset_index(drop=True)], axis=1)
 
 
 def _source(subject: Subject, trial: Trial) -> str:
@@ -181,7 +192,9 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
 
     source = _source(subject, trial)
     report: dict[str, Any] = {"subject": subject.id, "trial": trial.id, "study": trial.study,
-                              "kind": trial_kind(trial), "warnings": []}
+                              "conditions": dict(trial.conditions), "side": subject.device_side,
+                              "kind": trial_kind(trial), "warnings": [],
+                              "inputs_sha256": {kind: _sha256(path) for kind, path in trial.files.items()}}
     empty_grf = pd.DataFrame({c: pd.Series(dtype=float) for c in GRF_COLUMNS})
 
     def read(kind):
@@ -405,7 +418,7 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
         long = long.merge(g[["cycle", "cycle_pct", "grf_vertical_N"]], on=["cycle", "cycle_pct"], how="inner")
     keep = set(long["cycle"].unique())
     table = table[table["cycle"].isin(keep)].reset_index(drop=True)
-    return long, table
+    return _report_labels(report, long), _report_labels(report, table)
 
 
 # --------------------------------------------------------------------------- metrics
@@ -586,8 +599,8 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
         sel = cycles[cycles["cycle"].isin(chosen["cycle"])].copy()
         signals = {}
         for col in sel.columns:
-            if col in ("cycle", "cycle_pct", "time_s"):
-                continue
+            if not (col in _CURVE_SIGNALS or col == "grf_vertical_N" or col.endswith(("_moment_Nm", "_power_W"))):
+                continue   # keys, labels and time
             if col in _CURVE_SIGNALS:
                 name, fn = _CURVE_SIGNALS[col]
                 signals[name] = fn(sel[col].to_numpy())
@@ -627,6 +640,18 @@ def stats_conditions(config: Mapping, study: str) -> list:
     if levels is None:
         return None
     return [lvl for lvl in levels if lvl != cfg.get("baseline")]
+
+
+def stats_summary_row(report, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """The one-row table of a metric's statistics: ANOVA, sphericity, LSD definition, subjects."""
+    row = tables["anova"].copy()
+    subjects = tables["subjects"]
+    row["lsd_definition"] = report.posthoc.definition
+    row["lsd_description"] = report.posthoc.description
+    row["subjects_used"] = " ".join(map(str, subjects.loc[subjects["used"] == True, "subject"]))  # noqa: E712
+    dropped = subjects[subjects["used"] == False]  # noqa: E712
+    row["subjects_dropped"] = "; ".join(f"{s}: {r}" for s, r in zip(dropped["subject"], dropped["reason"]))
+    return row
 
 
 def compute_study_stats(table: pd.DataFrame, study: str, metric: str, config: Mapping):

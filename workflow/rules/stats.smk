@@ -7,7 +7,7 @@ rule compute_stats:
     output:
         json="results/stats/{study}/{metric}.json",
         anova=report(
-            "results/stats/{study}/{metric}.anova.csv",
+            "results/stats/{study}/{metric}.csv",
             caption="../report/stats_table.rst",
             category="Statistics",
             subcategory="{study}",

@@ -9,6 +9,6 @@ with job_log(snakemake.log[0]):
                                           snakemake.wildcards.metric, snakemake.config)
     write_json(stats.summary_dict(report), snakemake.output.json)
     tables = stats.summary_tables(report)
-    write_table(tables["anova"], snakemake.output.anova)
+    write_table(pipeline.stats_summary_row(report, tables), snakemake.output.anova)
     write_table(tables["posthoc"], snakemake.output.posthoc)
     write_table(tables["shapiro"], snakemake.output.shapiro)
