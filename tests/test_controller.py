@@ -125,3 +125,57 @@ def test_phase_outside_zero_one_is_refused():
 
     with pytest.raises(GaitDataError, match="phase"):
         controller.continuous_parameters("ankle", np.array([1.2]))
+
+
+@pytest.mark.parametrize("psi", [-10.0, -5.0, 0.0, 5.0, 10.0])
+def test_slope_state_bounds_are_fixed_at_every_slope(psi):
+    # section 4.7: the phase-variable scheme does not move toe off with slope
+    assert controller.slope_state_bounds(slope_deg=psi) == (0.13, 0.40, 0.63)
+    t = np.array([0.0, 0.12, 0.13, 0.39, 0.40, 0.62, 0.63, 0.66, 1.0])
+    np.testing.assert_array_equal(controller.slope_state(t, slope_deg=psi), [1, 1, 2, 2, 3, 3, 0, 0, 0])
+
+
+@pytest.mark.parametrize("joint", ["ankle", "knee"])
+def test_slope_polynomials_end_at_0_63_on_the_steepest_upslope(tables, joint):
+    # at +10 deg the polynomials must not run past 0.63 (where they go negative)
+    basis = tables["slopes"]["basis_coeffs_per_kg"]
+    ks, ds = basis[f"{joint}_stiffness"], basis[f"{joint}_damping"]
+    w = controller.slope_weights(joint, slope_deg=10.0)
+    K, D, _ = controller.slope_parameters(joint, np.array([0.63, 0.64, 0.65]), slope_deg=10.0, mass_kg=1.0,
+                                          tuned=False)
+    np.testing.assert_allclose(K, w["w_K1"] * ks["comp1"][0] + w["w_K2"] * ks["comp2"][0], rtol=1e-12)  # k_0
+    np.testing.assert_allclose(D, w["w_D1"] * ds["comp1"][0] + w["w_D2"] * ds["comp2"][0], rtol=1e-12)  # d_0
+
+
+@pytest.mark.parametrize("psi", [-10.5, 10.5, 20.0, float("nan")])
+def test_slope_outside_tables_4_1_4_2_is_refused(psi):
+    from gaitstats.errors import GaitDataError
+
+    with pytest.raises(GaitDataError, match="slope_deg"):
+        controller.slope_weights("knee", slope_deg=psi)
+    with pytest.raises(GaitDataError, match="slope_deg"):
+        controller.slope_parameters("ankle", np.array([0.2]), slope_deg=psi, mass_kg=66.0)
+
+
+def test_extrapolate_evaluates_the_table_4_2_polynomials_beyond_the_range():
+    w = controller.slope_weights("ankle", slope_deg=12.0, extrapolate=True)
+    assert w["w_K2"] == pytest.approx(0.032 * 12.0 + 0.84) and w["w_K1"] == 0.0
+    K, _, ref = controller.slope_parameters("ankle", np.array([0.0]), slope_deg=12.0, mass_kg=1.0, tuned=False,
+                                            extrapolate=True)
+    assert K[0] == pytest.approx(w["w_K2"] * 0.52)                                   # comp2 k_0 of table A.3
+    np.testing.assert_allclose(np.rad2deg(ref), controller.reference_angles_deg(10.0, "ankle", tuned=False)[0])
+    assert controller.tabulated_slope_range_deg() == (-10.0, 10.0)
+
+
+def test_published_stiffness_is_returned_negative_at_the_end_of_stance(tables):
+    # table A.1 set A is negative from t = 0.617; tuned (0.4 K + 20) still from t = 0.629
+    k, tune = tables["level_sets"]["stiffness_coeffs"]["A"], tables["level_sets"]["tuning"]["A"]
+    K, _, _ = controller.level_set_parameters("A", np.array([0.6295]), tuned=True)
+    assert K[0] == pytest.approx(tune["alpha"] * _poly(k, 0.6295) + tune["gamma"], rel=1e-12)
+    assert K[0] < 0.0
+
+
+def test_published_knee_damping_combination_is_returned_negative_in_swing():
+    # section 3.3.3 scalars (-0.6, 1.315) on table A.3 d_0 values (0.001, 0.0): -0.0006 N*m*s/rad/kg
+    _, D, _ = controller.discrete_parameters("knee", np.array([0.8]), mass_kg=66.0)
+    assert D[0] == pytest.approx(66.0 * -0.6 * 0.001, rel=1e-12)

@@ -60,7 +60,7 @@ def test_plain_csv_is_read(tmp_path):
 
 
 def test_gzip_plain_text_under_gz_name_is_refused(tmp_path):
-    with pytest.raises(GaitDataError, match=r"a\.csv\.gz: named \.gz but not gzip"):
+    with pytest.raises(GaitDataError, match=r"a\.csv\.gz: cannot be read .*named \.gz but not gzip"):
         read_brace_force(_write(tmp_path / "a.csv.gz", _rows()))
 
 
@@ -87,7 +87,7 @@ def test_rename_then_scale_are_applied(tmp_path):
 
 
 def test_scale_of_unknown_column_names_the_config_key(tmp_path):
-    with pytest.raises(GaitDataError, match=r"brace_force\.scale .* names column 'force_N'"):
+    with pytest.raises(GaitDataError, match=r"brace_force\.scale .* names column\(s\) \['force_N'\]"):
         read_brace_force(_write(tmp_path / "a.csv", _rows()), scale={"force_N": 2.0})
 
 
@@ -95,7 +95,7 @@ def test_text_in_numeric_column_names_line_column_and_text(tmp_path):
     rows = _rows()
     rows[9] = rows[9].split(",")[0] + ",ERR,15.0"  # data row 10 is file line 11
     with pytest.raises(
-        GaitDataError, match=r"a\.csv: line 11, column strap_top_N: expected a number \(N\); found 'ERR'"
+        GaitDataError, match=r"a\.csv: text in a numeric column at line 11 column 'strap_top_N' \(N\): 'ERR'"
     ):
         read_brace_force(_write(tmp_path / "a.csv", rows))
 
@@ -103,20 +103,20 @@ def test_text_in_numeric_column_names_line_column_and_text(tmp_path):
 def test_time_going_back_names_the_line(tmp_path):
     rows = _rows()
     rows[20], rows[21] = rows[21], rows[20]  # file lines 22 and 23
-    with pytest.raises(GaitDataError, match=r"a\.csv: line 23: time_s goes back from the previous stamp"):
+    with pytest.raises(GaitDataError, match=r"a\.csv: time_s goes backwards at line 23 \(.* at line 22\)"):
         read_brace_force(_write(tmp_path / "a.csv", rows))
 
 
 def test_repeated_time_stamp_names_the_line(tmp_path):
     rows = _rows()
     rows[30] = rows[29]  # file line 32 repeats line 31
-    with pytest.raises(GaitDataError, match=r"a\.csv: line 32: time_s repeats the previous stamp"):
+    with pytest.raises(GaitDataError, match=r"a\.csv: duplicated time stamps at lines 31 and 32"):
         read_brace_force(_write(tmp_path / "a.csv", rows))
 
 
 def test_rate_different_from_declared_is_refused(tmp_path):
     path = _write(tmp_path / "a.csv", _rows(rate_hz=100.0))
-    with pytest.raises(GaitDataError, match=r"measured .* is 100 Hz; expected the declared 90 Hz within 2 %"):
+    with pytest.raises(GaitDataError, match=r"sampling rate 100 Hz \(measured .*declared 90 Hz.*tolerance 2 %"):
         read_brace_force(path)
 
 
@@ -129,7 +129,7 @@ def test_rate_within_tolerance_is_accepted(tmp_path):
 def test_truncated_last_line_is_dropped_with_a_warning(tmp_path):
     rows = _rows() + ["5.0111,21.3"]  # the logger stopped mid-line
     path = _write(tmp_path / "a.csv", rows, newline_at_end=False)
-    with pytest.warns(GaitDataWarning, match=r"a\.csv: line 452: truncated last line"):
+    with pytest.warns(GaitDataWarning, match=r"a\.csv: line 452 \(the last\) is truncated"):
         log = read_brace_force(path)
     assert log.n_samples == 450
     assert log.dropped_lines == (452,)
@@ -139,7 +139,7 @@ def test_truncated_last_line_is_dropped_with_a_warning(tmp_path):
 def test_incomplete_last_value_is_dropped_with_a_warning(tmp_path):
     rows = _rows() + ["5.0111,21.3,"]
     path = _write(tmp_path / "a.csv", rows, newline_at_end=False)
-    with pytest.warns(GaitDataWarning, match=r"line 452: truncated last line"):
+    with pytest.warns(GaitDataWarning, match=r"line 452 \(the last\) is truncated \(an incomplete last value"):
         assert read_brace_force(path).n_samples == 450
 
 
@@ -148,7 +148,7 @@ def test_serial_garbage_line_is_dropped_with_a_warning(tmp_path):
     rows[100] = "\x00\x13\xff\x07,,"  # damaged bytes from the serial link, file line 102
     path = tmp_path / "a.csv.gz"
     path.write_bytes(gzip.compress(("\n".join([HEADER, *rows]) + "\n").encode("latin-1")))
-    with pytest.warns(GaitDataWarning, match=r"a\.csv\.gz: line 102: damaged line"):
+    with pytest.warns(GaitDataWarning, match=r"a\.csv\.gz: line 102 is damaged \(control characters"):
         log = read_brace_force(path)
     assert log.n_samples == 449 and log.dropped_lines == (102,)
     assert log.rate_hz == pytest.approx(RATE_HZ, rel=1e-4)  # the gap of the dropped line does not bias it
@@ -157,7 +157,7 @@ def test_serial_garbage_line_is_dropped_with_a_warning(tmp_path):
 def test_line_with_wrong_field_count_is_dropped_with_a_warning(tmp_path):
     rows = _rows()
     rows[50] = "0.5556,20.1,17.2,17.3"
-    with pytest.warns(GaitDataWarning, match=r"line 52: damaged line \(4 fields, expected 3\)"):
+    with pytest.warns(GaitDataWarning, match=r"line 52 is damaged \(4 fields, expected 3\)"):
         assert read_brace_force(_write(tmp_path / "a.csv", rows)).n_samples == 449
 
 
@@ -167,7 +167,8 @@ def test_many_damaged_lines_stop_reading(tmp_path):
         rows[i] = "###"
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GaitDataWarning)
-        with pytest.raises(GaitDataError, match=r"10 of 450 data lines are damaged"):
+        with pytest.raises(GaitDataError, match=r"10 of 450 data lines are damaged, more than logger damage "
+                                                r"explains \(at most 5\)"):
             read_brace_force(_write(tmp_path / "a.csv", rows))
 
 
@@ -175,7 +176,7 @@ def test_nan_run_names_its_lines(tmp_path):
     rows = _rows()
     for i in range(40, 45):  # file lines 42-46
         rows[i] = rows[i].split(",")[0] + ",nan,15.0"
-    with pytest.raises(GaitDataError, match=r"strap_top_N: 5 missing .* longest 5 sample\(s\) at lines 42-46"):
+    with pytest.raises(GaitDataError, match=r"'strap_top_N': 5 missing values \('nan'\) at lines 42-46"):
         read_brace_force(_write(tmp_path / "a.csv", rows))
 
 
@@ -197,10 +198,49 @@ def test_saturated_sensor_is_refused(tmp_path):
 def test_empty_file_is_refused(tmp_path):
     path = tmp_path / "a.csv"
     path.write_text("")
-    with pytest.raises(GaitDataError, match=r"a\.csv: empty file"):
+    with pytest.raises(GaitDataError, match=r"a\.csv: the file is empty"):
         read_brace_force(path)
 
 
 def test_missing_file_is_refused(tmp_path):
     with pytest.raises(GaitDataError, match=r"nope\.csv: file not found"):
         read_brace_force(tmp_path / "nope.csv")
+
+
+def test_extra_column_is_refused_like_the_other_kinds(tmp_path):
+    rows = [r + ",3.3" for r in _rows()]
+    with pytest.raises(GaitDataError, match=r"unknown column\(s\) \['battery_V'\].*brace_force\.rename"):
+        read_brace_force(_write(tmp_path / "a.csv", rows, header=HEADER + ",battery_V"))
+
+
+def test_empty_field_is_an_error(tmp_path):
+    rows = _rows()
+    rows[60] = rows[60].split(",")[0] + ",,15.0"  # file line 62
+    with pytest.raises(GaitDataError, match=r"empty field\(s\) at line 62 column 'strap_top_N' \(N\)"):
+        read_brace_force(_write(tmp_path / "a.csv", rows))
+
+
+def test_rate_from_the_span_is_robust_to_stamps_rounded_to_ms(tmp_path):
+    rows = [f"{i / RATE_HZ:.3f},{20 + np.sin(i / 9):.2f},{15 + np.cos(i / 9):.2f}" for i in range(900)]
+    log = read_brace_force(_write(tmp_path / "a.csv", rows), rate_tolerance_pct=0.5)
+    assert log.rate_hz == pytest.approx(RATE_HZ, rel=1e-4)  # 1 / median step would give 90.9 Hz
+
+
+def test_no_warning_when_the_file_is_refused(tmp_path):
+    rows = [",".join([r.split(",")[0], r.split(",")[1], "0.00"]) for r in _rows()]
+    rows[100] = "\x00\x13~,,"  # a damaged line, dropped ...
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GaitDataWarning)
+        with pytest.raises(GaitDataError, match=r"strap_bottom_N is 0 N"):  # ... but the sensor is dead
+            read_brace_force(_write(tmp_path / "a.csv", rows))
+
+
+def test_saturation_duration_is_a_keyword(tmp_path):
+    rows = _rows(900)
+    for i in range(200, 230):  # 30 samples = 0.33 s at the maximum reading
+        t, _, bottom = rows[i].split(",")
+        rows[i] = f"{t},99.99,{bottom}"
+    path = _write(tmp_path / "a.csv", rows)
+    assert read_brace_force(path).n_samples == 900
+    with pytest.raises(GaitDataError, match=r"saturated: .* for 30 consecutive samples"):
+        read_brace_force(path, saturation_min_s=0.25)

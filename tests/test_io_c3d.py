@@ -324,3 +324,94 @@ def test_missing_analog_scale_crashes_plain_ezc3d(tmp_path):
 def test_check_reports_layout_of_real_file():
     layout = check_c3d_file(C3D_DIR / "test_small.c3d")
     assert (layout.processor, layout.n_frames, layout.first_frame, layout.float_storage) == ("Intel", 337, 249, True)
+
+
+# --------------------------------------------------------------------------- consistency checks (issue 8 gaps)
+def _parameters(raw):
+    from gaitstats.io.c3d import _parse_parameters
+
+    start = (raw[0] - 1) * 512
+    return _parse_parameters(bytes(raw), "copy", start, len(raw), "Intel")
+
+
+def _zerowire_copy(tmp_path, edit):
+    """A patched copy of vicon_zerowire.c3d (Intel floats, 13 channels at 4000 Hz, one plate on 1-6)."""
+    raw = bytearray((C3D_DIR / "vicon_zerowire.c3d").read_bytes())
+    edit(raw, _parameters(raw))
+    path = tmp_path / "patched.c3d"
+    path.write_bytes(bytes(raw))
+    return path
+
+
+def test_analog_rate_that_is_not_a_multiple_of_point_rate_is_refused(tmp_path):
+    def edit(raw, params):
+        np.frombuffer(raw, dtype="<f4", count=1, offset=params[("ANALOG", "RATE")][2])[0] = 4050.0
+
+    path = _zerowire_copy(tmp_path, edit)
+    with pytest.raises(GaitDataError, match=r"patched\.c3d: ANALOG:RATE 4050 Hz is not an integer multiple of "
+                                            r"POINT:RATE 100 Hz \(header: 520 analog samples per frame = 13 "
+                                            r"channels x 40\); expected ANALOG:RATE = 4000 Hz\."):
+        check_c3d_file(path)
+
+
+def test_analog_rate_that_disagrees_with_the_header_ratio_is_refused(tmp_path):
+    def edit(raw, params):
+        np.frombuffer(raw, dtype="<f4", count=1, offset=params[("ANALOG", "RATE")][2])[0] = 2000.0
+
+    with pytest.raises(GaitDataError, match=r"ANALOG:RATE 2000 Hz disagrees with the header at POINT:RATE "
+                                            r"100 Hz .*expected ANALOG:RATE = 4000 Hz"):
+        read_c3d(_zerowire_copy(tmp_path, edit))
+
+
+def test_plate_channel_past_analog_used_is_refused_before_ezc3d(tmp_path):
+    def edit(raw, params):
+        np.frombuffer(raw, dtype="<i2", count=6, offset=params[("FORCE_PLATFORM", "CHANNEL")][2])[2] = 14
+
+    path = _zerowire_copy(tmp_path, edit)
+    with pytest.raises(GaitDataError, match=r"patched\.c3d: plate 1: FORCE_PLATFORM:CHANNEL names analog channel "
+                                            r"14 \(its channel 3 of 6\), but ANALOG:USED is 13; expected channel "
+                                            r"numbers 1-13\."):
+        check_c3d_file(path)
+
+
+def _zerowire_plate_loaded_throughout(tmp_path):
+    layout = check_c3d_file(C3D_DIR / "vicon_zerowire.c3d")
+
+    def edit(raw, params):
+        fz = int(np.frombuffer(raw, dtype="<i2", count=6, offset=params[("FORCE_PLATFORM", "CHANNEL")][2])[2]) - 1
+        scale = np.frombuffer(raw, dtype="<f4", count=13, offset=params[("ANALOG", "SCALE")][2])[fz]
+        gen = np.frombuffer(raw, dtype="<f4", count=1, offset=params[("ANALOG", "GEN_SCALE")][2])[0]
+        per_frame = 4 * layout.n_points + layout.n_analog_per_frame
+        data = np.frombuffer(raw, dtype="<f4", count=layout.n_frames * per_frame,
+                             offset=(layout.data_start_block - 1) * 512).reshape(layout.n_frames, per_frame)
+        analog = data[:, 4 * layout.n_points:].reshape(layout.n_frames, -1, 13)
+        values = analog[:, :, fz].ravel()
+        analog[:, :, fz] += np.sign(values[np.argmax(np.abs(values))]) * 700.0 / (scale * gen)
+
+    return _zerowire_copy(tmp_path, edit)
+
+
+def test_loaded_plate_that_is_never_unloaded_is_refused(tmp_path):
+    path = _zerowire_plate_loaded_throughout(tmp_path)
+    with pytest.raises(GaitDataError, match=r"patched\.c3d: plate 1: the plate is never unloaded: its lowest "
+                                            r"vertical force level is 7\d\d(\.\d+)? N \(expected within ±100 N"):
+        read_c3d(path)
+
+
+def test_never_unloaded_check_can_be_skipped_and_then_offset_removal_refuses(tmp_path):
+    plate = read_c3d(_zerowire_plate_loaded_throughout(tmp_path), require_unloaded=False).force_plates[0]
+    assert plate.loaded and np.nanmin(plate.vertical_force_N) > 650
+    with pytest.raises(GaitDataError, match=r"plate 1: the plate is never unloaded"):
+        remove_plate_offset(plate)
+
+
+def test_quiet_offset_is_the_treadmill_unloaded_offset(trials):
+    from gaitstats.io.treadmill import unloaded_offset
+
+    plate = trials["treadmill_events.c3d"].force_plates[0]
+    corrected = remove_plate_offset(plate)
+    assert (corrected.offset.method, corrected.offset.start_index) == ("quiet", None)
+    fz = plate.vertical_force_N
+    offset, quiet_s = unloaded_offset(np.column_stack([fz, fz, fz]), sampling_rate_hz=plate.sampling_rate_hz)
+    assert corrected.offset.vertical_N == pytest.approx(offset[2]) and corrected.offset.quiet_s == quiet_s
+    assert_allclose(corrected.vertical_force_N, fz - offset[2])

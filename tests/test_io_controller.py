@@ -1,6 +1,7 @@
 """Tests for gaitstats.io.controller and the shared CSV checks of gaitstats.io._table."""
 
 import gzip
+import warnings
 
 import numpy as np
 import pytest
@@ -129,11 +130,62 @@ def test_nan_run_reports_first_line_and_length(tmp_path):
     rows = _rows()
     for i in range(30, 34):
         fields = rows[i].split(",")
-        fields[5] = "nan" if i % 2 else ""
+        fields[5] = "nan" if i % 2 else "NaN"
         rows[i] = ",".join(fields)
     with pytest.warns(GaitDataWarning, match=r"'ankle_velocity_rad_s' has 1 run.*line 32 "
                       r"\(4 samples\)"):
         read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+@pytest.mark.parametrize("text", ["NA", "null"])
+def test_other_missing_spelling_is_an_error(tmp_path, text):
+    rows = _rows()
+    fields = rows[40].split(",")
+    fields[5] = text
+    rows[40] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=rf"text in a numeric column at line 42 column "
+                                            rf"'ankle_velocity_rad_s': '{text}'.*'nan' for a missing value"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_empty_field_is_an_error_not_a_missing_value(tmp_path):
+    rows = _rows()
+    for i in (40, 41):
+        fields = rows[i].split(",")
+        fields[5] = " "
+        rows[i] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"empty field\(s\) at line 42 column 'ankle_velocity_rad_s', line 43 "
+                                            r"column 'ankle_velocity_rad_s'\. Expected a number in every field"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_infinite_value_is_an_error(tmp_path):
+    rows = _rows()
+    fields = rows[10].split(",")
+    fields[4] = "inf"
+    rows[10] = ",".join(fields)
+    with pytest.raises(GaitDataError, match=r"infinite value\(s\) at line 12 column 'ankle_angle_rad' \(inf\)"):
+        read_controller_log(_write(tmp_path / "walk.csv", rows))
+
+
+def test_rate_is_measured_over_the_span_not_from_the_median_step(tmp_path):
+    """90 Hz stamps rounded to ms: steps of 11 and 12 ms, median 11 ms (90.9 Hz)."""
+    rows = _rows(n=600, rate_hz=90.0)
+    rows = [",".join([f"{i / 90.0:.3f}"] + r.split(",")[1:]) for i, r in enumerate(rows)]
+    log = read_controller_log(_write(tmp_path / "walk.csv", rows), rate_hz=90.0, rate_tolerance_pct=0.5)
+    assert log.rate_hz_measured == pytest.approx(90.0, rel=1e-4)
+
+
+def test_warnings_are_not_issued_when_the_log_is_refused(tmp_path):
+    rows = _rows()
+    rows[100] = "\x02\x7f@@#" + rows[100]  # a garbage line: dropped with a warning ...
+    fields = rows[200].split(",")
+    fields[2] = "2.5"  # ... but a non-integer state refuses the log
+    rows[200] = ",".join(fields)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GaitDataWarning)
+        with pytest.raises(GaitDataError, match=r"'state' expected an integer"):
+            read_controller_log(_write(tmp_path / "walk.csv", rows))
 
 
 def test_trailing_half_line_is_dropped_with_warning(tmp_path):

@@ -1,5 +1,6 @@
 """Tests for gaitstats.io.treadmill: treadmill CSV reader, unloaded offsets, C3D belts."""
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -59,8 +60,63 @@ def test_keeps_offsets_when_asked(tmp_path):
 
 def test_belt_never_unloaded_is_an_error(tmp_path):
     path, _ = _write(tmp_path / "walk.csv", fz2=lambda t: 350.0 + 20.0 * np.sin(t))  # standing
-    with pytest.raises(GaitDataError, match=r"walk\.csv belt2: the plate is never unloaded"):
+    with pytest.raises(GaitDataError, match=r"walk\.csv: belt2: the plate is never unloaded"):
         read_treadmill_csv(path)
+
+
+def test_belt_constant_zero_is_an_error(tmp_path):
+    path, _ = _write(tmp_path / "walk.csv", fz2=lambda t: 0.0 * t, offsets={**OFFSETS, "belt2": (0.0,) * 6})
+    with pytest.raises(GaitDataError, match=r"walk\.csv: belt2: belt2_Fz_N is 0 N in all 6000 samples; "
+                                            r"expected a loaded belt"):
+        read_treadmill_csv(path)
+
+
+def test_negated_vertical_force_names_the_sign_and_the_scale_fix(tmp_path):
+    path, _ = _write(tmp_path / "walk.csv")
+    grf = read_treadmill_csv(path, remove_offset=False)
+    negated = {"belt1_Fz_N": -1.0, "belt2_Fz_N": -1.0}
+    with pytest.raises(GaitDataError, match=r"walk\.csv: belt1: belt1_Fz_N is negative under load \(down to "
+                                            r"-7\d\d(\.\d+)? N.*expected loaded Fz > 0 \(force on the foot, z up\)\. "
+                                            r"Multiply it by -1 with treadmill\.scale in config/config\.yaml; "
+                                            r"belt2_Fz_N is negative too"):
+        read_treadmill_csv(path, scale=negated)
+    # the fix the message gives: scaling the negated file back by -1 reads it again
+    flipped = tmp_path / "flipped.csv"
+    lines = path.read_text().splitlines()
+    header = lines[0].split(",")
+    cols = [header.index("belt1_Fz_N"), header.index("belt2_Fz_N")]
+    out = [lines[0]]
+    for line in lines[1:]:
+        fields = line.split(",")
+        for c in cols:
+            fields[c] = repr(-float(fields[c]))
+        out.append(",".join(fields))
+    flipped.write_text("\n".join(out) + "\n")
+    fixed = read_treadmill_csv(flipped, scale=negated, remove_offset=False)
+    np.testing.assert_allclose(fixed.belt("belt1").vertical_N, grf.belt("belt1").vertical_N)
+
+
+def test_offset_settings_are_passed_to_the_offset_estimate(tmp_path):
+    path, _ = _write(tmp_path / "walk.csv", fz2=lambda t: 150.0 + 20.0 * np.sin(t))
+    with pytest.raises(GaitDataError, match=r"belt2: the plate is never unloaded"):
+        read_treadmill_csv(path)
+    grf = read_treadmill_csv(path, offset={"max_offset_N": 200.0, "band_N": 30.0})
+    assert grf.belt("belt2").offset_force_N[2] > 100.0
+    with pytest.raises(TypeError, match=r"unknown setting\(s\) \['window'\]"):
+        read_treadmill_csv(path, offset={"window": 0.1})
+
+
+def test_empty_force_field_is_an_error_without_a_warning(tmp_path):
+    path, _ = _write(tmp_path / "walk.csv")
+    lines = path.read_text().splitlines()
+    fields = lines[99].split(",")
+    fields[1] = ""
+    lines[99] = ",".join(fields)
+    path.write_text("\n".join(lines) + "\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GaitDataWarning)
+        with pytest.raises(GaitDataError, match=r"empty field\(s\) at line 100 column 'belt1_Fx_N'\. "):
+            read_treadmill_csv(path)
 
 
 def test_missing_belt_column(tmp_path):
@@ -84,9 +140,11 @@ def test_missing_force_value_is_an_error(tmp_path):
     fields[3] = "nan"
     lines[100] = ",".join(fields)
     path.write_text("\n".join(lines) + "\n")
-    with pytest.warns(GaitDataWarning, match="run"), \
-            pytest.raises(GaitDataError, match=r"'belt1_Fz_N' has missing values \(first at line 101\)"):
-        read_treadmill_csv(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GaitDataWarning)  # the error alone, no NaN-run warning
+        with pytest.raises(GaitDataError, match=r"column 'belt1_Fz_N': 1 missing value \('nan'\) at "
+                                                r"line 101; expected a number in every sample"):
+            read_treadmill_csv(path)
 
 
 def test_unloaded_offset_uses_quiet_windows_only():

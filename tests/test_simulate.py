@@ -177,3 +177,18 @@ def test_logged_ankle_state_at_toe_off_matches_truth(tiny):
     for cyc, state in zip(truth["analysed_cycles"], truth["lyapunov"]["toe_off_states"]):
         angle = np.interp(cyc["toe_off_s"], t_cap, log["ankle_angle_rad"])
         assert angle == pytest.approx(state[0], abs=0.01)   # 200 Hz linear interpolation of a smooth angle
+
+
+def test_controller_only_truth_times_are_on_the_log_clock():
+    from gaitstats.simulate import AB01
+    from gaitstats.simulate.gait import TrialSpec, simulate_trial
+
+    spec = TrialSpec(AB01, "set_A", "reference_angle_sets", {"set": "A"}, "level_set", 0.7, 4,
+                     ("controller_log",), joints=("ankle",), set_name="A")
+    sim = simulate_trial(spec, rng=np.random.default_rng(3))
+    truth, log = sim.truth, sim.controller_log
+    assert truth["clock"] == "controller" and truth["window_s"][0] == 0.0
+    resets = log["time_s"][np.flatnonzero(np.diff(log["phase"]) < -0.5) + 1]
+    strikes = np.array([c["heel_strike_s"] for c in truth["analysed_cycles"]])
+    lag = np.array([resets[resets >= s].min() - s for s in strikes]) - truth["controller"]["heel_strike_latency_s"]
+    assert lag.min() >= -1e-9 and lag.max() < 0.005 + 1e-9       # detection rounds up to the next 200 Hz sample

@@ -12,7 +12,9 @@ import hashlib
 import json
 import os
 import shutil
+import signal
 import subprocess
+import time
 import sys
 from pathlib import Path
 
@@ -41,6 +43,7 @@ def _copy_workflow(dest: Path, raw: Path) -> Path:
     dest.mkdir(parents=True, exist_ok=True)
     shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
     shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True)
+    shutil.copytree(ROOT / "profiles", dest / "profiles")
     shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
     shutil.copytree(raw, dest / "raw")
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
@@ -143,3 +146,45 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     assert jobs.get("collect_study_metrics") == 1               # the brace study only
     assert "render_fig3_9_ankle_phase_portrait" not in jobs
     shutil.rmtree(work / "raw" / "BR03")
+
+
+def _result_files(results: Path) -> dict[str, bytes]:
+    """Tables and JSON of a run (logs, figures' PDF/PNG and the report are not compared)."""
+    out = {}
+    for path in sorted(results.rglob("*")):
+        rel = path.relative_to(results)
+        if path.is_file() and rel.parts[0] not in ("logs", "benchmarks") and path.suffix in (".csv", ".gz", ".json", ".txt"):
+            out[str(rel)] = path.read_bytes()
+    return out
+
+
+def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
+    """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
+
+    The clean run is the module's shared run in another folder, so this also shows that two runs
+    give byte-identical tables and JSON.  (After a SIGKILL, Snakemake's lock stays behind:
+    `snakemake --unlock` first, as README says.)
+    """
+    clean, _ = run
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    env = dict(os.environ, MPLBACKEND="Agg")
+    proc = subprocess.Popen([str(SNAKEMAKE), "--cores", "2"], cwd=work, env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = 300
+        start = time.monotonic()
+        while time.monotonic() - start < deadline:
+            done = list((work / "results" / "filtered").rglob("*.csv.gz")) if (work / "results").exists() else []
+            if len(done) >= 6:
+                break
+            if proc.poll() is not None:
+                break
+            time.sleep(0.2)
+        assert proc.poll() is None, "the run finished before it could be interrupted"
+        os.killpg(proc.pid, signal.SIGINT)   # Ctrl-C: snakemake and its running jobs, mid-way
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+    _snakemake(work, "--cores", "2")        # the default profile re-runs incomplete jobs
+    assert _result_files(work / "results") == _result_files(clean / "results")

@@ -45,12 +45,45 @@ Interpretations (not stated in the thesis, chosen here)
   chapter 4 ankle holds the constant state-4 reference of table 4.1 in swing.
 * The discrete scheme of section 3.3 uses the post-tuning level-walking reference angles
   of table 4.1 (0 deg) and no tuning (``alpha = beta = 1``, ``gamma = 0``).
-* Chapter 4 state bounds move with slope (section 2.2.1, figure 2.2: flat foot and heel
-  off earlier, toe off later as the slope goes from down to up):
-  ``0.13 - 0.003 psi``, ``0.40 - 0.004 psi``, ``0.63 + 0.002 psi`` (psi in deg).  The
-  polynomials hold until that toe-off bound.
+* Chapter 4 state bounds are fixed at the set A / section 3.3.3 values 0.13, 0.40, 0.63
+  at every slope (:func:`slope_state_bounds`).  Section 4.7 says the phase-variable
+  scheme does not account for toe-off timing changing with slope (a toe sensor that
+  updates toe-off in the state machine is future work), and section 4.3 says the
+  implementation is that of section 3.3.  The *gait* still changes with slope (section
+  2.2.1, figure 2.2); only the controller's switches do not follow it.  The stance
+  polynomials therefore hold on [0, 0.63), the phase range the published fits cover.
+* Slopes: the weights of table 4.2 and the angles of table 4.1 are given for -10 to
+  +10 deg.  :func:`slope_weights` and :func:`slope_parameters` refuse a slope outside
+  that range (:class:`~gaitstats.errors.GaitDataError`) unless ``extrapolate=True``.
 * State numbers logged by the controller: 1, 2, ... for the stance sections or states,
   0 in swing (``t >= stance end``), for every scheme (set D: 1 in stance).
+
+Published coefficients that go negative
+---------------------------------------
+The functions return the published polynomials as printed, without clipping, although
+eq. 4.4 asks for ``K >= 0`` and ``D >= 0`` (the thesis does not say why; rounding of the
+printed coefficients, or a constraint checked only at the fit's samples, would explain
+it).  In stance (``0 <= t < 0.63``) and, through ``k_0`` / ``d_0``, in swing:
+
+* Table A.1 stiffness is negative in the last 1-2 % of stance: from t = 0.617 (sets A,
+  B, C; down to -55 N*m/rad) or 0.626 (set D, -10 N*m/rad); after the tuning of eq. 3.9
+  still from t = 0.629 (set D 0.626), down to -1.6 to -5.1 N*m/rad.  Sets C and D also
+  dip to -0.04 and -0.01 N*m/rad near t = 0.12.  Table A.1 damping is slightly negative
+  on about t = 0.50-0.57 (down to -0.013 N*m*s/rad, set A).
+* Table A.3 basis functions: ankle stiffness Comp2 from t = 0.627, ankle damping
+  Comp2 on t = 0.45-0.52, knee damping Comp2 from t = 0.620.  Combined with the table
+  4.2 weights or the section 3.3.3 scalars they give negative damping: the ankle on
+  about t = 0.44-0.52 at every slope (discrete scheme down to -0.04 N*m*s/rad at 66 kg);
+  the knee from t = 0.61-0.62 to toe off and, through a negative ``d_0``, at heel strike
+  and in swing from -10 to +5 deg (-0.041 N*m*s/rad at 0 deg and 66 kg; discrete
+  -0.040).  The discrete ankle stiffness is negative from t = 0.626 (down to -11 N*m/rad
+  at 66 kg), the untuned chapter 4 ankle stiffness from t = 0.627 at psi >= 0; the
+  tuning offset ``gamma = 50`` N*m/rad keeps the tuned chapter 4 stiffness positive
+  (for body masses below 250 kg).
+* Table A.2 (continuous scheme) stays positive.
+
+The simulator logs exactly these values (rounded to the log's decimals), so a torque
+recomputed from the logged K, D, theta_ref equals the logged torque.
 """
 
 from __future__ import annotations
@@ -79,6 +112,7 @@ __all__ = [
     "slope_state_bounds",
     "slope_weights",
     "swing_bridge",
+    "tabulated_slope_range_deg",
 ]
 
 JOINTS = ("ankle", "knee")
@@ -362,19 +396,52 @@ def _weight(spec: dict, slope_deg: float) -> float:
     return float(polynomial(spec["coeffs"], slope_deg))
 
 
-def slope_weights(joint: str, *, slope_deg: float) -> dict:
+def tabulated_slope_range_deg() -> tuple[float, float]:
+    """Return the slope range of tables 4.1 and 4.2, deg (-10, +10).
+
+    Returns
+    -------
+    tuple of float
+        Lowest and highest tabulated slope angle, deg (upslope +).
+    """
+    slopes = coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
+    return float(min(slopes)), float(max(slopes))
+
+
+def _check_slope(slope_deg, *, extrapolate: bool) -> float:
+    psi = float(slope_deg)
+    low, high = tabulated_slope_range_deg()
+    if not np.isfinite(psi):
+        raise GaitDataError(f"slope_deg must be a finite slope angle in deg; got {psi}.")
+    if not extrapolate and not low <= psi <= high:
+        raise GaitDataError(
+            f"slope_deg = {psi:g} deg is outside the tabulated {low:g} to {high:g} deg of tables 4.1-4.2. "
+            "Use a slope within that range, or pass extrapolate=True to evaluate the table 4.2 weight "
+            "polynomials beyond it (table 4.1 reference angles are then held at the end values)."
+        )
+    return psi
+
+
+def slope_weights(joint: str, *, slope_deg: float, extrapolate: bool = False) -> dict:
     """Return the basis-function weights of table 4.2 at a slope.
 
     Parameters
     ----------
     joint : {'ankle', 'knee'}
     slope_deg : float
-        Slope angle psi, deg (upslope +).
+        Slope angle psi, deg (upslope +), within :func:`tabulated_slope_range_deg`.
+    extrapolate : bool
+        Evaluate the table 4.2 polynomials outside the tabulated -10 to +10 deg too.
 
     Returns
     -------
     dict
         ``{'w_K1': ..., 'w_K2': ..., 'w_D1': ..., 'w_D2': ...}`` (dimensionless).
+
+    Raises
+    ------
+    GaitDataError
+        If ``slope_deg`` is not finite, or outside -10 to +10 deg without ``extrapolate``.
 
     Examples
     --------
@@ -382,41 +449,50 @@ def slope_weights(joint: str, *, slope_deg: float) -> dict:
     0.625
     """
     _check_joint(joint)
+    slope_deg = _check_slope(slope_deg, extrapolate=extrapolate)
     specs = coefficients()["slopes"]["weights"][joint]
     return {name: round(_weight(spec, float(slope_deg)), 12) for name, spec in specs.items()}
 
 
-def slope_state_bounds(*, slope_deg: float) -> tuple[float, float, float]:
+def slope_state_bounds(*, slope_deg: float | None = None) -> tuple[float, float, float]:
     """Return the chapter 4 state bounds (flat foot, heel off, toe off) as gait phases.
 
     Parameters
     ----------
-    slope_deg : float
-        Slope angle, deg (upslope +).
+    slope_deg : float, optional
+        Slope angle, deg.  Accepted for symmetry with the other chapter 4 functions; the
+        bounds do not depend on it.
 
     Returns
     -------
     tuple of float
-        Phases of flat foot, heel off and toe off; an interpretation of section 2.2.1
-        (see the module docstring), 0.13 / 0.40 / 0.63 on level ground.
+        0.13, 0.40, 0.63: the set A sections of table 3.1 (the section 3.3.3 states),
+        the same at every slope.
+
+    Notes
+    -----
+    Section 4.7: the phase-variable scheme does not account for toe-off timing changing
+    with slope, so the controller switches at the level-ground phases whatever the slope.
     """
-    b = coefficients()["slopes"]["state_bounds"]
-    return tuple(float(b[k]["at_level"] + b[k]["per_deg"] * slope_deg) for k in ("flat_foot", "heel_off", "toe_off"))
+    c = coefficients()
+    starts = [lo for lo, _ in c["level_sets"]["sections"]["A"]]
+    return float(starts[1]), float(starts[2]), float(c["stance_end"])
 
 
-def slope_state(phase, *, slope_deg: float):
+def slope_state(phase, *, slope_deg: float | None = None):
     """Return the chapter 4 state (1-3 in stance, 0 in swing) at each phase.
 
     Parameters
     ----------
     phase : array_like
         Gait phase, 0-1.
-    slope_deg : float
-        Slope angle, deg.
+    slope_deg : float, optional
+        Slope angle, deg; the states do not depend on it (:func:`slope_state_bounds`).
 
     Returns
     -------
     ndarray of int
+        Same shape as ``phase``.
     """
     t = _phase_array(phase)
     ff, ho, to = slope_state_bounds(slope_deg=slope_deg)
@@ -454,7 +530,7 @@ def reference_angles_deg(slope_deg: float, joint: str, *, tuned: bool = True):
 
 
 def slope_parameters(joint: str, phase, *, slope_deg: float, mass_kg: float, tuned: bool = True,
-                     swing_trajectory=None):
+                     swing_trajectory=None, extrapolate: bool = False):
     """Return K, D and theta_ref of the chapter 4 sloped-walking controller.
 
     Parameters
@@ -463,7 +539,7 @@ def slope_parameters(joint: str, phase, *, slope_deg: float, mass_kg: float, tun
     phase : array_like
         Gait phase, 0-1.
     slope_deg : float
-        Slope angle psi, deg (upslope +).
+        Slope angle psi, deg (upslope +), within :func:`tabulated_slope_range_deg`.
     mass_kg : float
         Body mass, kg; multiplies the per-kg basis functions before tuning (section 4.3.1).
     tuned : bool
@@ -472,18 +548,28 @@ def slope_parameters(joint: str, phase, *, slope_deg: float, mass_kg: float, tun
         optimisation reference angles.
     swing_trajectory : callable or None
         Knee only: desired swing trajectory ``f(phase) -> rad``; see :func:`swing_bridge`.
+    extrapolate : bool
+        Allow a slope outside -10 to +10 deg: the table 4.2 weights are extrapolated,
+        the table 4.1 reference angles held at the end values.
 
     Returns
     -------
     K, D, theta_ref : ndarray
-        N*m/rad, N*m*s/rad, rad.  K and D follow eq. 4.10-4.11 until the toe-off bound
-        of :func:`slope_state_bounds` and their constant terms after (eq. 4.1-4.2).
+        N*m/rad, N*m*s/rad, rad.  K and D follow eq. 4.10-4.11 until toe off (0.63, the
+        same at every slope; :func:`slope_state_bounds`) and their constant terms after
+        (eq. 4.1-4.2).  Not clipped: see "Published coefficients that go negative".
+
+    Raises
+    ------
+    GaitDataError
+        If ``slope_deg`` is not finite, or outside -10 to +10 deg without ``extrapolate``.
     """
     _check_joint(joint)
     t = _phase_array(phase)
     c = coefficients()
+    slope_deg = _check_slope(slope_deg, extrapolate=extrapolate)
     ff, ho, to = slope_state_bounds(slope_deg=slope_deg)
-    w = slope_weights(joint, slope_deg=slope_deg)
+    w = slope_weights(joint, slope_deg=slope_deg, extrapolate=extrapolate)
     basis = c["slopes"]["basis_coeffs_per_kg"][joint]
     K = mass_kg * _component_sum(basis["stiffness"]["comp1"], basis["stiffness"]["comp2"], w["w_K1"], w["w_K2"], t, to)
     D = mass_kg * _component_sum(basis["damping"]["comp1"], basis["damping"]["comp2"], w["w_D1"], w["w_D2"], t, to)

@@ -257,7 +257,9 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
             known = fit.offset_s
             report["offset_method"] = "sync"
         ident = identify_prosthetic_belt(ctrl_strikes, strikes, time_offset_s=known, source=source)
-        offset = ident.alignment.offset_s
+        # a known offset (manifest or sync pulse) is exact; the heel-strike fit then only names the
+        # belt.  Matched heel strikes carry the controller's detection latency (~10 ms in AMPRO II).
+        offset = known if known is not None else ident.alignment.offset_s
         report.setdefault("offset_method", "manifest" if trial.measurements.get("time_offset_s") is not None
                           else "heel strikes")
         report.update(time_offset_s=float(offset), prosthetic_belt=ident.belt,

@@ -1,9 +1,18 @@
 """``gaitstats inspect FILE``: say what a raw file holds.
 
 For a C3D file: rates, frames, first frame, markers, analog channels, force plates
-(type, corners, vertical axis, peak vertical force and the contacts found after
-removing each plate's unloaded offset) and the file's own events.  Other files
-go to :func:`gaitstats.layout.inspect_table` when that exists.
+(type, corners, vertical axis, peak vertical force, the contacts found after
+removing each plate's unloaded offset, and the detected gait events), and the
+file's own events.  Other files go to :func:`gaitstats.layout.inspect_table`.
+
+Detected gait events are those of the pipeline (:func:`gaitstats.events.belt_events`):
+the offset-corrected vertical force of each plate, low-pass filtered as in
+``config/config.yaml`` (``filter.grf``: 20 Hz, order 2), toe-off below 10 % of body
+weight, heel strike at the load onset (20 N, or the toe-off threshold if lower).
+Body weight is ``--body-mass-kg`` × g, or else estimated by
+:func:`gaitstats.events.estimate_body_weight_N` (mean total vertical force of the
+loaded plates), which holds only while the subject stays on the plates (treadmill);
+a note says so when the total force is near 0 N for more than 10 % of the trial.
 """
 
 from __future__ import annotations
@@ -18,9 +27,16 @@ from gaitstats.errors import GaitDataError
 __all__ = ["HELP", "NAME", "add_arguments", "c3d_summary", "run"]
 
 NAME = "inspect"
-HELP = "Show what a raw file holds (C3D: rates, markers, analogs, force plates, contacts, events)."
+HELP = ("Show what a raw file holds (C3D: rates, markers, analogs, force plates, contacts, "
+        "detected heel strikes and toe-offs, the file's events).")
 
 _AXES = "xyz"
+#: As config/config.yaml: filter.grf and events.toe_off_fraction_of_body_weight.
+_GRF_CUTOFF_HZ, _GRF_ORDER = 20.0, 2
+_TOE_OFF_FRACTION = 0.10
+_HEEL_STRIKE_N = 20.0
+#: Total vertical force below which the subject is taken to be off the plates, N.
+_OFF_PLATES_N = 20.0
 
 
 def add_arguments(parser):
@@ -29,9 +45,69 @@ def add_arguments(parser):
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--threshold-n", type=float, default=None,
                         help="contact threshold, N (default: gaitstats.contacts default)")
+    parser.add_argument("--body-mass-kg", type=float, default=None,
+                        help="body mass, kg, for the 10 %% body-weight toe-off threshold of the detected "
+                             "events (default: body weight estimated from the plates)")
 
 
-def c3d_summary(path, *, threshold_N=None):
+def _detected_events(trial, corrected, *, body_mass_kg=None):
+    """Heel strikes and toe-offs per plate (:func:`gaitstats.events.belt_events`), and how."""
+    from gaitstats.events import STANDARD_GRAVITY_M_S2, belt_events, estimate_body_weight_N
+    from gaitstats.filtering import butterworth_lowpass
+
+    time = trial.analog_time_s
+    loaded = [p for p in corrected if p.loaded]
+    info = {"body_weight_N": None, "body_weight_source": None, "toe_off_threshold_N": None,
+            "heel_strike_threshold_N": None, "filter": None, "note": None}
+    if body_mass_kg is not None:
+        if not body_mass_kg > 0:
+            raise GaitDataError(f"--body-mass-kg must be positive; got {body_mass_kg} kg.")
+        body_weight = body_mass_kg * STANDARD_GRAVITY_M_S2
+        info["body_weight_source"] = f"--body-mass-kg {body_mass_kg:g} x g"
+    elif loaded:
+        total = np.sum([p.vertical_force_N for p in loaded], axis=0)
+        body_weight = estimate_body_weight_N(time, [p.vertical_force_N for p in loaded])
+        info["body_weight_source"] = "estimated: mean total vertical force of the loaded plates"
+        off = float(np.mean(total < _OFF_PLATES_N))
+        if off > 0.10:
+            info["note"] = (f"the total vertical force is below {_OFF_PLATES_N:g} N for {100 * off:.0f} % of "
+                            "the trial, so the subject is not on the plates throughout and the estimated "
+                            "body weight is too low; pass --body-mass-kg.")
+    else:
+        return info, {p.number: None for p in corrected}
+    if not body_weight > 0:
+        info["note"] = f"body weight {body_weight:.4g} N is not positive; no events detected."
+        return info, {p.number: None for p in corrected}
+    threshold = _TOE_OFF_FRACTION * body_weight
+    onset = min(_HEEL_STRIKE_N, threshold)
+    rate = trial.analog_rate_hz
+    filtered = _GRF_CUTOFF_HZ < rate / 2
+    info.update(body_weight_N=round(float(body_weight), 1), toe_off_threshold_N=round(float(threshold), 1),
+                heel_strike_threshold_N=round(float(onset), 1),
+                filter=(f"Butterworth low-pass {_GRF_CUTOFF_HZ:g} Hz, order {_GRF_ORDER}, zero lag"
+                        if filtered else None))
+    events = {}
+    for plate in corrected:
+        name = f"{trial.path}: plate {plate.number}"
+        try:
+            fz = plate.vertical_force_N
+            if filtered:
+                fz = butterworth_lowpass(fz, sampling_rate_hz=rate, cutoff_hz=_GRF_CUTOFF_HZ,
+                                         order=_GRF_ORDER, name=name)
+            table = belt_events(time, fz, body_weight_N=body_weight,
+                                toe_off_fraction_of_body_weight=_TOE_OFF_FRACTION,
+                                heel_strike_threshold_N=onset, belt=name)
+        except GaitDataError as exc:
+            events[plate.number] = {"error": str(exc)}
+            continue
+        events[plate.number] = {
+            kind + "s_s": [round(float(t), 4) for t in table.loc[table["kind"] == kind, "time_s"]]
+            for kind in ("heel_strike", "toe_off")
+        }
+    return info, events
+
+
+def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
     """Return a JSON-ready summary of a C3D file.
 
     Parameters
@@ -40,24 +116,44 @@ def c3d_summary(path, *, threshold_N=None):
         The C3D file.
     threshold_N : float, optional
         Contact threshold, N; default that of :func:`gaitstats.contacts.detect_contacts`.
+    body_mass_kg : float, optional
+        Body mass for the detected events, kg; default: body weight estimated from
+        the plates (module notes).
 
     Returns
     -------
     dict
         Keys ``file, kind, processor, point_rate_hz, analog_rate_hz, n_frames,
         first_frame, start_time_s, manufacturer, subjects, markers, model_outputs,
-        analog_channels, force_plates, walking_direction, events``.
+        analog_channels, force_plates, walking_direction, detected_events, events``.
+        Each plate has ``detected_events`` (``heel_strikes_s``, ``toe_offs_s``, or
+        ``error``, or None without a body weight); the top-level ``detected_events``
+        says how they were found.  ``events`` are the file's own events.
     """
     from gaitstats.contacts import detect_contacts
     from gaitstats.io.c3d import read_c3d, remove_plate_offset
 
     trial = read_c3d(path)
     t0 = float(trial.analog_time_s[0]) if trial.n_frames else 0.0
-    plates = []
+    corrected, offsets = [], {}
     for plate in trial.force_plates:
-        corrected = remove_plate_offset(plate)
+        try:
+            fixed = remove_plate_offset(plate)
+        except GaitDataError as exc:  # a plate never stepped on that rests far from 0 N
+            fixed, offsets[plate.number] = plate, {"error": str(exc)}
+        else:
+            o = fixed.offset
+            offsets[plate.number] = {
+                "method": o.method, "vertical_N": round(o.vertical_N, 2), "quiet_s": round(o.quiet_s, 3),
+                "from_s": None if o.start_index is None else round(t0 + o.start_index / plate.sampling_rate_hz, 4),
+                "to_s": None if o.stop_index is None else round(t0 + o.stop_index / plate.sampling_rate_hz, 4),
+            }
+        corrected.append(fixed)
+    detection, detected = _detected_events(trial, corrected, body_mass_kg=body_mass_kg)
+    plates = []
+    for plate in corrected:
         rate = plate.sampling_rate_hz
-        contacts = detect_contacts(corrected.vertical_force_N, sampling_rate_hz=rate, threshold_N=threshold_N)
+        contacts = detect_contacts(plate.vertical_force_N, sampling_rate_hz=rate, threshold_N=threshold_N)
         plates.append({
             "number": plate.number,
             "type": plate.type,
@@ -65,13 +161,12 @@ def c3d_summary(path, *, threshold_N=None):
             "corners_m": np.round(plate.corners_m, 4).tolist(),
             "vertical_axis": ("+" if plate.up_sign > 0 else "-") + _AXES[plate.vertical_axis],
             "sign_flipped": plate.sign_flipped,
-            "peak_vertical_force_N": round(float(np.nanmax(corrected.vertical_force_N)), 1),
-            "offset": {"method": corrected.offset.method,
-                       "vertical_N": round(corrected.offset.vertical_N, 2),
-                       "from_s": round(t0 + corrected.offset.start_index / rate, 4),
-                       "to_s": round(t0 + corrected.offset.stop_index / rate, 4)},
+            "loaded": plate.loaded,
+            "peak_vertical_force_N": round(float(np.nanmax(plate.vertical_force_N)), 1),
+            "offset": offsets[plate.number],
             "contacts": [{"on_s": round(t0 + c.on_index / rate, 4), "off_s": round(t0 + c.off_index / rate, 4),
                           "cut_by_start": c.starts_at_edge, "cut_by_end": c.ends_at_edge} for c in contacts],
+            "detected_events": detected[plate.number],
         })
     direction = None if trial.walking_direction is None else trial.walking_direction.tolist()
     return {
@@ -90,6 +185,7 @@ def c3d_summary(path, *, threshold_N=None):
         "analog_channels": [{"label": k, "unit": trial.analog_units[k]} for k in trial.analogs],
         "force_plates": plates,
         "walking_direction": {"vector": direction, "rule": trial.walking_direction_rule},
+        "detected_events": detection,
         "events": [{"context": c, "label": lab, "time_s": round(t, 4)} for c, lab, t in trial.events],
     }
 
@@ -104,11 +200,29 @@ def _print_text(summary):
             print(f"  {kind} ({len(labels)}): {', '.join(labels)}")
     print(f"  analog channels ({len(summary['analog_channels'])}): "
           + ", ".join(f"{a['label']} [{a['unit']}]" for a in summary["analog_channels"]))
+    detection = summary["detected_events"]
     for p in summary["force_plates"]:
+        offset = p["offset"]
+        offset_text = (f"offset {offset['vertical_N']} N ({offset['method']})" if "error" not in offset
+                       else f"offset not removed ({offset['error']})")
         print(f"  plate {p['number']}: type {p['type']}, vertical {p['vertical_axis']}, peak "
-              f"{p['peak_vertical_force_N']} N, offset {p['offset']['vertical_N']} N ({p['offset']['method']}), "
-              f"{len(p['contacts'])} contacts: "
+              f"{p['peak_vertical_force_N']} N, {offset_text}, {len(p['contacts'])} contacts: "
               + ", ".join(f"{c['on_s']}-{c['off_s']} s" for c in p["contacts"]))
+        found = p["detected_events"]
+        if found is None:
+            continue
+        if "error" in found:
+            print(f"    detected events: none ({found['error']})")
+            continue
+        for kind, label in (("heel_strikes_s", "heel strikes"), ("toe_offs_s", "toe-offs")):
+            print(f"    detected {label} ({len(found[kind])}): " + ", ".join(f"{t} s" for t in found[kind]))
+    if detection["body_weight_N"] is not None:
+        print(f"  detected events: toe-off below {detection['toe_off_threshold_N']} N (10 % of "
+              f"{detection['body_weight_N']} N body weight, {detection['body_weight_source']}), heel strike "
+              f"at {detection['heel_strike_threshold_N']} N"
+              + (f", {detection['filter']}" if detection["filter"] else ""))
+    if detection["note"]:
+        print(f"  note: {detection['note']}")
     print(f"  walking direction: {summary['walking_direction']['vector']} ({summary['walking_direction']['rule']})")
     print(f"  events ({len(summary['events'])}): "
           + ", ".join(f"{e['context']}:{e['label']} {e['time_s']} s" for e in summary["events"]))
@@ -118,7 +232,7 @@ def run(args):
     """Print the summary of ``args.file``; return the exit code."""
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
-        summary = c3d_summary(path, threshold_N=args.threshold_n)
+        summary = c3d_summary(path, threshold_N=args.threshold_n, body_mass_kg=args.body_mass_kg)
         if args.json:
             print(json.dumps(summary, indent=2))
         else:

@@ -34,7 +34,12 @@ whose records do not chain cleanly (name, group id, data type, dimensions and
 next-record offset all checked), missing POINT/ANALOG basics, and a file shorter
 than header + parameters + ``n_frames`` frames of data.  ANALOG:USED/SCALE/OFFSET/GEN_SCALE/RATE must
 exist (with one SCALE and OFFSET per channel) whenever the header announces
-analog samples.  Every corrupted copy that crashed or hung ezc3d in that
+analog samples, the header's analog samples per frame must be a whole number per
+channel, and ANALOG:RATE must equal POINT:RATE times that number (ezc3d takes the
+analog rate from the header and never compares it with ANALOG:RATE).  Every
+FORCE_PLATFORM:CHANNEL entry of a used plate must name a channel 1..ANALOG:USED
+(ezc3d's plate extraction otherwise fails with a 0-based channel number, and the
+trial would have been read without plates).  Every corrupted copy that crashed or hung ezc3d in that
 experiment is refused by these checks, and a second run of 160 corrupted copies
 produced no crash among those that passed, so files that pass are read
 in-process rather than in a child process.  ``tests/test_io_c3d.py`` keeps the
@@ -44,6 +49,14 @@ missing-ANALOG:SCALE case as a regression test.  ezc3d is never called with
 :class:`GaitDataError` naming the file with ezc3d's message.  If only ezc3d's
 force-plate extraction fails (e.g. an unsupported plate type), the trial is read
 without plates and a :class:`GaitDataWarning` says why.
+
+After reading, every loaded plate (one whose vertical force changes by 50 N or
+more) must show an unloaded level within ±100 N of 0 N, found by
+:func:`gaitstats.io.treadmill.unloaded_offset` -- the same routine that removes
+the offset of treadmill belts and that :func:`remove_plate_offset` uses -- so
+``gaitstats validate`` refuses a plate that is never unloaded (its offset could
+not be removed).  A plate that is never stepped on (test_small plate 3 rests at
+about +30 N) is not checked.
 
 Conventions
 -----------
@@ -276,6 +289,71 @@ def _first_number(raw, params, key, processor):
     return None
 
 
+def _numbers(raw, params, key, processor):
+    """Every numeric value of a parameter (first dimension fastest), or None when absent."""
+    if key not in params:
+        return None
+    dtype, dims, pos = params[key]
+    count = int(np.prod(dims)) if dims else 1
+    if dtype == 4:
+        return _floats(raw, pos, count, processor)
+    if dtype == 2:
+        return np.frombuffer(raw, dtype="<i2", count=count, offset=pos).astype(int)
+    if dtype == 1:
+        return np.frombuffer(raw, dtype="<i1", count=count, offset=pos).astype(int)
+    return None
+
+
+#: Analog channels per plate of each FORCE_PLATFORM:TYPE (rows of FORCE_PLATFORM:CHANNEL used).
+_PLATE_CHANNELS = {1: 6, 2: 6, 3: 8, 4: 6}
+
+
+def _check_analog_rate(path, raw, params, processor, n_analog_per_frame, a_used, p_rate):
+    """ANALOG:USED and ANALOG:RATE must agree with the header's analog samples per frame."""
+    if not a_used or a_used <= 0 or n_analog_per_frame % a_used:
+        _refuse(path, f"the header has {n_analog_per_frame} analog samples per frame, which is not a "
+                      f"whole number of samples for ANALOG:USED = {a_used} channels; expected a multiple "
+                      "of ANALOG:USED. The file is inconsistent; re-export it.")
+    ratio = n_analog_per_frame // a_used
+    a_rate = _first_number(raw, params, ("ANALOG", "RATE"), processor)
+    expected = p_rate * ratio
+    if a_rate is not None and math.isclose(a_rate, expected, rel_tol=1e-6, abs_tol=1e-6):
+        return
+    header = (f"header: {n_analog_per_frame} analog samples per frame = {a_used} channels x {ratio}")
+    multiple = a_rate is not None and a_rate > 0 and math.isclose(a_rate / p_rate, round(a_rate / p_rate),
+                                                                  rel_tol=0, abs_tol=1e-6)
+    what = ("disagrees with the header at" if multiple else "is not an integer multiple of")
+    _refuse(path, f"ANALOG:RATE {a_rate:g} Hz {what} POINT:RATE {p_rate:g} Hz ({header}); expected "
+                  f"ANALOG:RATE = {expected:g} Hz. Correct ANALOG:RATE (or the analog ratio) in the capture "
+                  "software and re-export the file.")
+
+
+def _check_plate_channels(path, raw, params, processor, a_used):
+    """Every FORCE_PLATFORM:CHANNEL entry of a used plate must name an existing analog channel.
+
+    ezc3d 1.7.2 otherwise fails in its plate extraction with a 0-based channel number.
+    """
+    n_plates = _first_number(raw, params, ("FORCE_PLATFORM", "USED"), processor)
+    if not n_plates or n_plates <= 0 or ("FORCE_PLATFORM", "CHANNEL") not in params:
+        return
+    dims = params[("FORCE_PLATFORM", "CHANNEL")][1]
+    table = _numbers(raw, params, ("FORCE_PLATFORM", "CHANNEL"), processor)
+    if table is None or len(dims) != 2:
+        return
+    rows = dims[0]
+    types = _numbers(raw, params, ("FORCE_PLATFORM", "TYPE"), processor)
+    n_channels = a_used or 0
+    for k in range(min(n_plates, dims[1])):
+        plate_type = int(types[k]) if types is not None and k < len(types) else None
+        column = table[k * rows : k * rows + min(rows, _PLATE_CHANNELS.get(plate_type, rows))]
+        for row, channel in enumerate(column, start=1):
+            if not 1 <= channel <= n_channels:
+                _refuse(path, f"plate {k + 1}: FORCE_PLATFORM:CHANNEL names analog channel {int(channel)} "
+                              f"(its channel {row} of {len(column)}), but ANALOG:USED is {n_channels}; "
+                              f"expected channel numbers 1-{n_channels}. Correct FORCE_PLATFORM:CHANNEL in "
+                              "the capture software and re-export the file.")
+
+
 def check_c3d_file(path):
     """Check the header and parameter section of a C3D file without ezc3d.
 
@@ -369,6 +447,8 @@ def check_c3d_file(path):
             if a_used is not None and n_values < a_used:
                 _refuse(path, f"ANALOG:{name} has {n_values} values for ANALOG:USED = {a_used} channels; "
                               "expected one per channel. The parameter section is damaged.")
+        _check_analog_rate(path, raw, params, processor, n_analog_per_frame, a_used, p_rate)
+        _check_plate_channels(path, raw, params, processor, a_used)
     float_storage = (p_scale if p_scale is not None else header_scale) < 0
     n_frames = last_frame - first_frame + 1
     bytes_per_frame = (4 * n_points + n_analog_per_frame) * (4 if float_storage else 2)
@@ -410,23 +490,28 @@ class PlateOffset:
     Attributes
     ----------
     method : str
-        ``"zero"`` (FORCE_PLATFORM:ZERO frame range) or ``"quiet"`` (quietest window).
-    start_index, stop_index : int
-        Analog samples ``[start_index, stop_index)`` the offset was averaged over.
+        ``"zero"`` (FORCE_PLATFORM:ZERO frame range) or ``"quiet"`` (the quiet periods
+        found by :func:`gaitstats.io.treadmill.unloaded_offset`).
+    start_index, stop_index : int or None
+        ``"zero"``: analog samples ``[start_index, stop_index)`` the offset was averaged
+        over.  ``"quiet"``: None (the quiet windows are spread over the recording).
     force_N : ndarray, shape (3,)
-        Mean force over that window (lab frame, force-on-foot sign), N.
+        Offset of the force (lab frame, force-on-foot sign), N.
     moment_Nm : ndarray, shape (3,)
-        Mean moment about the plate centre over that window, N·m.
+        Offset of the moment about the plate centre, N·m.
     vertical_N : float
-        Mean vertical force over that window (positive upwards), N.
+        Offset of the vertical force (positive upwards), N.
+    quiet_s : float
+        Duration the offset was taken from, s.
     """
 
     method: str
-    start_index: int
-    stop_index: int
+    start_index: int | None
+    stop_index: int | None
     force_N: np.ndarray
     moment_Nm: np.ndarray
     vertical_N: float
+    quiet_s: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -467,7 +552,7 @@ class ForcePlate:
         True when ezc3d's force pointed down under load and was negated.
     loaded : bool
         False when the vertical force never changes by more than 50 N (plate never
-        stepped on: vertical sign and unit checks could not be made).
+        stepped on: vertical sign, unit and unloaded-level checks could not be made).
     moment_unit : str
         The unit the moment channels were taken to be in (file's own spelling).
     zero_samples : tuple of int or None
@@ -884,7 +969,7 @@ def _walking_direction(markers, plates, vertical_axis):
     return direction, "along centre-of-pressure travel (no markers)"
 
 
-def read_c3d(path, *, min_cop_force_N=20.0):
+def read_c3d(path, *, min_cop_force_N=20.0, require_unloaded=True):
     """Read a C3D file into SI units.
 
     Parameters
@@ -893,6 +978,11 @@ def read_c3d(path, *, min_cop_force_N=20.0):
         The C3D file (``.c3d`` or ``.C3D``), Intel or DEC byte order.
     min_cop_force_N : float, optional
         Vertical force below which the centre of pressure is set to NaN, N.
+    require_unloaded : bool, optional
+        Refuse the file when a loaded plate (:attr:`ForcePlate.loaded`) is never
+        unloaded, i.e. :func:`gaitstats.io.treadmill.unloaded_offset` finds no quiet
+        level within ±100 N of 0 N: its offset could not be removed and every
+        contact threshold would be wrong.  False skips that check.
 
     Returns
     -------
@@ -903,7 +993,8 @@ def read_c3d(path, *, min_cop_force_N=20.0):
     ------
     GaitDataError
         When :func:`check_c3d_file` refuses the file, when ezc3d cannot read it,
-        or when a unit parameter holds an unknown unit.  The message names the file.
+        when a unit parameter holds an unknown unit, or when a loaded plate is never
+        unloaded (``require_unloaded``).  The message names the file (and the plate).
 
     Warns
     -----
@@ -930,6 +1021,10 @@ def read_c3d(path, *, min_cop_force_N=20.0):
     raw_units = _analog_units(params, n_channels)
     plates, moment_units = _plates(path, c3d, params, layout, labels, raw_units, length_m, markers,
                                    min_cop_force_N)
+    if require_unloaded:
+        for plate in plates:
+            if plate.loaded:
+                _unloaded_offset(plate, source=f"{path}: plate {plate.number}")
     analogs, analog_units = {}, {}
     for i, (label, unit) in enumerate(zip(labels, raw_units)):
         unit = moment_units.get(i, unit)
@@ -957,7 +1052,19 @@ def read_c3d(path, *, min_cop_force_N=20.0):
     )
 
 
-def remove_plate_offset(plate, *, method="auto", quiet_window_s=0.2):
+def _unloaded_offset(plate, *, source):
+    """:func:`gaitstats.io.treadmill.unloaded_offset` of a plate: (force, moment, vertical, quiet_s)."""
+    from gaitstats.io.treadmill import unloaded_offset
+
+    # unloaded_offset wants the vertical force (positive up) in column 2; the lab-frame
+    # force and moment follow, so that any vertical axis and sign work.
+    vertical = plate.vertical_force_N
+    channels = np.column_stack([plate.force_N[:, :2], vertical, plate.force_N, plate.moment_Nm])
+    offset, quiet_s = unloaded_offset(channels, sampling_rate_hz=plate.sampling_rate_hz, source=source)
+    return offset[3:6], offset[6:9], float(offset[2]), quiet_s
+
+
+def remove_plate_offset(plate, *, method="auto"):
     """Return the plate with its unloaded offset subtracted, and the offset recorded.
 
     Parameters
@@ -965,12 +1072,10 @@ def remove_plate_offset(plate, *, method="auto", quiet_window_s=0.2):
     plate : ForcePlate
         A plate from :func:`read_c3d` (not already offset-corrected).
     method : {"auto", "zero", "quiet"}
-        ``"zero"``: mean over the FORCE_PLATFORM:ZERO frame range; ``"quiet"``: mean
-        over the ``quiet_window_s`` window with the smallest mean vertical force
-        (unloaded, since load only adds upward force); ``"auto"``: ``"zero"`` when the
-        file sets a range, else ``"quiet"``.
-    quiet_window_s : float
-        Length of the quiet window, s.
+        ``"zero"``: mean over the FORCE_PLATFORM:ZERO frame range; ``"quiet"``: median
+        over the quiet (unloaded) periods, found as for treadmill belts by
+        :func:`gaitstats.io.treadmill.unloaded_offset`; ``"auto"``: ``"zero"`` when
+        the file sets a range, else ``"quiet"``.
 
     Returns
     -------
@@ -982,7 +1087,7 @@ def remove_plate_offset(plate, *, method="auto", quiet_window_s=0.2):
     ------
     GaitDataError
         When ``"zero"`` is asked for but the file sets no range, when the range lies
-        outside the recording, or when the recording is shorter than the window.
+        outside the recording, or (``"quiet"``) when the plate is never unloaded.
     """
     if plate.offset is not None:
         raise GaitDataError(f"plate {plate.number}: offset already removed ({plate.offset.method}).")
@@ -997,21 +1102,17 @@ def remove_plate_offset(plate, *, method="auto", quiet_window_s=0.2):
         if stop > n:
             raise GaitDataError(f"plate {plate.number}: FORCE_PLATFORM:ZERO covers analog samples "
                                 f"{start}-{stop}, beyond the {n} recorded.")
+        offset = PlateOffset(method=method, start_index=start, stop_index=stop,
+                             force_N=plate.force_N[start:stop].mean(axis=0),
+                             moment_Nm=plate.moment_Nm[start:stop].mean(axis=0),
+                             vertical_N=float(plate.vertical_force_N[start:stop].mean()),
+                             quiet_s=(stop - start) / plate.sampling_rate_hz)
     elif method == "quiet":
-        width = int(round(quiet_window_s * plate.sampling_rate_hz))
-        if not 0 < width <= n:
-            raise GaitDataError(f"plate {plate.number}: a {quiet_window_s} s quiet window needs "
-                                f"{width} samples, the recording has {n}.")
-        csum = np.concatenate([[0.0], np.cumsum(plate.vertical_force_N)])
-        means = (csum[width:] - csum[:-width]) / width
-        start = int(np.argmin(means))
-        stop = start + width
+        force, moment, vertical, quiet_s = _unloaded_offset(plate, source=f"plate {plate.number}")
+        offset = PlateOffset(method=method, start_index=None, stop_index=None, force_N=force,
+                             moment_Nm=moment, vertical_N=vertical, quiet_s=quiet_s)
     else:
         raise ValueError(f"method must be 'auto', 'zero' or 'quiet', not {method!r}")
-    offset = PlateOffset(method=method, start_index=start, stop_index=stop,
-                         force_N=plate.force_N[start:stop].mean(axis=0),
-                         moment_Nm=plate.moment_Nm[start:stop].mean(axis=0),
-                         vertical_N=float(plate.vertical_force_N[start:stop].mean()))
     force = plate.force_N - offset.force_N
     moment = plate.moment_Nm - offset.moment_Nm
     cop, free = _cop_and_free_moment(plate.center_m, plate.normal, force, moment, plate.min_cop_force_N)

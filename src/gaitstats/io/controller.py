@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError
-from gaitstats.io._table import _join, read_log_table
+from gaitstats.io._table import _join, emit_warnings, read_log_table
 
 __all__ = ["ControllerLog", "JOINT_QUANTITIES", "read_controller_log"]
 
@@ -55,7 +55,7 @@ class ControllerLog:
     joints : tuple of str
         The joints logged: ``("ankle",)`` or ``("ankle", "knee")``.
     rate_hz_measured : float
-        Sampling rate from the median time step, Hz.
+        Sampling rate measured over the time span (sample steps / duration), Hz.
     warnings : tuple of str
         Messages of the warnings issued while reading.
     """
@@ -125,13 +125,14 @@ def read_controller_log(
     Warns
     -----
     GaitDataWarning
-        Dropped damaged lines, time gaps and runs of missing joint values.
+        Dropped damaged lines, time gaps and runs of missing joint values (``nan``), only
+        when the log is accepted.
     """
     required = list(_BASE_COLUMNS) + _joint_columns("ankle")
     knee = _joint_columns("knee")
     table = read_log_table(path, kind=_KIND, required=required, optional=knee,
                            rate_hz=rate_hz, rate_tolerance_pct=rate_tolerance_pct,
-                           rename=rename, scale=scale)
+                           rename=rename, scale=scale, warn=False)
     data = table.data
     path = table.path
     lines = table.line_numbers
@@ -163,5 +164,6 @@ def read_controller_log(
     data["state"] = np.round(state).astype(np.int64)
     data["heel_contact"] = contact.astype(np.int64)
     data["phase"] = np.clip(phase, 0.0, 1.0)
+    emit_warnings(table.warnings)
     return ControllerLog(path=path, data=data, joints=joints,
                          rate_hz_measured=table.rate_hz_measured, warnings=table.warnings)

@@ -3,8 +3,11 @@
 Each belt has a force (N) and a moment about the belt origin (N·m) in the lab frame:
 x along the belt (walking direction +), y lateral, z vertical up (loaded Fz > 0).  The
 unloaded offset of each belt is estimated from its quiet periods (swing of the foot on
-that belt) and removed, once, on the way in.  :func:`belts_from_c3d` puts the force
-platforms of a C3D treadmill trial into the same structure.
+that belt) and removed, once, on the way in.  Before that, the vertical force of each belt
+of a CSV export is checked: a belt reading one constant value (unplugged, not recorded) and
+a vertical force of the wrong sign (the force on the belt instead of on the foot) stop with
+a message that says how to fix the export or the config.  :func:`belts_from_c3d` puts the
+force platforms of a C3D treadmill trial into the same structure.
 """
 
 from __future__ import annotations
@@ -16,11 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from gaitstats.errors import GaitDataError
-from gaitstats.io._table import read_log_table
+from gaitstats.io._table import emit_warnings, read_log_table
 
 __all__ = [
     "Belt",
     "TreadmillGRF",
+    "OFFSET_SETTINGS",
     "belts_from_c3d",
     "read_treadmill_csv",
     "unloaded_offset",
@@ -28,6 +32,8 @@ __all__ = [
 
 _KIND = "treadmill"
 _AXES = ("x", "y", "z")
+#: Settings of :func:`unloaded_offset` a config ``treadmill.offset`` mapping may give.
+OFFSET_SETTINGS = ("window_s", "band_N", "max_offset_N", "min_quiet_s")
 
 
 @dataclass(frozen=True)
@@ -169,17 +175,81 @@ def unloaded_offset(
     return np.nanmedian(means[quiet], axis=0), quiet_s
 
 
-def _make_belt(name, force, moment, *, sampling_rate_hz, remove_offset, source):
+def _offset_settings(offset: Mapping[str, float] | None) -> dict[str, float]:
+    if offset is None:
+        return {}
+    if not isinstance(offset, Mapping):
+        raise TypeError(f"offset must be a mapping (config {_KIND}.offset), not {type(offset).__name__}")
+    unknown = sorted(set(offset) - set(OFFSET_SETTINGS))
+    if unknown:
+        raise TypeError(f"offset: unknown setting(s) {unknown} (config {_KIND}.offset); "
+                        f"expected some of {list(OFFSET_SETTINGS)}")
+    return {key: float(value) for key, value in offset.items()}
+
+
+def _make_belt(name, force, moment, *, sampling_rate_hz, remove_offset, source, offset=None):
     force = np.asarray(force, dtype=float)
     moment = np.asarray(moment, dtype=float)
     if remove_offset:
-        offset, quiet_s = unloaded_offset(np.hstack([force, moment]),
+        values, quiet_s = unloaded_offset(np.hstack([force, moment]),
                                           sampling_rate_hz=sampling_rate_hz,
-                                          source=f"{source} {name}")
+                                          source=f"{source}: {name}", **_offset_settings(offset))
     else:
-        offset, quiet_s = np.zeros(6), 0.0
-    return Belt(name=name, force_N=force - offset[:3], moment_Nm=moment - offset[3:],
-                offset_force_N=offset[:3], offset_moment_Nm=offset[3:], quiet_s=quiet_s)
+        values, quiet_s = np.zeros(6), 0.0
+    return Belt(name=name, force_N=force - values[:3], moment_Nm=moment - values[3:],
+                offset_force_N=values[:3], offset_moment_Nm=values[3:], quiet_s=quiet_s)
+
+
+def _window_levels(fz: np.ndarray, *, sampling_rate_hz: float, window_s: float) -> tuple[float, float]:
+    """2nd and 99th percentile of the window means of a vertical force, N."""
+    width = max(int(round(window_s * sampling_rate_hz)), 1)
+    n_windows = max(fz.size // width, 1)
+    means = np.nanmean(fz[: n_windows * width].reshape(n_windows, -1), axis=1)
+    return float(np.nanpercentile(means, 2)), float(np.nanpercentile(means, 99))
+
+
+def _check_vertical(path, data, belts, *, sampling_rate_hz: float, window_s: float,
+                    max_offset_N: float) -> None:
+    """Stop on a belt whose Fz is constant, or whose Fz has the wrong sign.
+
+    A belt whose lowest level lies below ``-max_offset_N`` while its highest level
+    stays within ``max_offset_N`` of 0 is loaded downwards: the export gives the force
+    on the belt (or a negated channel), not the force on the foot.
+    """
+    for belt in belts:
+        column = f"{belt}_Fz_N"
+        fz = data[column].to_numpy()
+        if np.ptp(fz) == 0.0:
+            value = float(fz[0])
+            raise GaitDataError(
+                f"{path}: {belt}: {column} is {value:g} N in all {fz.size} samples; expected a "
+                "loaded belt (stance peaks of about body weight). The belt was unplugged or not "
+                "recorded; re-export the trial with this belt's channels."
+            )
+    flipped = []
+    for belt in belts:
+        column = f"{belt}_Fz_N"
+        fz = data[column].to_numpy()
+        low, high = _window_levels(fz, sampling_rate_hz=sampling_rate_hz, window_s=window_s)
+        if low < -max_offset_N and high <= max_offset_N:
+            flipped.append((belt, column, float(np.min(fz))))
+    if flipped:
+        belt, column, lowest = flipped[0]
+        others = [c for _, c, _ in flipped[1:]]
+        fix = ", ".join(f"{c}: -1" for _, c, _ in flipped)
+        raise GaitDataError(
+            f"{path}: {belt}: {column} is negative under load (down to {lowest:.4g} N; no positive "
+            f"load above {max_offset_N:g} N); expected loaded Fz > 0 (force on the foot, z up). "
+            f"Multiply it by -1 with treadmill.scale in config/config.yaml"
+            + (f"; {_and(others)} {'is' if len(others) == 1 else 'are'} negative too" if others else "")
+            + f" (scale: {{{fix}}}; if the export gives the force on the belt, every force and "
+            "moment channel of the belt needs -1)."
+        )
+
+
+def _and(items) -> str:
+    items = list(items)
+    return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]
 
 
 def read_treadmill_csv(
@@ -191,8 +261,9 @@ def read_treadmill_csv(
     scale: Mapping[str, float] | None = None,
     belts: Sequence[str] = ("belt1", "belt2"),
     remove_offset: bool = True,
+    offset: Mapping[str, float] | None = None,
 ) -> TreadmillGRF:
-    """Read a treadmill GRF export and remove each belt's unloaded offset.
+    """Read a treadmill GRF export, check each belt and remove its unloaded offset.
 
     Parameters
     ----------
@@ -208,6 +279,10 @@ def read_treadmill_csv(
         Belt names expected in the file.
     remove_offset : bool, optional
         Subtract the unloaded offset of each belt (see :func:`unloaded_offset`).
+    offset : mapping of str to float, optional
+        Settings of :func:`unloaded_offset` (config ``treadmill.offset``): any of
+        ``window_s``, ``band_N``, ``max_offset_N``, ``min_quiet_s``.  ``window_s`` and
+        ``max_offset_N`` are also used by the sign check.
 
     Returns
     -------
@@ -218,28 +293,33 @@ def read_treadmill_csv(
     Raises
     ------
     GaitDataError
-        Everything :func:`~gaitstats.io._table.read_log_table` refuses; a belt that is
-        never unloaded (when removing offsets); missing values in a force channel.
+        Everything :func:`~gaitstats.io._table.read_log_table` refuses; a missing value in a
+        force or moment channel; a belt whose Fz is constant (unplugged) or negative under
+        load (wrong sign); a belt that is never unloaded (when removing offsets).
+
+    Warns
+    -----
+    GaitDataWarning
+        Dropped damaged lines and time gaps (only when the file is accepted).
     """
+    settings = _offset_settings(offset)
     columns = {belt: ([f"{belt}_F{axis}_N" for axis in _AXES],
                       [f"{belt}_M{axis}_Nm" for axis in _AXES]) for belt in belts}
     required = ["time_s"] + [name for pair in columns.values() for part in pair for name in part]
     table = read_log_table(path, kind=_KIND, required=required, rate_hz=rate_hz,
-                           rate_tolerance_pct=rate_tolerance_pct, rename=rename, scale=scale)
+                           rate_tolerance_pct=rate_tolerance_pct, rename=rename, scale=scale,
+                           complete=required[1:], warn=False)
     data = table.data
-    for name in required[1:]:
-        if data[name].isna().any():
-            first = int(table.line_numbers[np.flatnonzero(data[name].isna().to_numpy())[0]])
-            raise GaitDataError(
-                f"{table.path}: column '{name}' has missing values (first at line {first}). "
-                "Treadmill forces must be complete; re-export the trial."
-            )
+    _check_vertical(table.path, data, belts, sampling_rate_hz=table.rate_hz_measured,
+                    window_s=settings.get("window_s", 0.05),
+                    max_offset_N=settings.get("max_offset_N", 100.0))
     made = tuple(
         _make_belt(belt, data[force].to_numpy(), data[moment].to_numpy(),
                    sampling_rate_hz=table.rate_hz_measured, remove_offset=remove_offset,
-                   source=str(table.path))
+                   source=str(table.path), offset=settings)
         for belt, (force, moment) in columns.items()
     )
+    emit_warnings(table.warnings)
     return TreadmillGRF(path=table.path, time_s=data["time_s"].to_numpy(), belts=made,
                         rate_hz_measured=table.rate_hz_measured, warnings=table.warnings)
 
@@ -259,7 +339,8 @@ def _belt_frame(plate, walking_direction):
     return np.vstack([forward, np.cross(up, forward), up])
 
 
-def belts_from_c3d(trial, *, remove_offset: bool = True) -> TreadmillGRF:
+def belts_from_c3d(trial, *, remove_offset: bool = True,
+                   offset: Mapping[str, float] | None = None) -> TreadmillGRF:
     """Put the force platforms of a C3D treadmill trial into the per-belt structure.
 
     Platform ``i`` (FORCE_PLATFORM order) becomes ``belt<i>``.  Forces and moments are
@@ -277,6 +358,8 @@ def belts_from_c3d(trial, *, remove_offset: bool = True) -> TreadmillGRF:
     remove_offset : bool, optional
         Subtract each platform's unloaded offset (:func:`unloaded_offset`) unless
         :func:`gaitstats.io.c3d.remove_plate_offset` already did.
+    offset : mapping of str to float, optional
+        Settings of :func:`unloaded_offset` (config ``treadmill.offset``).
 
     Returns
     -------
@@ -305,6 +388,6 @@ def belts_from_c3d(trial, *, remove_offset: bool = True) -> TreadmillGRF:
                                 f"the analog clock {time.size}; expected the same.")
         belts.append(_make_belt(f"belt{index}", force, moment, sampling_rate_hz=rate,
                                 remove_offset=remove_offset and plate.offset is None,
-                                source=source))
+                                source=source, offset=offset))
     return TreadmillGRF(path=getattr(trial, "path", None), time_s=time, belts=tuple(belts),
                         rate_hz_measured=rate)

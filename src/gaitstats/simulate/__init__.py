@@ -200,7 +200,11 @@ reference-angle sets, continuous vs discrete control, sloped walking{', knee bra
   controller effects reported in the dissertation, plus smooth cycle-to-cycle variability.
 * Controller logs (200 Hz): the impedance law tau = K (theta - theta_ref) + D dtheta/dt of
   thesis eq. 3.1 with the published coefficients (`gaitstats.controller`), evaluated at the
-  logged phase, angle and velocity; the logged torque is exactly that law.
+  logged phase, angle and velocity; the logged torque is exactly that law of the logged
+  K, D and theta_ref. The published K and D go slightly negative in places and are logged
+  as they are, not clipped. The state machine switches at the fixed phases 0.13, 0.40,
+  0.63 on every slope (thesis section 4.7), while the simulated gait's own toe-off and
+  heel-off move with the slope.
 * Treadmill CSV and C3D force plates (1000 Hz): one foot per belt (belt 1 = left foot,
   belt 2 = right foot), heel strike where the belt load starts, toe-off where the vertical
   force falls below 10 % of body weight, 0.2 % belt cross-talk, a constant unloaded
@@ -216,27 +220,37 @@ reference-angle sets, continuous vs discrete control, sloped walking{', knee bra
 
 Not in this folder (the workflow must not see it): one JSON per trial at
 `<truth folder>/<subject>/<trial>.json` (`tests/data/truth` for the demo,
-`tests/data/truth_tiny` for the tiny set). Times are seconds in the capture clock (C3D
-time from the capture start; treadmill `time_s`), or in the controller clock for
-controller-only trials (`clock`). Keys:
+`tests/data/truth_tiny` for the tiny set). Every time is in seconds on the clock that
+`clock` names:
 
-| key | meaning |
-|---|---|
-| `subject`, `trial`, `study`, `scheme`, `conditions` | what the trial is |
-| `clock` | `capture` or `controller`: the clock of all times below |
-| `n_cycles` | analysed prosthetic-side cycles (complete, inside the capture) |
-| `prosthetic_side`, `prosthetic_belt` | side of the device; belt (1 or 2) under it |
-| `window_s` | [start, end] of the stored capture (or log) |
-| `events` | per side (`left`/`right`): `heel_strike_s`, `toe_off_s` (exact, 10 % BW rule) |
-| `analysed_cycles` | per cycle: `cycle`, `heel_strike_s`, `toe_off_s`, `next_heel_strike_s`, `half` |
-| `controller.time_offset_s` | controller-log time minus capture time (null without a capture) |
-| `controller.cycles` | per cycle: `peak_ankle_power_W_per_kg`, `peak_dorsiflexion_deg` from the generating law |
-| `controller.heel_strike_latency_s` | the controller detects heel strike this late (then rounds up to its next sample) |
-| `lyapunov` | `rate_per_cycle`, `rate_per_second`, `limit_state`, `perturbation_A`/`_B`, `noise_sd`, `halves`, `toe_off_states` (angle rad, velocity rad/s) |
-| `model_outputs` | microprocessor-knee trials: per-cycle peak ankle power and dorsiflexion from the C3D model outputs |
-| `c3d` | `first_frame`, `n_frames`; C3D EVENT times are the exact times rounded to 0.01 s |
-| `sync_channel`, `sync_pulse` | the recorded sync channel, if any |
-| `seed` | master seed and the SeedSequence entropy of the trial |
-| `generator` | the command that made it |
+* `capture` (trials with a C3D or treadmill file): C3D time, frame `f` at
+  `(f - 1) / 100` s (the C3D files start at a `first_frame` > 1, so not at 0 s), or the
+  treadmill file's `time_s` (from 0);
+* `controller` (controller-log-only trials, e.g. AB01 `set_A`..`set_D`): the log's
+  `time_s`, 0 at its first sample.
+
+| key | clock | meaning |
+|---|---|---|
+| `subject`, `trial`, `study`, `scheme`, `conditions` | - | what the trial is |
+| `clock` | - | `capture` or `controller`: the clock of every time marked `clock` here |
+| `n_cycles` | - | analysed prosthetic-side cycles (complete, inside the capture or log) |
+| `prosthetic_side`, `prosthetic_belt` | - | side of the device; belt (1 or 2) under it (null without a capture) |
+| `stride_time_mean_s` | duration | nominal stride time, s |
+| `window_s` | `clock` | [start, end] of the stored capture (or log: [0, end]) |
+| `events` | `clock` | per side (`left`/`right`): `heel_strike_s`, `toe_off_s` (exact, 10 % BW rule) |
+| `analysed_cycles` | `clock` | per cycle: `cycle`, `heel_strike_s`, `toe_off_s`, `next_heel_strike_s`, `half` |
+| `controller.time_offset_s` | difference | controller-log time minus capture time (null without a capture) |
+| `controller.log_start_capture_s` | capture | capture time of the log's first sample (null without a capture) |
+| `controller.cycles` | - | per cycle: `peak_ankle_power_W_per_kg`, `peak_dorsiflexion_deg` from the generating law |
+| `controller.heel_strike_latency_s` | duration | the controller detects heel strike this late (then rounds up to its next sample), so its phase reset and heel sensor rise come 10-15 ms after `heel_strike_s` |
+| `lyapunov` | - | `rate_per_cycle`, `rate_per_second` (1/s), `limit_state`, `perturbation_A`/`_B`, `noise_sd`, `halves`, `toe_off_states` (angle rad, velocity rad/s) |
+| `model_outputs` | capture | microprocessor-knee trials: per-cycle `heel_strike_s`, peak ankle power and dorsiflexion from the C3D model outputs |
+| `c3d` | capture | `first_frame`, `n_frames`; C3D EVENT times are the exact times rounded to 0.01 s |
+| `sync_channel`, `sync_pulse` | - | the recorded sync channel, if any |
+| `seed` | - | master seed and the SeedSequence entropy of the trial |
+| `generator` | - | the command that made it |
+
+Brace trials (`BR*`) have their own keys; their times (`phases_s`, `duration_s`) are on
+the strap-force logger's `time_s`.
 """
     (out_dir / "README.md").write_text(text, encoding="utf-8", newline="\n")

@@ -22,14 +22,19 @@ How a trial is made
 4. **Controller log** (200 Hz, its own clock): the controller detects heel strike at
    its first sample at least ``latency`` after the true heel strike; its phase grows
    linearly from 0 with the previous detected stride time as the duration (section
-   3.2.2.2) and saturates at 1; K, D, theta_ref come from :mod:`gaitstats.controller` at
-   the logged phase and the torque is the impedance law at the logged angle and velocity.
+   3.2.2.2) and saturates at 1; K, D, theta_ref are :mod:`gaitstats.controller`'s values
+   at the logged phase, rounded to the logged decimals and never clipped (the published
+   K and D go slightly negative in places), and the torque is the impedance law of those
+   logged K, D, theta_ref at the logged angle and velocity.
    The heel sensor reads 1 from the detected heel strike until heel off.
 5. **Ground reaction forces** (1000 Hz): per foot, the template's stance vertical force,
    tapered to zero at the end, scaled so that it drops below 10 % of body weight exactly
    at the trial's toe-off; the anterior-posterior force likewise.  Each belt carries one
    foot; recorded belt signals add 0.2 % cross-talk from the other belt, a constant
    unloaded offset of a few newtons per channel and white noise.
+
+Truth times are on the capture clock (C3D / treadmill time) when the trial has a
+capture, else on the controller log's clock (its ``time_s``; truth ``clock``).
 
 All randomness comes from the ``numpy.random.Generator`` passed in.
 """
@@ -485,21 +490,23 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
     else:
         result_log = None
 
-    # ---- events (capture clock)
+    # ---- events: capture clock, or the log's clock (time_s) for controller-only trials
     def _foot_events(foot):
         return [(float(a), float(b)) for a, b, _, _ in feet[foot]]
 
     lo, hi = (data_start, data_end) if has_capture else (log_span if log_span else (hs[0], hs[-1]))
-    truth["window_s"] = [lo, hi]
+    zero = lo if (has_log and not has_capture) else 0.0   # internal time of the log's time_s = 0
+    truth["window_s"] = [lo - zero, hi - zero]
     ev = {}
     for foot, side in (("prosthetic", side_p), ("other", side_o)):
-        strikes = [a for a, _ in _foot_events(foot) if lo <= a <= hi]
-        offs = [b for _, b in _foot_events(foot) if lo <= b <= hi]
+        strikes = [a - zero for a, _ in _foot_events(foot) if lo <= a <= hi]
+        offs = [b - zero for _, b in _foot_events(foot) if lo <= b <= hi]
         ev[side] = {"heel_strike_s": strikes, "toe_off_s": offs}
     truth["events"] = ev
     truth["analysed_cycles"] = [
-        {"cycle": int(cyc[i]), "heel_strike_s": float(hs[i]), "toe_off_s": float(feet["prosthetic"][i][1]),
-         "next_heel_strike_s": float(hs[i + 1]), "half": "A" if cyc[i] < half else "B"}
+        {"cycle": int(cyc[i]), "heel_strike_s": float(hs[i] - zero),
+         "toe_off_s": float(feet["prosthetic"][i][1] - zero),
+         "next_heel_strike_s": float(hs[i + 1] - zero), "half": "A" if cyc[i] < half else "B"}
         for i in range(pre, pre + n)
     ]
     truth["lyapunov"] = {

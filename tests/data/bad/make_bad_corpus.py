@@ -354,26 +354,13 @@ _c3d("c3d_unknown_point_units", "POINT:UNITS is 'qq' (no such length unit)",
      expect=[r"unknown POINT:UNITS 'qq'", r"expected one of \['cm', 'm', 'mm'\]"])
 _c3d("c3d_analog_ratio_not_integer", "ANALOG:RATE 1050 Hz with POINT:RATE 100 Hz (10.5 samples per frame)",
      lambda raw: _c3d_set(raw, "ANALOG", "RATE", [1050.0]),
-     expect=[r"ANALOG:RATE", r"1050", r"POINT:RATE", r"100", r"integer"],
-     gap="now: accepted ('ok', exit 0): ezc3d takes the analog rate from the header (130 samples per frame / "
-         "13 channels x 100 Hz = 1000 Hz) and ANALOG:RATE 1050 is never compared. Should say: ANALOG:RATE 1050 Hz "
-         "is not an integer multiple of POINT:RATE 100 Hz (the header has 130 analog samples per frame = 13 "
-         "channels x 10); expected ANALOG:RATE = 1000 Hz.")
+     expect=[r"ANALOG:RATE", r"1050", r"POINT:RATE", r"100", r"integer"])
 _c3d("c3d_plate_channel_past_used", "FORCE_PLATFORM:CHANNEL names channel 20 with ANALOG:USED = 13",
      lambda raw: _c3d_set(raw, "FORCE_PLATFORM", "CHANNEL", [20], index=2),
-     expect=[r"FORCE_PLATFORM:CHANNEL", r"20", r"ANALOG:USED", r"13"],
-     gap="now: exit 0 with 'warning: ...: ezc3d 1.7.2 could not compute the force plates (Subframe::channel "
-         "method is trying to access the channel 19 while the maximum number of channels is 13.); the trial is "
-         "read without them.' (0-based channel, no parameter named; a trial without plates fails later). "
-         "Should be an error: plate 1: FORCE_PLATFORM:CHANNEL names analog channel 20, but ANALOG:USED is 13; "
-         "expected channel numbers 1-13.")
+     expect=[r"FORCE_PLATFORM:CHANNEL", r"20", r"ANALOG:USED", r"13"])
 _c3d("c3d_plate_never_unloaded", "plate 1 carries 700 N more throughout (never unloaded)",
      _c3d_plate_always_loaded,
-     expect=[r"plate 1|belt1", r"never unloaded", r"expected within"],
-     gap="now: accepted ('ok', exit 0): read_c3d does not look for the unloaded level, only belts_from_c3d "
-         "does (test_never_unloaded_c3d_plate_is_refused_when_belts_are_built). Should say, at validate: "
-         "plate 1: the plate is never unloaded: its lowest vertical force level is ~700 N (expected within "
-         "±100 N of 0 during swing).")
+     expect=[r"plate 1|belt1", r"never unloaded", r"expected within"])
 
 
 # ---- controller log --------------------------------------------------------------------
@@ -415,7 +402,7 @@ def _garbage(lines, line_no, garbage="\x02\x7f@@#"):
 
 _ctl("ctl_missing_column", "controller log without ankle_torque_Nm",
      lambda lines: _drop_column(lines, "ankle_torque_Nm"),
-     expect=[r"missing column\(s\) \['ankle_torque_Nm'\]", r"Expected \[", r"found \['time_s'"])
+     expect=[r"missing column\(s\) \['ankle_torque_Nm'\]", r"Expected columns \[", r"found \['time_s'"])
 _ctl("ctl_unknown_column", "controller log with an extra column 'battery_V'",
      lambda lines: [lines[0] + ",battery_V"] + [line + ",24.1" for line in lines[1:]],
      expect=[r"unknown column\(s\) \['battery_V'\]", r"Expected \[", r"rename"])
@@ -527,21 +514,13 @@ _tm("tm_belt_never_unloaded", "belt 1 carries 600 N more throughout (never unloa
     expect=[r"belt1: the plate is never unloaded", r"lowest vertical force level is \d+", r"expected within ±100 N"])
 _tm("tm_belt_constant_zero", "every belt-2 channel is exactly 0 (a dead or unplugged belt)",
     _tm_map(_BELT2, lambda f: f * 0.0),
-    expect=[r"belt2", r"0 N|zero", r"expected"],
-    gap="now: accepted ('ok', exit 0): a constant 0 N belt passes the unloaded-offset check. Should say: belt2: "
-        "belt2_Fz_N is 0 N in all 5000 samples; expected a loaded belt (stance peaks of about body weight). "
-        "The belt was unplugged or not recorded.")
+    expect=[r"belt2", r"0 N|zero", r"expected"])
 _tm("tm_force_sign_flipped", "vertical forces negated (force on the belt, not on the foot)",
     _tm_map(["belt1_Fz_N", "belt2_Fz_N"], lambda f: -f),
-    expect=[r"belt1", r"\bnegative\b.*\bload|\bsign\b", r"Fz > 0|loaded Fz"],
-    gap="now: '...walk_01.csv belt1: the plate is never unloaded: its lowest vertical force level is -671.1 N "
-        "(expected within ±100 N of 0 during swing) ... record a trial with swing phases on this belt, or zero "
-        "the plate': names file, expected and found, but the diagnosis and the fix are wrong. Should say: "
-        "belt1_Fz_N is negative under load (down to about -670 N); expected the force on the foot, z up "
-        "(loaded Fz > 0). Multiply it by -1 with treadmill.scale in config/config.yaml.")
+    expect=[r"belt1", r"\bnegative\b.*\bload|\bsign\b", r"Fz > 0|loaded Fz"])
 _tm("tm_force_missing_value", "empty belt1_Fx_N at line 1000",
     lambda lines: _set_field(lines, 1000, "belt1_Fx_N", ""),
-    expect=[r"column 'belt1_Fx_N' has missing values \(first at line 1000\)", r"must be complete"])
+    expect=[r"empty field\(s\) at line 1000 column 'belt1_Fx_N'", r"Expected a number in every field"])
 _tm("tm_time_in_ms", "time_s written in milliseconds",
     _tm_map(["time_s"], lambda t: t * 1000.0),
     expect=[r"sampling rate 1 Hz", r"declared 1000 Hz", r"treadmill.rate_hz"])
@@ -616,30 +595,30 @@ _br("br_swapped_header", "header names swapped (time_s,strap_bottom_N,strap_top_
     gap="")  # the same known gap: column order is free, so a swapped header is a swapped signal
 _br("br_text_in_numeric", "'ovf' in strap_top_N at line 1500",
     lambda lines: _set_field(lines, 1500, "strap_top_N", "ovf"),
-    expect=[r"line 1500, column strap_top_N: expected a number \(N\); found 'ovf'"])
+    expect=[r"text in a numeric column at line 1500 column 'strap_top_N' \(N\): 'ovf'"])
 _br("br_time_backwards", "rows at lines 800 and 801 swapped",
     lambda lines: _swap_rows(lines, 800, 801),
-    expect=[r"line 801: time_s goes back from the previous stamp", r"at line 800",
-            r"expected strictly increasing"])
+    expect=[r"time_s goes backwards at line 801", r"at line 800\)", r"Expected strictly increasing"])
 _br("br_time_repeated", "line 900 repeats the time stamp of line 899",
     lambda lines: _repeat_time(lines, 900),
-    expect=[r"line 900: time_s repeats the previous stamp", r"expected strictly increasing"])
+    expect=[r"duplicated time stamps at lines 899 and 900", r"Expected strictly increasing"])
 _br("br_rate_half", "every other row dropped: 45 Hz where 90 Hz is declared",
     lambda lines: [lines[0]] + lines[1::2],
-    expect=[r"sampling rate measured from time_s is 45(\.\d+)? Hz", r"expected the declared 90 Hz"])
+    expect=[r"sampling rate 45(\.\d+)? Hz", r"declared 90 Hz", r"brace_force\.rate_hz"])
 _br("br_nan_run", "strap_bottom_N 'nan' on lines 2000-2029",
     lambda lines: [(_set_field(lines, n, "strap_bottom_N", "nan")[n - 1] if 2000 <= n <= 2029 else line)
                    for n, line in enumerate(lines, start=1)],
-    expect=[r"column strap_bottom_N: 30 missing or infinite value\(s\) in 1 run\(s\)", r"lines 2000-2029",
-            r"expected a finite value \(N\)"])
+    expect=[r"column 'strap_bottom_N': 30 missing values \('nan'\) at lines 2000-2029",
+            r"expected a number \(N\) in every sample"])
 _br("br_trailing_half_line", "last line cut after the time stamp, no final newline",
     lambda lines: _text(lines[:-1]) + lines[-1].split(",")[0].encode(),
-    exit_code=0, expect=[rf"line {BRACE_ROWS + 1}: truncated last line", r"the line was dropped"])
+    exit_code=0, expect=[rf"line {BRACE_ROWS + 1} \(the last\) is truncated", r"dropped it"])
 _br("br_garbage_line", "serial noise with control characters after line 1200",
     lambda lines: _garbage(lines, 1201, "\x00\x13\xff~"),
-    exit_code=0, expect=[r"line 1201: damaged line", r"the line was dropped"])
+    exit_code=0, expect=[r"line 1201 is damaged", r"control characters", r"dropped it"])
 _br("br_zero_byte", "zero-byte brace log", lambda lines: b"",
-    expect=[r"empty file; expected a header line with the columns \['time_s', 'strap_top_N', 'strap_bottom_N'\]"])
+    expect=[r"the file is empty\. Expected a header line and data rows, with the columns "
+            r"\['time_s', 'strap_top_N', 'strap_bottom_N'\] \(s, N, N\)"])
 
 
 # ---- metadata (subject.yaml and the manifest) ------------------------------------------
