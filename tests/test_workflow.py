@@ -22,6 +22,10 @@ import pandas as pd
 import pytest
 import yaml
 
+from conftest import copy_workflow as _copy_workflow
+from conftest import result_files as _result_files
+from conftest import run_snakemake
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "raw"
 TRUTH = ROOT / "tests" / "data" / "truth_tiny"
@@ -31,42 +35,17 @@ pytestmark = pytest.mark.slow
 
 
 def _snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.run([str(SNAKEMAKE), *args], cwd=workdir, env=env, capture_output=True, text=True,
-                          timeout=900)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}")
-    return proc
-
-
-def _copy_workflow(dest: Path, raw: Path) -> Path:
-    dest.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
-    shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True)
-    shutil.copytree(ROOT / "profiles", dest / "profiles")
-    shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
-    shutil.copytree(raw, dest / "raw")
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    # the tiny trials hold 12 cycles: analyse all of them instead of the thesis's 30
-    config["studies"]["continuous_vs_discrete"]["cycles"] = {"first": 0, "count": None}
-    (dest / "config").mkdir()
-    (dest / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
-    return dest
+    return run_snakemake(workdir, *args, check=check)
 
 
 def _checksums(folder: Path) -> dict[str, str]:
-    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+    return {p.relative_to(folder).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
             for p in sorted(folder.rglob("*")) if p.is_file()}
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory):
-    if not TINY.is_dir():
-        pytest.skip("tests/data/raw is missing (regenerate with gaitstats simulate --preset tiny)")
-    work = _copy_workflow(tmp_path_factory.mktemp("wf"), TINY)
-    before = _checksums(work / "raw")
-    _snakemake(work, "--cores", "2")
-    return work, before
+def run(tiny_run):
+    return tiny_run
 
 
 def test_lint_is_clean_but_for_the_conda_notice(tmp_path):
@@ -137,7 +116,10 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     shutil.copytree(work / "raw" / "BR02", work / "raw" / "BR03")
     path = work / "raw" / "BR03" / "subject.yaml"
     path.write_text(path.read_text().replace("id: BR02", "id: BR03"))
-    out = _snakemake(work, "-n", "--quiet", "rules").stdout
+    try:
+        out = _snakemake(work, "-n", "--quiet", "rules").stdout
+    finally:
+        shutil.rmtree(work / "raw" / "BR03")
     jobs = {line.split()[0]: int(line.split()[1]) for line in out.splitlines()
             if len(line.split()) == 2 and line.split()[1].isdigit()}
     assert jobs.get("validate_subject") == 1                    # only BR03
@@ -145,46 +127,37 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     assert "normalize_cycles" not in jobs                       # AMP01 untouched
     assert jobs.get("collect_study_metrics") == 1               # the brace study only
     assert "render_fig3_9_ankle_phase_portrait" not in jobs
-    shutil.rmtree(work / "raw" / "BR03")
-
-
-def _result_files(results: Path) -> dict[str, bytes]:
-    """Tables and JSON of a run (logs, figures' PDF/PNG and the report are not compared)."""
-    out = {}
-    for path in sorted(results.rglob("*")):
-        rel = path.relative_to(results)
-        if path.is_file() and rel.parts[0] not in ("logs", "benchmarks") and path.suffix in (".csv", ".gz", ".json", ".txt"):
-            out[str(rel)] = path.read_bytes()
-    return out
+    assert jobs.get("render_fig5_8_brace_forces_and_migration") == 1   # the study's figure changes
 
 
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
 
-    The clean run is the module's shared run in another folder, so this also shows that two runs
-    give byte-identical tables and JSON.  (After a SIGKILL, Snakemake's lock stays behind:
-    `snakemake --unlock` first, as README says.)
+    The clean run is the session's shared run in another folder, so this also shows that two
+    runs give byte-identical tables and JSON.  To keep the suite short the interrupted run
+    builds the brace study's table only (27 jobs).  After a SIGKILL, Snakemake's lock stays
+    behind: `snakemake --unlock` first, as README says.
     """
     clean, _ = run
     work = _copy_workflow(tmp_path / "wf", TINY)
+    target = "results/metrics/brace.csv"
     env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.Popen([str(SNAKEMAKE), "--cores", "2"], cwd=work, env=env,
+    proc = subprocess.Popen([str(SNAKEMAKE), "--cores", "2", target], cwd=work, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        deadline = 300
         start = time.monotonic()
-        while time.monotonic() - start < deadline:
-            done = list((work / "results" / "filtered").rglob("*.csv.gz")) if (work / "results").exists() else []
-            if len(done) >= 6:
+        while time.monotonic() - start < 300 and proc.poll() is None:
+            if len(list((work / "results").glob("filtered/*/*.csv.gz"))) >= 4:
                 break
-            if proc.poll() is not None:
-                break
-            time.sleep(0.2)
+            time.sleep(0.1)
         assert proc.poll() is None, "the run finished before it could be interrupted"
         os.killpg(proc.pid, signal.SIGINT)   # Ctrl-C: snakemake and its running jobs, mid-way
         proc.wait(timeout=120)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
-    _snakemake(work, "--cores", "2")        # the default profile re-runs incomplete jobs
-    assert _result_files(work / "results") == _result_files(clean / "results")
+    _snakemake(work, "--cores", "2", target)        # the default profile re-runs incomplete jobs
+    resumed = _result_files(work / "results")
+    reference = _result_files(clean / "results")
+    assert target.removeprefix("results/") in resumed
+    assert {name: resumed[name] == reference.get(name) for name in resumed} == {name: True for name in resumed}

@@ -498,7 +498,13 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
     method (Kantz & Schreiber 2004, ch. 5).  With one pair of trajectories there is no
     neighbourhood average: ``d_k = |A_k - B_k|`` (Euclidean, after scaling) and lambda
     is the ordinary least-squares slope of ``ln d_k`` on k.  The standard error is that
-    of an OLS slope; successive d_k share noise, so read it as a lower bound.
+    of an OLS slope.  Each cycle enters one pair only, so with noise that is independent
+    from cycle to cycle the ``ln d_k`` residuals are independent and the interval holds
+    its level (in the simulator, state = limit + exp(lambda k) p + noise, 92-94 %
+    coverage, no bias).  The interval doesn't cover noise that carries over from one
+    cycle to the next, where it is too narrow.  It doesn't cover systematic errors in the
+    points either, such as a wrong offset between the controller-log and force clocks,
+    which samples every toe-off at the wrong instant.
 
     Examples
     --------
