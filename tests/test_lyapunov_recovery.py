@@ -49,9 +49,8 @@ RATE_TOLERANCE_PER_CYCLE = 0.006
 #: Largest accepted clock-offset error, s (the sync pulse gives 0.02 ms, heel strikes 7 ms).
 OFFSET_TOLERANCE_S = 0.001
 
-ALIGNMENT_BIAS = ("ingest_trial's controller-to-capture offset is about 7 ms too large: heel-strike "
-                  "matching carries the controller's detection latency, and with a sync channel "
-                  "the exact sync offset is replaced by that heel-strike fit")
+ALIGNMENT_BIAS = ("without a sync pulse, ingest_trial's controller-to-capture offset is about 7 ms too "
+                  "large: heel-strike matching carries the controller's detection latency")
 
 
 def _downstream(subject, trial, config, signals, grf, report):
@@ -99,7 +98,7 @@ def _xfail_alignment(trial_id, *, only=None):
     return pytest.param(trial_id, marks=marks)
 
 
-@pytest.mark.parametrize("trial_id", [_xfail_alignment("disc_01"), _xfail_alignment("cont_01")])
+@pytest.mark.parametrize("trial_id", [_xfail_alignment("disc_01"), "cont_01"])   # cont_01: sync pulse, exact
 def test_clock_offset_matches_truth(runs, trial_id):
     run = runs[trial_id]
     found, true = run["report"]["time_offset_s"], run["truth"]["controller"]["time_offset_s"]
