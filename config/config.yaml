@@ -4,8 +4,17 @@ raw_dir: raw                      # folder of subject folders (docs/raw-data.md)
 
 # Readers: declared sampling rates, and the rename map / scale factors for another lab's columns.
 controller_log: {rate_hz: 200.0, rate_tolerance_pct: 1.0, rename: {}, scale: {}}
-treadmill: {rate_hz: 1000.0, rate_tolerance_pct: 1.0, rename: {}, scale: {}}
-brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}}
+treadmill:
+  rate_hz: 1000.0
+  rate_tolerance_pct: 1.0
+  rename: {}
+  scale: {}
+  offset: {window_s: 0.05, band_N: 20.0, max_offset_N: 100.0, min_quiet_s: 0.2}   # unloaded offset from quiet swing
+brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}, saturation_min_s: 0.5}
+
+alignment:                        # controller log -> capture clock
+  heel_strikes: {match_tolerance_s: 0.06, min_matched: 3, max_residual_rms_s: 0.03}
+  sync: {match_tolerance_s: 0.02, max_residual_rms_s: 0.005}
 
 filter:                           # zero-lag Butterworth: -3 dB point of ONE pass, Hz; order of one pass
   kinematics: {cutoff_hz: 20.0, order: 2}    # thesis ch. 4: 20 Hz for angles
@@ -17,6 +26,8 @@ events:
   toe_off_fraction_of_body_weight: 0.10      # thesis §2.1: toe-off when vertical GRF < 10 % BW
   min_contact_s: 0.20                        # shorter loaded intervals are chatter, not steps
   min_swing_s: 0.10                          # shorter unloaded gaps are chatter, not swings
+  heel_strike_threshold_N: 20.0              # heel strike dated at the last sample below this load
+  controller_debounce_s: 0.05                # heel-sensor blips shorter than this are ignored
 
 cycles:
   n_points: 101                              # samples per gait cycle, 0-100 % inclusive

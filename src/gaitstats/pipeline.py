@@ -134,18 +134,25 @@ def _belt_strikes(grf, *, body_weight_N: float, config: Mapping) -> dict[str, np
     from gaitstats.events import belt_events
     from gaitstats.filtering import butterworth_lowpass
 
-    ev = config.get("events", {})
     grf_filter = config.get("filter", {}).get("grf", {"cutoff_hz": 20.0, "order": 2})
     strikes = {}
     for belt in grf.belts:
         fz = butterworth_lowpass(belt.vertical_N, sampling_rate_hz=grf.rate_hz_measured,
                                  cutoff_hz=grf_filter["cutoff_hz"], order=grf_filter.get("order", 2))
-        table = belt_events(grf.time_s, fz, body_weight_N=body_weight_N,
-                            toe_off_fraction_of_body_weight=ev.get("toe_off_fraction_of_body_weight", 0.10),
-                            min_contact_s=ev.get("min_contact_s", 0.2), min_swing_s=ev.get("min_swing_s", 0.1),
-                            belt=belt.name)
+        table = belt_events(grf.time_s, fz, body_weight_N=body_weight_N, belt=belt.name, **_belt_options(config))
         strikes[belt.name] = table.loc[table["kind"] == "heel_strike", "time_s"].to_numpy()
     return strikes
+
+
+def _belt_options(config: Mapping) -> dict:
+    """The event-detection settings of config ``events`` that :func:`gaitstats.events.belt_events` takes."""
+    ev = config.get("events", {})
+    return {
+        "toe_off_fraction_of_body_weight": ev.get("toe_off_fraction_of_body_weight", 0.10),
+        "heel_strike_threshold_N": ev.get("heel_strike_threshold_N", 20.0),
+        "min_contact_s": ev.get("min_contact_s", 0.2),
+        "min_swing_s": ev.get("min_swing_s", 0.1),
+    }
 
 
 def _controller_detections(log) -> np.ndarray:
@@ -222,7 +229,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     elif c3d is not None and c3d.force_plates:
         from gaitstats.io.treadmill import belts_from_c3d
 
-        grf = belts_from_c3d(c3d)
+        grf = belts_from_c3d(c3d, offset=(config.get("treadmill") or {}).get("offset"))
     body_weight_N = subject.mass_kg * _G
 
     if log is not None:
@@ -253,10 +260,12 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
                     f"(measurements.sync_channel of trial {trial.id}) not found; analog channels are "
                     f"{sorted(c3d.analogs) if c3d is not None else []}."
                 )
-            fit = offset_from_sync(ctrl_strikes, c3d.analog_time_s, c3d.analogs[sync], source=source)
+            fit = offset_from_sync(ctrl_strikes, c3d.analog_time_s, c3d.analogs[sync], source=source,
+                                   **(config.get("alignment") or {}).get("sync", {}))
             known = fit.offset_s
             report["offset_method"] = "sync"
-        ident = identify_prosthetic_belt(ctrl_strikes, strikes, time_offset_s=known, source=source)
+        ident = identify_prosthetic_belt(ctrl_strikes, strikes, time_offset_s=known, source=source,
+                                         **(config.get("alignment") or {}).get("heel_strikes", {}))
         # a known offset (manifest or sync pulse) is exact; the heel-strike fit then only names the
         # belt.  Matched heel strikes carry the controller's detection latency (~10 ms in AMPRO II).
         offset = known if known is not None else ident.alignment.offset_s
@@ -357,10 +366,7 @@ def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mappin
         tables = []
         for foot in ("prosthetic", "intact"):
             t = belt_events(grf["time_s"].to_numpy(), grf[f"{foot}_vertical_N"].to_numpy(),
-                            body_weight_N=float(report["body_weight_N"]),
-                            toe_off_fraction_of_body_weight=ev.get("toe_off_fraction_of_body_weight", 0.10),
-                            min_contact_s=ev.get("min_contact_s", 0.2), min_swing_s=ev.get("min_swing_s", 0.1),
-                            belt=foot)
+                            body_weight_N=float(report["body_weight_N"]), belt=foot, **_belt_options(config))
             t = t.rename(columns={"belt": "foot"})
             t["source"] = "grf"
             tables.append(t)
@@ -368,6 +374,7 @@ def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mappin
     else:
         time = signals["time_s"].to_numpy()
         strikes = controller_events(time, signals["heel_contact"].to_numpy(),
+                                    debounce_s=ev.get("controller_debounce_s", 0.05),
                                     source=f"{report['subject']}/{report['trial']}")
         state = signals["state"].to_numpy()
         swing_starts = np.flatnonzero((state[1:] == 0) & (state[:-1] != 0)) + 1

@@ -4,6 +4,13 @@ type: object
 additionalProperties: false
 required: [raw_dir, studies]
 $defs:
+  rate_hz: {type: number, exclusiveMinimum: 0, description: "Declared sampling rate of the file kind, Hz."}
+  rate_tolerance_pct: {type: number, minimum: 0, maximum: 50, default: 1.0,
+                       description: "Largest accepted difference between measured and declared rate, %."}
+  rename: {type: object, additionalProperties: {type: string}, default: {},
+           description: "Map from a lab's column name to the gaitstats column name (docs/raw-data.md §5)."}
+  scale: {type: object, additionalProperties: {type: number}, default: {},
+          description: "Factor applied to a gaitstats column after renaming, to reach SI units."}
   reader:
     type: object
     additionalProperties: false
@@ -61,8 +68,55 @@ $defs:
 properties:
   raw_dir: {type: string, default: raw, description: "Folder holding one folder per subject; read-only."}
   controller_log: {$ref: "#/$defs/reader", description: "Prosthesis controller logs (200 Hz)."}
-  treadmill: {$ref: "#/$defs/reader", description: "Treadmill GRF CSV exports."}
-  brace_force: {$ref: "#/$defs/reader", description: "Brace strap-force logs (90 Hz)."}
+  treadmill:
+    description: "Treadmill GRF CSV exports (and the unloaded-offset search used for C3D plates too)."
+    type: object
+    additionalProperties: false
+    required: [rate_hz]
+    properties:
+      rate_hz: {$ref: "#/$defs/rate_hz"}
+      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct"}
+      rename: {$ref: "#/$defs/rename"}
+      scale: {$ref: "#/$defs/scale"}
+      offset:
+        type: object
+        additionalProperties: false
+        description: "Unloaded-offset search per belt (quiet swing periods)."
+        properties:
+          window_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "Window of the quiet-level search, s."}
+          band_N: {type: number, exclusiveMinimum: 0, default: 20.0, description: "Half-width of the quiet band above the unloaded level, N."}
+          max_offset_N: {type: number, exclusiveMinimum: 0, default: 100.0, description: "Largest believable unloaded offset, N (also the sign check)."}
+          min_quiet_s: {type: number, exclusiveMinimum: 0, default: 0.2, description: "Least total quiet time needed, s."}
+  brace_force:
+    description: "Brace strap-force logs (90 Hz)."
+    type: object
+    additionalProperties: false
+    required: [rate_hz]
+    properties:
+      rate_hz: {$ref: "#/$defs/rate_hz"}
+      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct"}
+      rename: {$ref: "#/$defs/rename"}
+      scale: {$ref: "#/$defs/scale"}
+      saturation_min_s: {type: number, exclusiveMinimum: 0, default: 0.5,
+                         description: "Time at the sensor maximum that counts as saturation, s."}
+  alignment:
+    type: object
+    additionalProperties: false
+    description: "Controller-log to capture clock alignment."
+    properties:
+      heel_strikes:
+        type: object
+        additionalProperties: false
+        properties:
+          match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.06, description: "Events match when this close, s."}
+          min_matched: {type: integer, minimum: 1, default: 3, description: "Fewest matched heel strikes."}
+          max_residual_rms_s: {type: number, exclusiveMinimum: 0, default: 0.03, description: "Largest accepted RMS residual, s."}
+      sync:
+        type: object
+        additionalProperties: false
+        properties:
+          match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.02, description: "Pulses match when this close, s."}
+          max_residual_rms_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Largest accepted RMS residual, s."}
   filter:
     type: object
     additionalProperties: false
@@ -79,6 +133,10 @@ properties:
                                         description: "Toe-off when the vertical GRF falls below this fraction of body weight (thesis §2.1)."}
       min_contact_s: {type: number, minimum: 0, default: 0.2, description: "Shortest accepted contact, s."}
       min_swing_s: {type: number, minimum: 0, default: 0.1, description: "Shortest accepted swing, s."}
+      heel_strike_threshold_N: {type: number, exclusiveMinimum: 0, default: 20.0,
+                                description: "Heel strike = the last sample at or below this load before a contact, N."}
+      controller_debounce_s: {type: number, minimum: 0, default: 0.05,
+                              description: "Shortest heel-sensor contact or gap that counts, s."}
   cycles:
     type: object
     additionalProperties: false
