@@ -138,3 +138,142 @@ def test_simulated_sync_pulse_recovers_the_offset():
     # pulse edges interpolated within a 1 ms analog sample
     assert fit.offset_s == pytest.approx(truth["controller"]["time_offset_s"], abs=1e-3)
     assert fit.n_matched >= truth["n_cycles"]
+
+
+# --- refinement by a signal seen on both clocks (joint angle) ---------------------------------
+
+def _gait_angle(t, stride_s=1.1):
+    """A gait-like ankle angle, rad: a few harmonics of the stride frequency."""
+    w = 2 * np.pi * t / stride_s
+    return (0.12 * np.sin(w) + 0.06 * np.sin(2 * w + 0.7) + 0.025 * np.sin(3 * w + 1.9)
+            + 0.01 * np.sin(5 * w + 0.3))
+
+
+def _two_clocks(offset_s=2.0213, *, bias=0.05, scale=1.0, noise=0.0, seed=0, duration_s=40.0):
+    """Controller at 200 Hz, capture at 100 Hz; controller time = capture time + offset."""
+    rng = np.random.default_rng(seed)
+    t_cap = np.arange(0.0, duration_s, 0.01)
+    t_ctrl = np.arange(-3.0, duration_s + 3.0, 0.005) + offset_s + 0.0013   # its own sample phase
+    x_ctrl = _gait_angle(t_ctrl - offset_s)
+    y_cap = bias + scale * _gait_angle(t_cap) + noise * rng.normal(size=t_cap.size)
+    return t_ctrl, x_ctrl, t_cap, y_cap
+
+
+@pytest.mark.parametrize("start_error_s", [0.007, -0.012, 0.0, 0.0186])
+def test_signal_refinement_recovers_the_shift_with_constant_offset(start_error_s):
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(bias=0.087)   # 5 deg marker-placement offset
+    fit = refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=2.0213 + start_error_s)
+    assert abs(fit.offset_s - 2.0213) < 1e-4               # sub-sample: < 0.1 ms
+    assert fit.bias == pytest.approx(0.087, abs=1e-3) and fit.scale == pytest.approx(1.0, abs=1e-3)
+    assert fit.method == "joint angle" and fit.n_samples > 3000
+    assert fit.residual_rms < 1e-3 and fit.r_squared > 0.999
+    assert fit.shift_s == pytest.approx(fit.offset_s - fit.initial_offset_s)
+    np.testing.assert_allclose(fit.to_c3d_time(fit.to_controller_time(t_cap)), t_cap)
+    assert list(fit.cost.columns) == ["offset_s", "residual_rms"]
+
+
+def test_signal_refinement_with_scale_noise_and_gaps():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(bias=-0.03, scale=0.93, noise=np.deg2rad(0.5))
+    y_cap[1000:1150] = np.nan                                # a marker gap
+    x_ctrl = x_ctrl.copy()
+    x_ctrl[3000:3010] = np.nan                               # a dropped log packet
+    fit = refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=2.0213 + 0.007)
+    assert abs(fit.offset_s - 2.0213) < 2e-4
+    assert fit.scale == pytest.approx(0.93, abs=0.01)
+    assert fit.n_samples < t_cap.size - 150
+    assert fit.residual_rms == pytest.approx(np.deg2rad(0.5), rel=0.1)
+
+
+def test_signal_refinement_fixed_scale():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(offset_s=-12.5, bias=0.2)
+    fit = refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=-12.51, fit_scale=False)
+    assert abs(fit.offset_s + 12.5) < 1e-4 and fit.scale == 1.0 and fit.bias == pytest.approx(0.2, abs=1e-3)
+
+
+def test_signal_refinement_refuses_a_minimum_at_the_window_edge():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
+    with pytest.raises(GaitDataError, match="no clear minimum.*at the edge"):
+        refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=2.0213 + 0.035)
+
+
+def test_signal_refinement_refuses_unrelated_signals():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    rng = np.random.default_rng(7)
+    t_ctrl, x_ctrl, t_cap, _ = _two_clocks()
+    with pytest.raises(GaitDataError, match="no clear minimum|do not match"):
+        refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, rng.normal(size=t_cap.size), initial_offset_s=2.0213)
+
+
+def test_signal_refinement_refuses_opposite_signs():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
+    with pytest.raises(GaitDataError, match="do not match.*scale"):
+        refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, -y_cap, initial_offset_s=2.0213)
+
+
+def test_signal_refinement_refuses_too_little_overlap():
+    from gaitstats.alignment import refine_offset_by_signal
+
+    t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
+    y_cap[50:] = np.nan
+    with pytest.raises(GaitDataError, match=r"only 50 capture samples.*need 100"):
+        refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=2.0213)
+    with pytest.raises(GaitDataError, match="only 0 capture samples"):   # the clocks do not overlap
+        refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, _two_clocks()[3], initial_offset_s=100.0)
+
+
+def _simulated_marker_trials():
+    import json
+
+    import yaml
+
+    out = []
+    for raw, truth_dir in SIMULATED:
+        for path in sorted(truth_dir.glob("*/*.json")) if truth_dir.is_dir() else ():
+            truth = json.loads(path.read_text())
+            manifest = raw / truth.get("subject", "") / "subject.yaml"
+            if not manifest.exists():
+                continue
+            entry = next((t for t in yaml.safe_load(manifest.read_text())["trials"] if t["id"] == truth["trial"]),
+                         None)
+            if entry and {"c3d", "controller_log"} <= set(entry["files"]):
+                out.append(pytest.param(manifest.parent, entry, truth, id=f"{raw.parent.name}-{path.stem}"))
+    return out or [pytest.param(None, None, None, marks=pytest.mark.skip(reason="no simulated C3D trials"))]
+
+
+@pytest.mark.parametrize(("folder", "entry", "truth"), _simulated_marker_trials())
+def test_simulated_joint_angle_refinement_removes_the_heel_strike_bias(folder, entry, truth):
+    """raw/AMP01 disc_01, cont_01 (and the tiny copies): heel strikes are ~7 ms off, the angle < 1 ms."""
+    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.events import identify_prosthetic_belt
+    from gaitstats.io.c3d import read_c3d
+    from gaitstats.io.controller import read_controller_log
+    from gaitstats.io.treadmill import belts_from_c3d
+    from gaitstats.pipeline import _belt_strikes, _controller_detections
+
+    c3d = read_c3d(folder / entry["files"]["c3d"])
+    log = read_controller_log(folder / entry["files"]["controller_log"])
+    mass = __import__("yaml").safe_load((folder / "subject.yaml").read_text())["mass_kg"]
+    # default event settings (20 Hz GRF filter, 10 % BW toe-off), as config/config.yaml
+    strikes = _belt_strikes(belts_from_c3d(c3d), body_weight_N=mass * 9.80665, config={})
+    heel = identify_prosthetic_belt(_controller_detections(log), strikes).alignment.offset_s
+    true = truth["controller"]["time_offset_s"]
+    assert 0.003 < heel - true < 0.012                     # the bias this refinement removes
+
+    from gaitstats.kinematics import ankle_angle_from_c3d
+
+    time, angle = ankle_angle_from_c3d(c3d, truth["prosthetic_side"])
+    fit = refine_offset_by_signal(log.time_s, log.data["ankle_angle_rad"].to_numpy(), time, angle,
+                                  initial_offset_s=heel, source=entry["id"])
+    assert fit.offset_s == pytest.approx(true, abs=1e-3)
+    assert fit.residual_rms < np.deg2rad(0.1) and fit.scale == pytest.approx(1.0, abs=0.01)

@@ -4,14 +4,20 @@ The two systems run on their own clocks.  The offset follows the raw-data format
 (``measurements.time_offset_s``, docs/raw-data.md §2): **controller time minus C3D time for
 the same instant**, so ``t_c3d = t_controller - offset_s``.
 
-Two ways to estimate it:
+Three ways to estimate it:
 
 * :func:`offset_from_sync` -- a sync pulse in the C3D marking controller instants: its rising
   edges are matched with those instants on the controller clock (one pulse is enough);
 * :func:`estimate_clock_offset` -- matched gait events, typically the controller's
-  heel-sensor rising edges against the load onsets of the belt under the prosthetic foot.
+  heel-sensor rising edges against the load onsets of the belt under the prosthetic foot;
+* :func:`refine_offset_by_signal` -- refines an offset (typically the heel-strike one)
+  within a few tens of ms by least-squares matching of one signal recorded on both clocks,
+  the controller's ankle angle against the ankle angle of the C3D markers
+  (:mod:`gaitstats.kinematics`).  Heel strikes carry the controller's detection latency
+  (about 10 ms plus up to one sample) minus the lag of the belt's load onset, so their
+  offset is typically 5-10 ms off; the angle match has no such bias.
 
-Both search all offsets (a vote over every pairwise difference of the two event trains,
+The first two search all offsets (a vote over every pairwise difference of the two event trains,
 i.e. a cross-correlation of the trains with a box kernel of width twice the match
 tolerance), refine the best candidates by matching events one to one and taking the
 median of the matched differences, and report the residuals.  A constant delay between
@@ -22,14 +28,15 @@ becomes part of the offset; clock drift is not modelled, it shows up in the resi
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
 
-__all__ = ["ClockAlignment", "estimate_clock_offset", "offset_from_sync", "sync_rising_edges"]
+__all__ = ["ClockAlignment", "SignalAlignment", "estimate_clock_offset", "offset_from_sync",
+           "refine_offset_by_signal", "sync_rising_edges"]
 
 #: Refinement passes (match, take the median difference, match again).
 _REFINE_PASSES = 4
@@ -341,3 +348,231 @@ def offset_from_sync(controller_edges_s, c3d_time_s, c3d_sync, *,
     return estimate_clock_offset(controller, c3d, match_tolerance_s=match_tolerance_s,
                                  min_matched=1, max_residual_rms_s=max_residual_rms_s,
                                  method="sync", source=source)
+
+
+@dataclass(frozen=True)
+class SignalAlignment:
+    """A clock offset refined by matching one signal recorded on both clocks.
+
+    Attributes
+    ----------
+    offset_s : float
+        Controller time minus capture (C3D) time for the same instant, s.
+    initial_offset_s : float
+        The offset the search started from (e.g. the heel-strike fit), s.
+    residual_rms : float
+        RMS of ``capture - (bias + scale * controller)`` at ``offset_s``, in the unit of
+        the signals (rad for joint angles).
+    r_squared : float
+        Fraction of the capture signal's variance the fit explains.
+    scale, bias : float
+        The fitted ``capture ~ bias + scale * controller`` (``scale`` is 1 when the scale
+        is not fitted).  ``bias`` absorbs marker placement.
+    n_samples : int
+        Capture samples used (finite in both signals and overlapping at every offset tried).
+    method : str
+        Label, ``"joint angle"`` by default.
+    search_s, step_s : float
+        Half-width of the searched window and the grid step, s.
+    cost : pandas.DataFrame
+        ``offset_s`` and ``residual_rms`` on the search grid.
+    """
+
+    offset_s: float
+    initial_offset_s: float
+    residual_rms: float
+    r_squared: float
+    scale: float
+    bias: float
+    n_samples: int
+    method: str
+    search_s: float
+    step_s: float
+    cost: pd.DataFrame = field(repr=False)
+
+    @property
+    def shift_s(self) -> float:
+        """``offset_s - initial_offset_s``, s."""
+        return self.offset_s - self.initial_offset_s
+
+    def to_c3d_time(self, controller_time_s):
+        """Convert controller times to the capture clock, s."""
+        return np.asarray(controller_time_s, dtype=float) - self.offset_s
+
+    def to_controller_time(self, c3d_time_s):
+        """Convert capture times to the controller clock, s."""
+        return np.asarray(c3d_time_s, dtype=float) + self.offset_s
+
+
+def _series(time_s, signal, what, source):
+    time_s = np.asarray(time_s, dtype=float).ravel()
+    signal = np.asarray(signal, dtype=float).ravel()
+    if time_s.shape != signal.shape:
+        raise GaitDataError(f"{source}: {what} time ({time_s.size}) and signal ({signal.size}) differ in length.")
+    if time_s.size < 2 or not np.isfinite(time_s).all() or not np.all(np.diff(time_s) > 0):
+        raise GaitDataError(f"{source}: {what} time must be finite and strictly increasing, with at least "
+                            "2 samples.")
+    return time_s, signal
+
+
+def _affine_fit(x, y, fit_scale):
+    """Least-squares ``y ~ bias + scale * x``; returns bias, scale, residual."""
+    if fit_scale:
+        xc = x - x.mean()
+        sxx = float(xc @ xc)
+        scale = float(xc @ (y - y.mean())) / sxx if sxx > 0 else 0.0
+    else:
+        scale = 1.0
+    bias = float(np.mean(y - scale * x))
+    return bias, scale, y - bias - scale * x
+
+
+def refine_offset_by_signal(
+    controller_time_s,
+    controller_signal,
+    capture_time_s,
+    capture_signal,
+    *,
+    initial_offset_s: float,
+    search_s: float = 0.02,
+    step_s: float | None = None,
+    fit_scale: bool = True,
+    scale_range: tuple[float, float] = (0.5, 2.0),
+    min_samples: int = 100,
+    min_r_squared: float = 0.5,
+    min_contrast: float = 1.05,
+    method: str = "joint angle",
+    source: str = "trial",
+) -> SignalAlignment:
+    """Refine a clock offset by least-squares matching of one signal seen by both clocks.
+
+    For each candidate offset ``o`` within ``initial_offset_s +- search_s`` the controller
+    signal is linearly interpolated at ``capture_time_s + o`` (its own clock) and the
+    capture signal is fitted as ``bias + scale * controller`` by least squares; the cost is
+    the residual mean square.  The constant ``bias`` (marker placement) and the ``scale``
+    (near 1: marker-based versus encoder angle) do not move the minimum.  The grid minimum
+    is refined to a fraction of a step by a parabola through it and its two neighbours.
+
+    Parameters
+    ----------
+    controller_time_s, controller_signal : array_like, shape (n,)
+        Controller clock, s (strictly increasing), and the signal (e.g. the logged ankle
+        angle, rad).  NaN samples are skipped.
+    capture_time_s, capture_signal : array_like, shape (m,)
+        Capture clock, s, and the same signal measured there (e.g.
+        :func:`gaitstats.kinematics.ankle_angle_from_c3d`), same unit.  NaN (marker gaps)
+        are skipped.
+    initial_offset_s : float
+        Starting offset, controller time minus capture time, s.
+    search_s : float, optional
+        Half-width of the searched window, s.
+    step_s : float, optional
+        Grid step, s.  Default: a quarter of the shorter median sample interval.
+    fit_scale : bool, optional
+        Fit ``scale`` (True) or fix it at 1 (False, only a constant difference).
+    scale_range : (float, float), optional
+        Accepted fitted scale; outside it (e.g. negative: opposite sign conventions) the
+        signals are taken not to match.
+    min_samples : int, optional
+        Fewest capture samples that must overlap the controller signal at every offset.
+    min_r_squared : float, optional
+        Smallest accepted fraction of explained variance at the best offset.
+    min_contrast : float, optional
+        The cost at both ends of the window must be at least this multiple of the minimum.
+    method : str, optional
+        Label stored in the result.
+    source : str, optional
+        Trial name for messages.
+
+    Returns
+    -------
+    SignalAlignment
+        ``offset_s`` (controller time - capture time), the residual RMS in the unit of the
+        signals, the fitted scale and bias, the samples used and the cost on the grid.
+
+    Raises
+    ------
+    GaitDataError
+        Too few overlapping samples; the minimum lies at an edge of the window or barely
+        stands out (no clear minimum); the fit explains less than ``min_r_squared`` of the
+        capture signal or needs a scale outside ``scale_range``.  Each message says what
+        was found.
+    """
+    tc, xc = _series(controller_time_s, controller_signal, "controller", source)
+    tp, yp = _series(capture_time_s, capture_signal, "capture", source)
+    if not search_s > 0:
+        raise GaitDataError(f"{source}: search_s must be positive; got {search_s}.")
+    if step_s is None:
+        step_s = 0.25 * min(float(np.median(np.diff(tc))), float(np.median(np.diff(tp))))
+    if not step_s > 0 or search_s / step_s < 2:
+        raise GaitDataError(f"{source}: step_s = {step_s} s leaves fewer than 5 offsets in the "
+                            f"±{search_s} s window; use a smaller step.")
+    half = int(np.ceil(search_s / step_s - 1e-9))
+    grid = float(initial_offset_s) + step_s * np.arange(-half, half + 1)
+    window = f"{grid[0]:.4f} .. {grid[-1]:.4f} s"
+    inside = np.isfinite(yp) & (tp + grid[0] >= tc[0]) & (tp + grid[-1] <= tc[-1])
+    t_used = tp[inside]
+    X = np.interp(t_used[None, :] + grid[:, None], tc, xc)   # NaN in the controller signal spreads
+    finite = np.isfinite(X).all(axis=0)
+    X, y, t_used = X[:, finite], yp[inside][finite], t_used[finite]
+    n = int(y.size)
+    if n < min_samples:
+        raise GaitDataError(
+            f"{source}: cannot refine the clock offset by the {method}: only {n} capture samples are "
+            f"finite in both signals and inside the controller log at every offset of {window} "
+            f"(need {min_samples}; {int(np.isfinite(yp).sum())} of {yp.size} capture samples are finite). "
+            "Check the markers and that the log covers the capture."
+        )
+    y0 = y - y.mean()
+    var_y = float(y0 @ y0) / n
+    if not var_y > 0:
+        raise GaitDataError(f"{source}: the capture {method} is constant; nothing to match.")
+    Xc = X - X.mean(axis=1, keepdims=True)
+    if fit_scale:
+        sxx = np.einsum("ij,ij->i", Xc, Xc) / n
+        sxy = Xc @ y0 / n
+        cost = np.where(sxx > 0, var_y - sxy ** 2 / np.where(sxx > 0, sxx, 1.0), var_y)
+    else:
+        diff = y0[None, :] - Xc
+        cost = np.einsum("ij,ij->i", diff, diff) / n
+    cost = np.maximum(cost, 0.0)
+    table = pd.DataFrame({"offset_s": grid, "residual_rms": np.sqrt(cost)})
+    k = int(np.argmin(cost))
+    if k in (0, grid.size - 1):
+        raise GaitDataError(
+            f"{source}: no clear minimum of the {method} fit inside {window} (±{search_s * 1e3:g} ms around "
+            f"the initial offset {initial_offset_s:.4f} s): the best fit is at the edge, {grid[k]:.4f} s. "
+            "The initial offset is more than search_s off, or the signals are not the same motion."
+        )
+    edge = min(cost[0], cost[-1])
+    if edge < min_contrast * cost[k]:
+        raise GaitDataError(
+            f"{source}: no clear minimum of the {method} fit inside {window}: the residual RMS is "
+            f"{np.sqrt(cost[k]):.3g} at best and {np.sqrt(edge):.3g} at the window edge (the mean square must "
+            f"rise {min_contrast:g}-fold). The signals are too noisy or do not match."
+        )
+    below, centre, above = cost[k - 1], cost[k], cost[k + 1]
+    curvature = below - 2.0 * centre + above
+    delta = 0.5 * (below - above) / curvature if curvature > 0 else 0.0
+    offset = float(grid[k] + np.clip(delta, -0.5, 0.5) * step_s)
+    x = np.interp(t_used + offset, tc, xc)
+    bias, scale, residual = _affine_fit(x, y, fit_scale)
+    rms = float(np.sqrt(np.mean(residual ** 2)))
+    r_squared = float(1.0 - np.mean(residual ** 2) / var_y)
+    if fit_scale and not scale_range[0] <= scale <= scale_range[1]:
+        raise GaitDataError(
+            f"{source}: the {method} on the two clocks do not match: the best fit needs capture = "
+            f"{bias:.3g} + {scale:.3g} x controller (accepted scale {scale_range[0]:g} .. {scale_range[1]:g}). "
+            "Opposite sign conventions, wrong side or wrong unit?"
+        )
+    if r_squared < min_r_squared:
+        raise GaitDataError(
+            f"{source}: the {method} on the two clocks do not match: at the best offset {offset:.4f} s the "
+            f"fit explains {r_squared:.1%} of the capture signal's variance (need {min_r_squared:.0%}); "
+            f"residual RMS {rms:.3g}."
+        )
+    return SignalAlignment(
+        offset_s=offset, initial_offset_s=float(initial_offset_s), residual_rms=rms, r_squared=r_squared,
+        scale=float(scale), bias=float(bias), n_samples=n, method=method, search_s=float(search_s),
+        step_s=float(step_s), cost=table,
+    )
