@@ -22,10 +22,10 @@ What limits the recovery (measured on these trials and over 65 further simulator
   doubles the spread of the estimate across seeds (discrete 0.0017 -> 0.0032 per cycle)
   and is what moved disc_01 to -0.0385 [-0.0422, -0.0349], just missing -0.0428.
 
-The tests with the offset the pipeline estimates are marked ``xfail(strict=True)`` until
-the clock alignment in ``gaitstats.pipeline.ingest_trial`` is fixed (that is not in the
-toe-off layer).  Once it is fixed they pass, and then fail as XPASS as a reminder to
-remove the marker.  The same pipeline run with the true offset checks every later step.
+Without a sync pulse the pipeline now refines the heel-strike offset by matching the
+controller's ankle angle against the marker ankle angle (``gaitstats.alignment.
+refine_offset_by_signal``), which removes that bias; with a sync pulse the pulse offset is
+used as exact.  The same pipeline run with the true offset checks every later step.
 """
 
 from __future__ import annotations
@@ -48,9 +48,6 @@ TRIALS = ("disc_01", "cont_01")
 RATE_TOLERANCE_PER_CYCLE = 0.006
 #: Largest accepted clock-offset error, s (the sync pulse gives 0.02 ms, heel strikes 7 ms).
 OFFSET_TOLERANCE_S = 0.001
-
-ALIGNMENT_BIAS = ("without a sync pulse, ingest_trial's controller-to-capture offset is about 7 ms too "
-                  "large: heel-strike matching carries the controller's detection latency")
 
 
 def _downstream(subject, trial, config, signals, grf, report):
@@ -93,19 +90,14 @@ def _check_recovery(summary, truth):
     assert abs(estimate - rate) <= RATE_TOLERANCE_PER_CYCLE, f"estimate {estimate:.4f} vs true {rate}"
 
 
-def _xfail_alignment(trial_id, *, only=None):
-    marks = [] if only not in (None, trial_id) else [pytest.mark.xfail(strict=True, reason=ALIGNMENT_BIAS)]
-    return pytest.param(trial_id, marks=marks)
-
-
-@pytest.mark.parametrize("trial_id", [_xfail_alignment("disc_01"), "cont_01"])   # cont_01: sync pulse, exact
+@pytest.mark.parametrize("trial_id", ["disc_01", "cont_01"])   # cont_01: sync pulse; disc_01: heel strikes + ankle angle
 def test_clock_offset_matches_truth(runs, trial_id):
     run = runs[trial_id]
     found, true = run["report"]["time_offset_s"], run["truth"]["controller"]["time_offset_s"]
     assert found == pytest.approx(true, abs=OFFSET_TOLERANCE_S), f"offset error {(found - true) * 1e3:.2f} ms"
 
 
-@pytest.mark.parametrize("trial_id", [_xfail_alignment("disc_01", only="disc_01"), "cont_01"])
+@pytest.mark.parametrize("trial_id", ["disc_01", "cont_01"])
 def test_pipeline_recovers_true_rate(runs, trial_id):
     """The real pipeline, clock offset as it estimates it."""
     _check_recovery(runs[trial_id]["as_run"], runs[trial_id]["truth"])

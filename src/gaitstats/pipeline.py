@@ -178,6 +178,43 @@ def _prosthetic_belt_from_events(c3d, strikes: Mapping[str, np.ndarray], side: s
     return max(scores, key=scores.get)
 
 
+def _refine_offset_by_ankle_angle(log, c3d, subject: Subject, initial_offset_s: float, source: str,
+                                  report: dict, config: Mapping) -> float:
+    """Refine the heel-strike clock offset by matching the logged and the marker ankle angle.
+
+    Heel strikes carry the controller's detection latency (about 10 ms plus up to one
+    sample) minus the lag of the belt's load onset, so their offset is typically 5-10 ms
+    too large; the least-squares match of the two ankle angles (within +-20 ms, insensitive
+    to a constant marker-placement difference) has no such bias.  Returns the offset to
+    use; keeps the heel-strike offset, with a report warning, when the markers or the fit
+    do not allow the refinement.  Settings: config ``alignment.joint_angle`` (keyword
+    arguments of :func:`gaitstats.alignment.refine_offset_by_signal`, e.g. ``search_s``).
+    """
+    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.kinematics import ankle_angle_from_c3d
+
+    if "ankle" not in log.joints or subject.device_side not in ("left", "right"):
+        return initial_offset_s
+    try:
+        time, angle = ankle_angle_from_c3d(c3d, subject.device_side)
+        fit = refine_offset_by_signal(log.time_s, log.data["ankle_angle_rad"].to_numpy(dtype=float), time, angle,
+                                      initial_offset_s=initial_offset_s, source=source,
+                                      **(config.get("alignment") or {}).get("joint_angle", {}))
+    except GaitDataError as err:
+        report["warnings"].append(f"clock offset kept from the heel strikes, not refined by the ankle angle: {err}")
+        return initial_offset_s
+    report.update(offset_method="heel strikes + joint angle",
+                  time_offset_heel_strikes_s=float(initial_offset_s),
+                  time_offset_joint_angle_s=float(fit.offset_s),
+                  offset_refinement_s=float(fit.shift_s),
+                  joint_angle_residual_rms_rad=float(fit.residual_rms),
+                  joint_angle_r_squared=float(fit.r_squared),
+                  joint_angle_scale=float(fit.scale),
+                  joint_angle_bias_rad=float(fit.bias),
+                  joint_angle_n_samples=int(fit.n_samples))
+    return float(fit.offset_s)
+
+
 def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     """Read every raw file of a trial and put them on one clock, in SI units.
 
@@ -271,6 +308,9 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         offset = known if known is not None else ident.alignment.offset_s
         report.setdefault("offset_method", "manifest" if trial.measurements.get("time_offset_s") is not None
                           else "heel strikes")
+        if known is None and c3d is not None and c3d.markers:
+            # no sync pulse and no manifest offset: remove the heel-strike bias with the ankle angle
+            offset = _refine_offset_by_ankle_angle(log, c3d, subject, offset, source, report, config)
         report.update(time_offset_s=float(offset), prosthetic_belt=ident.belt,
                       alignment_residual_rms_s=float(ident.alignment.residual_rms_s),
                       alignment_residual_max_s=float(ident.alignment.residual_max_s),
