@@ -86,7 +86,3 @@ slopes:                          # chapter 4
     ankle_tuned: [[0.00, 2.50, -5.00, 0.00], [0.00, 0.50, -7.50, 0.00], [0.00, -2.00, -10.00, 2.00], [4.00, -2.00, -10.00, 4.00], [8.00, -2.00, -10.00, 8.00]]
     knee_optimized: [[8.90, 10.36, 30.00], [13.32, 14.21, 26.00], [10.26, 5.83, 13.86], [23.52, 15.80, 20.17], [36.00, 24.61, 20.00]]
     knee_tuned: [[11.97, 10.26, 16.33], [11.12, 8.04, 13.86], [10.26, 8.00, 13.86], [11.12, 8.04, 13.85], [11.97, 10.26, 13.85]]
-  state_bounds:                  # interpretation (section 2.2.1, fig. 2.2): flat-foot and heel-off earlier,
-    flat_foot: {at_level: 0.13, per_deg: -0.003}   # toe-off later as the slope goes from down- to upslope
-    heel_off: {at_level: 0.40, per_deg: -0.004}
-    toe_off: {at_level: 0.63, per_deg: 0.002}

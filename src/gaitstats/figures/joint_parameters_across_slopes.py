@@ -8,9 +8,9 @@ constant terms after it (eq. 4.1-4.2).  By default the functions are per kg of b
 mass and untuned (``alpha = beta = 1``, ``gamma = 0``), as the optimization produced
 them; given ``mass_kg`` they are the tuned functions of section 4.5 for that mass.
 
-The toe-off phase moves with slope (0.63 + 0.002 psi) following the package's reading
-of section 2.2.1 (see :func:`gaitstats.controller.slope_state_bounds`); the thesis gives
-no number for it.
+The controller's states end at the same phases (0.13, 0.40, 0.63) on every slope
+(:func:`gaitstats.controller.slope_state_bounds`; section 4.7 names slope-dependent toe-off
+timing as future work).
 """
 
 from __future__ import annotations
