@@ -133,8 +133,10 @@ def test_csv_is_delegated_to_layout_inspect_table(capsys):
     code, out, err = _inspect(capsys, path, "--json")
     assert (code, err) == (0, "")
     info = json.loads(out)
+    events = info.pop("detected_events")        # added by inspect on top of the table summary
     assert info == json.loads(json.dumps(inspect_table(path), default=str))
     assert info["kind"] == "controller_log"
+    assert events["clock"] == "controller"
 
 
 def test_unknown_file_exits_1_with_one_line(tmp_path, capsys):
@@ -150,3 +152,24 @@ def test_missing_c3d_exits_1_with_one_line(tmp_path, capsys):
     code, out, err = _inspect(capsys, tmp_path / "nothere.c3d")
     assert (code, out) == (1, "")
     assert err.splitlines() == [f"error: {tmp_path / 'nothere.c3d'}: no such file (expected a C3D file)."]
+
+
+def test_inspect_of_a_treadmill_csv_shows_detected_events_matching_the_truth(capsys):
+    """Belt 2 carries the right foot in the demo data: its toe-offs are the truth's (10 % BW rule)."""
+    root = Path(__file__).resolve().parents[1]
+    csv = root / "raw" / "AMP01" / "treadmill" / "ampro_p05.csv.gz"
+    truth = json.loads((root / "tests" / "data" / "truth" / "AMP01" / "ampro_p05.json").read_text())
+    assert main(["inspect", str(csv), "--json", "--body-mass-kg", "66"]) == 0
+    events = json.loads(capsys.readouterr().out)["detected_events"]["belt2"]
+    true_offs = np.array(truth["events"]["right"]["toe_off_s"])
+    found = np.array(events["toe_off"])
+    nearest = np.min(np.abs(found[:, None] - true_offs[None, :]), axis=1)
+    assert np.all(nearest < 0.005)   # within 5 ms: the 20 Hz filter and 1 kHz sampling
+
+
+def test_inspect_of_a_controller_log_lists_heel_strikes_and_toe_offs(capsys):
+    root = Path(__file__).resolve().parents[1]
+    log = root / "raw" / "AB01" / "controller" / "set_A.csv.gz"
+    assert main(["inspect", str(log), "--json"]) == 0
+    events = json.loads(capsys.readouterr().out)["detected_events"]
+    assert len(events["heel_strike_s"]) >= 20 and len(events["toe_off_s"]) >= 20

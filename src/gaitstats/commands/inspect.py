@@ -228,6 +228,38 @@ def _print_text(summary):
           + ", ".join(f"{e['context']}:{e['label']} {e['time_s']} s" for e in summary["events"]))
 
 
+def _table_events(path, kind, *, body_mass_kg=None):
+    """Detected gait events of a CSV raw file: controller heel strikes / toe-offs, or belt events."""
+    import numpy as np
+
+    from gaitstats.events import STANDARD_GRAVITY_M_S2, belt_events, controller_events, estimate_body_weight_N
+    from gaitstats.filtering import butterworth_lowpass
+    from gaitstats.validation import read_trial_file
+
+    if kind == "controller_log":
+        log = read_trial_file(kind, path)
+        strikes = controller_events(log.time_s, log.heel_contact, source=str(path))
+        state = log.data["state"].to_numpy()
+        swing = np.flatnonzero((state[1:] == 0) & (state[:-1] != 0)) + 1
+        return {"clock": "controller", "heel_strike_s": [round(float(t), 4) for t in strikes["time_s"]],
+                "toe_off_s": [round(float(t), 4) for t in log.time_s[swing]],
+                "rule": "heel strike: heel-sensor rising edge; toe-off: state changes to 0 (swing)"}
+    if kind == "treadmill":
+        grf = read_trial_file(kind, path)
+        weight = (body_mass_kg * STANDARD_GRAVITY_M_S2 if body_mass_kg
+                  else estimate_body_weight_N(grf.time_s, [b.vertical_N for b in grf.belts]))
+        out = {"body_weight_N": round(float(weight), 1),
+               "rule": "heel strike: load onset (20 N); toe-off: vertical GRF < 10 % body weight, after a 20 Hz "
+                       "zero-lag low-pass"}
+        for belt in grf.belts:
+            fz = butterworth_lowpass(belt.vertical_N, sampling_rate_hz=grf.rate_hz_measured, cutoff_hz=20.0)
+            ev = belt_events(grf.time_s, fz, body_weight_N=weight, belt=belt.name)
+            out[belt.name] = {k: [round(float(t), 4) for t in ev.loc[ev["kind"] == k, "time_s"]]
+                              for k in ("heel_strike", "toe_off")}
+        return out
+    return None
+
+
 def run(args):
     """Print the summary of ``args.file``; return the exit code."""
     path = Path(args.file)
@@ -246,6 +278,7 @@ def run(args):
         raise GaitDataError(f"{path}: unknown file kind (expected a .c3d file or a table that "
                             "gaitstats.layout recognises).")
     result = inspect_table(path)
+    result["detected_events"] = _table_events(path, result["kind"], body_mass_kg=args.body_mass_kg)
     if args.json:
         print(json.dumps(result, indent=2, default=str))
     else:
