@@ -134,15 +134,14 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
 
     The clean run is the session's shared run in another folder, so this also shows that two
-    runs give byte-identical tables and JSON.  To keep the suite short the interrupted run
-    builds the brace study's table only (27 jobs).  After a SIGKILL, Snakemake's lock stays
-    behind: `snakemake --unlock` first, as README says.
+    runs give byte-identical tables, JSON and figure data (the CSV behind each figure; PDF and
+    PNG bytes are not compared).  After a SIGKILL, Snakemake's lock stays behind:
+    `snakemake --unlock` first, as README says.
     """
     clean, _ = run
     work = _copy_workflow(tmp_path / "wf", TINY)
-    target = "results/metrics/brace.csv"
     env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.Popen([str(SNAKEMAKE), "--cores", "2", target], cwd=work, env=env,
+    proc = subprocess.Popen([str(SNAKEMAKE), "--cores", "2"], cwd=work, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         start = time.monotonic()
@@ -156,8 +155,9 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
-    _snakemake(work, "--cores", "2", target)        # the default profile re-runs incomplete jobs
-    resumed = _result_files(work / "results")
-    reference = _result_files(clean / "results")
-    assert target.removeprefix("results/") in resumed
-    assert {name: resumed[name] == reference.get(name) for name in resumed} == {name: True for name in resumed}
+    _snakemake(work, "--cores", "2")        # the default profile re-runs incomplete jobs
+    compared = (".csv", ".gz", ".json", ".txt")
+    resumed = {k: v for k, v in _result_files(work / "results").items() if k.endswith(compared)}
+    reference = {k: v for k, v in _result_files(clean / "results").items() if k.endswith(compared)}
+    assert sorted(resumed) == sorted(reference)
+    assert [name for name in resumed if resumed[name] != reference[name]] == []
