@@ -26,7 +26,8 @@ def write_table(table: pd.DataFrame, path: Path) -> None:
     data = text.encode("utf-8")
     if path.name.endswith(".gz"):
         buffer = io.BytesIO()
-        with gzip.GzipFile(filename="", mode="wb", fileobj=buffer, mtime=0) as gz:
+        # level 1: intermediate tables are written and read once per job; speed matters more than size
+        with gzip.GzipFile(filename="", mode="wb", fileobj=buffer, mtime=0, compresslevel=1) as gz:
             gz.write(data)
         data = buffer.getvalue()
     path.write_bytes(data)

@@ -1,0 +1,599 @@
+"""Performance figures of the whole workflow, each a ratio of two times measured in the same run.
+
+Run from the project root, in the project's environment::
+
+    .venv/bin/python benchmarks/bench_pipeline.py --quick             # tiny data, ~10 min
+    .venv/bin/python benchmarks/bench_pipeline.py --out bench.json    # demo raw/, 10/30/100 brace participants
+    .venv/bin/python benchmarks/bench_pipeline.py --scaling 10 30     # what fits in the time you have
+
+Every Snakemake run happens in a fresh folder under ``--work`` (default: a temporary
+folder), never in the project itself: Snakefile, workflow/, profiles/, config/ and
+src/gaitstats/schemas are copied as a user's clone holds them, with the raw folder as
+``raw/`` (the logic of ``tests/conftest.copy_workflow``).  With ``--quick`` the raw folder
+is ``tests/data/raw`` and, as in the tests, the continuous-vs-discrete study uses all
+usable cycles.
+
+What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
+
+1. ``cold``: wall time of ``snakemake --cores 2`` on a fresh copy of the raw folder, over
+   the *input floor*: the wall time of one Python process (start-up and imports
+   included) that reads every raw file.  Two floors are timed: ``plain`` (``ezc3d.c3d``
+   and ``pandas.read_csv``, no checks) and ``readers`` (the project's readers via
+   ``gaitstats.validation.read_trial_file``, with the checks validation runs).  The goal
+   [<= 5x] is judged against ``readers``.  Where the time goes: per rule, the number of
+   jobs, total and mean wall time, from two sources -- the job script's process (sampled,
+   below) and the Snakemake log (``[date]`` ... ``jobid: N`` ... ``Finished jobid: N``;
+   1 s resolution, includes Snakemake's own per-job work).  The per-job fixed overhead is
+   timed separately: ``python -c pass``, ``python -c "import gaitstats.pipeline, pandas,
+   scipy.signal"``, the import line of each job script, and a null workflow (a rule whose
+   script does nothing, run for 1 and for 11 jobs) whose difference / 10 is Snakemake's
+   whole cost per script job; the null script also reports how long after its process
+   started its first line ran (interpreter + Snakemake preamble).
+2. ``incremental``: after the cold run, one brace subject is copied under a new id
+   (``subject.yaml`` ``id`` edited) and the workflow re-run; the jobs that ran (from the
+   log) are listed and checked against what may run (that subject's validation and
+   per-trial jobs, and the brace group jobs: study metrics, stats, the brace figure, the
+   methods/provenance record, ``all``).  Wall time / cold wall time [<= 0.25].
+3. ``scaling``: brace-only raw folders written by
+   ``gaitstats.simulate.brace.write_brace_study(..., walking_s=60)`` for N participants
+   (10, 30, 100; ``--quick``: 3, 6, 12), run cold with ``--cores 2``.  Wall time of the
+   largest over the smallest [<= N ratio, i.e. at most linear], and the peak memory of
+   any one job at each N [flat: largest / smallest <= 1.5].
+4. ``cores``: the cold run with ``--cores 1`` on another fresh copy; speed-up =
+   wall(1) / wall(2) [>= 1.7].
+5. ``kantz``: the JSON of ``benchmarks/bench_kantz.py`` (``--quick``: N = 1e3, 1e4).
+
+Per-job memory and time: Snakemake 9 has no ``--stats``, and ``benchmark:`` /
+``--benchmark-extended`` need the directive in the rules, so a thread samples the
+process tree of the ``snakemake`` process every ``--sample-s`` (0.05 s) with psutil.
+A job's script runs as ``python .snakemake/scripts/tmpXXXX.<script>.py``; its peak RSS is
+the kernel's high-water mark ``VmHWM`` from ``/proc/<pid>/status`` at the last sample
+(exact unless the peak happened in the last interval before exit), its wall time is
+last-seen minus the process start time from ``/proc/<pid>/stat`` (+- one interval).  Jobs are grouped by script
+name (all figure rules share ``render_figure``).  The sampler costs ~1-3 % of one core.
+
+Noise: the machine may be shared.  Each run also records the CPU time of its children
+(user + system, from ``resource.getrusage(RUSAGE_CHILDREN)``) and the 1-minute load
+average before and after, so a ratio that is off because of contention can be told from
+one that is off because of the workflow.  Prints one JSON document (and writes it to
+``--out``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import json
+import os
+import platform
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from collections import defaultdict
+from pathlib import Path
+
+import psutil
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+DEMO_RAW = ROOT / "raw"
+TINY_RAW = ROOT / "tests" / "data" / "raw"
+PYTHON = Path(sys.executable)
+SNAKEMAKE = PYTHON.with_name("snakemake")
+GOALS = {"cold_over_floor": 5.0, "incremental_over_cold": 0.25, "cores_speedup": 1.7, "job_peak_rss_growth": 1.5}
+SCRIPT_RE = re.compile(r"\.snakemake/scripts/tmp[^/.]+\.(\w+)\.py")
+
+
+# --------------------------------------------------------------------------- machine
+
+def machine_info() -> dict:
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    versions = {}
+    for name in ("numpy", "pandas", "scipy", "ezc3d", "snakemake"):
+        try:
+            versions[name] = __import__(name).__version__
+        except Exception:  # noqa: BLE001 - informational only
+            versions[name] = None
+    return {
+        "date": dt.datetime.now().astimezone().isoformat(timespec="seconds"),
+        "cpu_model": model,
+        "logical_cpus": os.cpu_count(),
+        "cpus_available": len(os.sched_getaffinity(0)),
+        "ram_gb": round(psutil.virtual_memory().total / 2**30, 1),
+        "python": platform.python_version(),
+        "platform": platform.platform(),
+        "load_average_at_start": os.getloadavg(),
+        "versions": versions,
+    }
+
+
+# --------------------------------------------------------------------------- work folders
+
+def copy_workflow(dest: Path, raw: Path, *, all_cycles: bool) -> Path:
+    """A user's clone in ``dest``: as tests/conftest.copy_workflow, with ``raw`` as raw/."""
+    dest.mkdir(parents=True, exist_ok=True)
+    ignore = shutil.ignore_patterns("__pycache__", ".snakemake")
+    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
+    shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True, ignore=ignore)
+    shutil.copytree(ROOT / "profiles", dest / "profiles", ignore=ignore)
+    shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
+    shutil.copytree(raw, dest / "raw", ignore=ignore)
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    if all_cycles:
+        config["studies"]["continuous_vs_discrete"]["cycles"] = {"first": 0, "count": None}
+    (dest / "config").mkdir(exist_ok=True)
+    (dest / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
+    return dest
+
+
+def brace_raw(dest: Path, n: int, seed: int = 20240601) -> Path:
+    """A brace-only raw folder with ``n`` simulated participants (60 s walking bouts)."""
+    from gaitstats.simulate.brace import write_brace_study
+
+    write_brace_study(dest, dest.parent / f"{dest.name}_truth", seed=seed, n_participants=n, walking_s=60)
+    return dest
+
+
+# --------------------------------------------------------------------------- sampling
+
+_TICK = os.sysconf("SC_CLK_TCK")
+
+
+def _boot_now() -> float:
+    return time.clock_gettime(time.CLOCK_BOOTTIME)
+
+
+def _start_since_boot(pid: int) -> float:
+    """Process start, s since boot, to one clock tick (psutil's create_time adds a 1-s-resolution btime)."""
+    stat = Path(f"/proc/{pid}/stat").read_text()
+    return int(stat.rsplit(")", 1)[1].split()[19]) / _TICK
+
+
+def _hwm_kb(pid: int) -> int | None:
+    try:
+        for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1])
+    except (OSError, ValueError):
+        return None
+    return None
+
+
+class TreeSampler(threading.Thread):
+    """Samples the descendants of one process: start, last seen and peak RSS of each."""
+
+    def __init__(self, pid: int, interval: float):
+        super().__init__(daemon=True)
+        self.root, self.interval = psutil.Process(pid), interval
+        self.procs: dict[tuple[int, float], dict] = {}
+        self.root_hwm_kb = 0
+        self._halt = threading.Event()
+
+    def run(self) -> None:
+        while not self._halt.is_set():
+            now = _boot_now()
+            try:
+                children = self.root.children(recursive=True)
+                self.root_hwm_kb = max(self.root_hwm_kb, _hwm_kb(self.root.pid) or 0)
+            except psutil.Error:
+                break
+            for proc in children:
+                try:
+                    key = (proc.pid, _start_since_boot(proc.pid))
+                    entry = self.procs.get(key)
+                    if entry is None:
+                        cmd = " ".join(proc.cmdline())
+                        match = SCRIPT_RE.search(cmd)
+                        entry = self.procs[key] = {"script": match.group(1) if match else None,
+                                                   "cmd": cmd[:200], "start": key[1], "hwm_kb": 0}
+                    hwm = _hwm_kb(proc.pid)
+                    if hwm:
+                        entry["hwm_kb"] = max(entry["hwm_kb"], hwm)
+                    entry["last"] = now
+                except (psutil.Error, OSError, IndexError, ValueError):
+                    continue
+            self._halt.wait(self.interval)
+
+    def stop(self) -> None:
+        self._halt.set()
+        self.join()
+
+    def jobs(self) -> list[dict]:
+        """The sampled job-script processes (other processes, e.g. shells, are left out)."""
+        return [
+            {"script": e["script"], "wall_s": max(0.0, e["last"] - e["start"]) + self.interval / 2,
+             "peak_rss_mb": e["hwm_kb"] / 1024}
+            for e in self.procs.values() if e["script"] and "last" in e
+        ]
+
+
+# --------------------------------------------------------------------------- snakemake runs
+
+_TS = re.compile(r"^\[(\w{3} \w{3}\s+\d+ \d\d:\d\d:\d\d \d{4})\]$")
+
+
+def parse_log(path: Path) -> list[dict]:
+    """Jobs of a Snakemake log: rule, jobid, wildcards and wall time (1 s resolution)."""
+    jobs: dict[str, dict] = {}
+    stamp = rule = None
+    for line in path.read_text().splitlines():
+        if m := _TS.match(line):
+            stamp = dt.datetime.strptime(" ".join(m.group(1).split()), "%a %b %d %H:%M:%S %Y")
+        elif m := re.match(r"^(?:local)?rule (\w+):$", line):
+            rule = m.group(1)
+        elif (m := re.match(r"^\s+jobid: (\d+)$", line)) and rule:
+            jobs[m.group(1)] = {"rule": rule, "start": stamp, "wildcards": {}}
+            current = jobs[m.group(1)]
+        elif (m := re.match(r"^\s+wildcards: (.*)$", line)) and rule:
+            current["wildcards"] = dict(kv.split("=", 1) for kv in m.group(1).split(", "))
+        elif m := re.match(r"^Finished jobid: (\d+)", line):
+            job = jobs.get(m.group(1))
+            if job:
+                job["wall_s"] = (stamp - job["start"]).total_seconds()
+            rule = None
+    return [{"jobid": int(k), "rule": v["rule"], "wildcards": v["wildcards"], "log_wall_s": v.get("wall_s")}
+            for k, v in jobs.items()]
+
+
+def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float) -> dict:
+    """One snakemake run in ``work``: wall and CPU time, sampled jobs, parsed log."""
+    env = dict(os.environ, MPLBACKEND="Agg", PATH=f"{PYTHON.parent}{os.pathsep}{os.environ.get('PATH', '')}")
+    logs_before = set((work / ".snakemake" / "log").glob("*.log"))
+    load_before = os.getloadavg()[0]
+    cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    with open(work / f"snakemake_{int(time.time())}.out", "w") as out:
+        proc = subprocess.Popen([str(SNAKEMAKE), *args], cwd=work, env=env, stdout=out, stderr=subprocess.STDOUT)
+        sampler = TreeSampler(proc.pid, sample_s)
+        sampler.start()
+        try:
+            rc = proc.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            rc = proc.wait()
+        wall = time.perf_counter() - start
+        sampler.stop()
+    cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    logs = sorted(set((work / ".snakemake" / "log").glob("*.log")) - logs_before)
+    if rc != 0:
+        raise RuntimeError(f"snakemake {' '.join(args)} in {work} exited {rc}; see {out.name}")
+    return {
+        "args": list(args),
+        "wall_s": wall,
+        "cpu_s": (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime),
+        "snakemake_peak_rss_mb": sampler.root_hwm_kb / 1024,
+        "load_average_1min": [load_before, os.getloadavg()[0]],
+        "sampled": sampler.jobs(),
+        "log": parse_log(logs[-1]) if logs else [],
+    }
+
+
+def summarise(run: dict) -> dict:
+    """Per-rule / per-script totals and means of one run; the raw per-job lists are dropped."""
+    by_script = defaultdict(list)
+    for job in run["sampled"]:
+        by_script[job["script"]].append(job)
+    by_rule = defaultdict(list)
+    for job in run["log"]:
+        if job["log_wall_s"] is not None and job["rule"] != "all":
+            by_rule[job["rule"]].append(job["log_wall_s"])
+    scripts = {
+        name: {"jobs": len(js), "total_s": round(sum(j["wall_s"] for j in js), 2),
+               "mean_s": round(statistics.fmean(j["wall_s"] for j in js), 2),
+               "max_peak_rss_mb": round(max(j["peak_rss_mb"] for j in js), 1)}
+        for name, js in sorted(by_script.items(), key=lambda kv: -sum(j["wall_s"] for j in kv[1]))
+    }
+    rules = {
+        name: {"jobs": len(ts), "total_s": sum(ts), "mean_s": round(statistics.fmean(ts), 2)}
+        for name, ts in sorted(by_rule.items(), key=lambda kv: -sum(kv[1]))
+    }
+    job_total = sum(j["wall_s"] for j in run["sampled"])
+    return {
+        "wall_s": round(run["wall_s"], 2),
+        "cpu_s": round(run["cpu_s"], 2),
+        "jobs": len([j for j in run["log"] if j["rule"] != "all"]),
+        "cpu_utilisation_of_cores": None,  # filled by the caller, who knows the cores
+        "sum_job_script_wall_s": round(job_total, 2),
+        "max_job_peak_rss_mb": round(max((j["peak_rss_mb"] for j in run["sampled"]), default=0.0), 1),
+        "snakemake_process_peak_rss_mb": round(run["snakemake_peak_rss_mb"], 1),
+        "load_average_1min_before_after": [round(x, 2) for x in run["load_average_1min"]],
+        "per_script_sampled": scripts,
+        "per_rule_from_log": rules,
+    }
+
+
+def cold(work: Path, raw: Path, cores: int, opts) -> tuple[dict, dict]:
+    copy_workflow(work, raw, all_cycles=opts.quick)
+    run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+    summary = summarise(run)
+    summary["cpu_utilisation_of_cores"] = round(run["cpu_s"] / (run["wall_s"] * cores), 3)
+    return run, summary
+
+
+# --------------------------------------------------------------------------- input floor
+
+def floor_main(mode: str, raw: str, config_path: str) -> None:
+    """Child process: read every raw file of ``raw`` once (``plain`` or ``readers``); print JSON."""
+    t0 = time.perf_counter()
+    from gaitstats import layout
+
+    config = yaml.safe_load(Path(config_path).read_text())
+    if mode == "plain":
+        import ezc3d
+        import pandas as pd
+    else:
+        from gaitstats.validation import read_trial_file
+    t_imports = time.perf_counter() - t0
+    files = []
+    for subject in layout.find_subjects(Path(raw), studies=config["studies"]):
+        for trial in layout.load_subject(Path(raw), subject, studies=config["studies"]).trials:
+            files += list(trial.files.items())
+    nbytes = 0
+    t1 = time.perf_counter()
+    for kind, path in files:
+        nbytes += Path(path).stat().st_size
+        if mode == "readers":
+            read_trial_file(kind, path, config)
+        elif str(path).endswith(".c3d"):
+            ezc3d.c3d(str(path))
+        else:
+            pd.read_csv(path)
+    print(json.dumps({"files": len(files), "bytes": nbytes, "imports_s": t_imports,
+                      "read_s": time.perf_counter() - t1}))
+
+
+def input_floor(raw: Path, config: Path, repeats: int) -> dict:
+    out = {}
+    for mode in ("plain", "readers"):
+        walls, inner = [], None
+        for _ in range(repeats):
+            start = time.perf_counter()
+            proc = subprocess.run([str(PYTHON), __file__, "--_floor", mode, str(raw), str(config)],
+                                  capture_output=True, text=True, check=True, cwd=ROOT)
+            walls.append(time.perf_counter() - start)
+            inner = json.loads(proc.stdout.strip().splitlines()[-1])
+        out[mode] = {"process_wall_s_best": round(min(walls), 3), "process_wall_s_all": [round(w, 3) for w in walls],
+                     **{k: (round(v, 3) if isinstance(v, float) else v) for k, v in inner.items()}}
+    out["method"] = ("one `python` process per floor, wall time including start-up and imports, best of "
+                     f"{repeats}; plain = ezc3d.c3d + pandas.read_csv, readers = gaitstats.validation.read_trial_file")
+    return out
+
+
+# --------------------------------------------------------------------------- fixed overhead per job
+
+NULL_SNAKEFILE = """
+N = int(open("n.txt").read())
+rule all:
+    input: expand("out/{i}.json", i=range(N))
+rule null:
+    output: "out/{i}.json"
+    script: "null.py"
+"""
+NULL_SCRIPT = """
+import json, os, time
+first_line = time.clock_gettime(time.CLOCK_BOOTTIME)
+start = int(open("/proc/self/stat").read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
+json.dump({"preamble_s": first_line - start}, open(snakemake.output[0], "w"))
+"""
+
+
+def _best_process_time(code: str, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        subprocess.run([str(PYTHON), "-c", code], check=True, cwd=ROOT, capture_output=True)
+        times.append(time.perf_counter() - start)
+    return round(min(times), 3)
+
+
+def script_imports() -> dict[str, str]:
+    """The import lines of each job script of workflow/scripts, as one statement each."""
+    out = {}
+    for path in sorted((ROOT / "workflow" / "scripts").glob("*.py")):
+        lines = [ln for ln in path.read_text().splitlines() if re.match(r"^(from \S+ import [^(]+|import \S+)$", ln)]
+        out[path.stem] = "; ".join(lines)
+    return out
+
+
+def fixed_overhead(work: Path, repeats: int, opts) -> dict:
+    result = {
+        "python_c_pass_s": _best_process_time("pass", repeats),
+        "import_gaitstats_pipeline_pandas_scipy_signal_s":
+            _best_process_time("import gaitstats.pipeline, pandas, scipy.signal", repeats),
+        "import_snakemake_script_preamble_s":
+            _best_process_time("import pickle, snakemake.logging, snakemake.iocontainers", repeats),
+        "script_imports_s": {name: _best_process_time(code, repeats) for name, code in script_imports().items()},
+    }
+    work.mkdir(parents=True, exist_ok=True)
+    (work / "Snakefile").write_text(NULL_SNAKEFILE)
+    (work / "null.py").write_text(NULL_SCRIPT)
+    walls = {}
+    for n in (1, 11):
+        shutil.rmtree(work / "out", ignore_errors=True)
+        (work / "n.txt").write_text(str(n))
+        run = run_snakemake(work, "--cores", "1", sample_s=opts.sample_s,
+                            timeout_s=opts.timeout_s)
+        walls[n] = run["wall_s"]
+    preambles = [json.loads(p.read_text())["preamble_s"] for p in (work / "out").glob("*.json")]
+    result.update({
+        "null_workflow_1_job_s": round(walls[1], 3),
+        "null_workflow_11_jobs_s": round(walls[11], 3),
+        "snakemake_cost_per_script_job_s": round((walls[11] - walls[1]) / 10, 3),
+        "null_script_preamble_s_median": round(statistics.median(preambles), 3),
+    })
+    return result
+
+
+# --------------------------------------------------------------------------- incremental
+
+def add_subject(raw: Path, source: str, new_id: str) -> None:
+    shutil.copytree(raw / source, raw / new_id)
+    manifest = raw / new_id / "subject.yaml"
+    text = manifest.read_text()
+    manifest.write_text(re.sub(rf"(?m)^id: {re.escape(source)}$", f"id: {new_id}", text, count=1))
+
+
+def incremental(work: Path, cold_run: dict, opts) -> dict:
+    raw = work / "raw"
+    brace = sorted(p.parent.name for p in raw.glob("*/subject.yaml")
+                   if "study: brace" in p.read_text())
+    source, new_id = brace[0], "BR99"
+    add_subject(raw, source, new_id)
+    run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+    allowed_group = {"collect_study_metrics": {"study": "brace"}, "compute_stats": {"study": "brace"},
+                     "render_fig5_8_brace_forces_and_migration": {}, "write_methods": {}, "all": {}}
+    ran, unexpected = [], []
+    for job in run["log"]:
+        label = job["rule"] + ("[" + ",".join(f"{k}={v}" for k, v in job["wildcards"].items()) + "]"
+                               if job["wildcards"] else "")
+        ran.append(label)
+        ok = job["wildcards"].get("subject") == new_id or (
+            job["rule"] in allowed_group
+            and all(job["wildcards"].get(k) == v for k, v in allowed_group[job["rule"]].items()))
+        if not ok:
+            unexpected.append(label)
+    summary = summarise(run)
+    ratio = run["wall_s"] / cold_run["wall_s"]
+    return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
+            "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
+            "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
+            "meets_goal": ratio <= GOALS["incremental_over_cold"] and not unexpected,
+            "per_rule_from_log": summary["per_rule_from_log"],
+            "load_average_1min_before_after": summary["load_average_1min_before_after"]}
+
+
+# --------------------------------------------------------------------------- main
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="tiny data (tests/data/raw), scaling 3/6/12")
+    parser.add_argument("--out", type=Path, help="also write the JSON here")
+    parser.add_argument("--scaling", type=int, nargs="*", help="participant counts (default 10 30 100; quick 3 6 12)")
+    parser.add_argument("--skip", nargs="*", default=[], choices=["cold", "incremental", "cores", "scaling", "kantz"],
+                        help="sections to leave out (incremental needs cold; cores needs cold)")
+    parser.add_argument("--work", type=Path, help="folder for the run copies (default: a new temporary folder)")
+    parser.add_argument("--keep", action="store_true", help="keep the work folder")
+    parser.add_argument("--sample-s", type=float, default=0.05, help="process sampling interval, s")
+    parser.add_argument("--timeout-s", type=float, default=3600, help="per snakemake run")
+    parser.add_argument("--repeats", type=int, default=3, help="repeats of the small timings (floor, imports)")
+    parser.add_argument("--_floor", nargs=3, help=argparse.SUPPRESS)
+    opts = parser.parse_args()
+    if opts._floor:
+        floor_main(*opts._floor)
+        return
+
+    raw = TINY_RAW if opts.quick else DEMO_RAW
+    sizes = opts.scaling if opts.scaling is not None else ([3, 6, 12] if opts.quick else [10, 30, 100])
+    base = opts.work or Path(tempfile.mkdtemp(prefix="gaitstats_bench_"))
+    base.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    doc: dict = {"benchmark": "gaitstats workflow", "quick": opts.quick, "raw": str(raw.relative_to(ROOT)),
+                 "machine": machine_info(), "goals": GOALS, "work": str(base)}
+
+    def progress(msg: str) -> None:
+        print(f"[{time.perf_counter() - started:7.1f} s] {msg}", file=sys.stderr, flush=True)
+
+    try:
+        progress("fixed per-job overhead")
+        doc["per_job_overhead"] = fixed_overhead(base / "null", opts.repeats, opts)
+        if "cold" not in opts.skip:
+            progress("input floor")
+            config = base / "config.yaml"
+            cfg = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+            config.write_text(yaml.safe_dump(cfg, sort_keys=False))
+            floor = input_floor(raw, config, opts.repeats)
+            progress("cold run, --cores 2")
+            cold_run, cold_summary = cold(base / "cold_2", raw, 2, opts)
+            fl = floor["readers"]["process_wall_s_best"]
+            doc["cold"] = {
+                "input_floor": floor, "run": cold_summary,
+                "over_floor_readers": round(cold_run["wall_s"] / fl, 2),
+                "over_floor_plain": round(cold_run["wall_s"] / floor["plain"]["process_wall_s_best"], 2),
+                "cpu_s_over_floor_readers": round(cold_run["cpu_s"] / fl, 2),
+                "goal": GOALS["cold_over_floor"],
+                "meets_goal": cold_run["wall_s"] / fl <= GOALS["cold_over_floor"],
+            }
+            ov = doc["per_job_overhead"]
+            per_script = ov["script_imports_s"]
+            script_of = ["render_figure" if j["rule"].startswith("render_") else j["rule"]
+                         for j in cold_run["log"] if j["rule"] != "all"]
+            imports = sum(per_script.get(name, 0.0) for name in script_of)
+            scheduling = len(script_of) * ov["snakemake_cost_per_script_job_s"]
+            doc["cold"]["fixed_overhead_estimate"] = {
+                "jobs": len(script_of),
+                "snakemake_per_job_s": ov["snakemake_cost_per_script_job_s"],
+                "sum_script_import_lines_s": round(imports, 1),
+                "sum_snakemake_per_job_s": round(scheduling, 1),
+                "share_of_cpu_time": round((imports + scheduling) / max(cold_run["cpu_s"], 1e-9), 2),
+                "note": "lower bound: lazy imports inside the functions (scipy.signal in filter_trial, "
+                        "ezc3d, matplotlib) come on top",
+            }
+            if "incremental" not in opts.skip:
+                progress("incremental run")
+                doc["incremental"] = incremental(base / "cold_2", cold_run, opts)
+            if "cores" not in opts.skip:
+                progress("cold run, --cores 1")
+                one_run, one_summary = cold(base / "cold_1", raw, 1, opts)
+                speedup = one_run["wall_s"] / cold_run["wall_s"]
+                doc["cores"] = {"cores_1": {k: one_summary[k] for k in ("wall_s", "cpu_s", "cpu_utilisation_of_cores",
+                                                                         "load_average_1min_before_after")},
+                                "cores_2": {k: cold_summary[k] for k in ("wall_s", "cpu_s", "cpu_utilisation_of_cores",
+                                                                         "load_average_1min_before_after")},
+                                "speedup": round(speedup, 2), "goal": GOALS["cores_speedup"],
+                                "meets_goal": speedup >= GOALS["cores_speedup"]}
+        if "scaling" not in opts.skip and sizes:
+            cases = []
+            for n in sizes:
+                progress(f"scaling: {n} brace participants")
+                folder = brace_raw(base / f"brace_raw_{n}", n)
+                run, summary = cold(base / f"brace_{n}", folder, 2, opts)
+                cases.append({"participants": n, "trials": 4 * n, **{k: summary[k] for k in (
+                    "wall_s", "cpu_s", "jobs", "cpu_utilisation_of_cores", "max_job_peak_rss_mb",
+                    "snakemake_process_peak_rss_mb", "load_average_1min_before_after")},
+                    "wall_s_per_participant": round(run["wall_s"] / n, 2),
+                    "per_script_sampled": summary["per_script_sampled"]})
+                shutil.rmtree(base / f"brace_{n}" / "raw", ignore_errors=True)
+            lo, hi = cases[0], cases[-1]
+            growth = hi["wall_s"] / lo["wall_s"]
+            rss_growth = hi["max_job_peak_rss_mb"] / lo["max_job_peak_rss_mb"]
+            doc["scaling"] = {
+                "cases": cases,
+                "wall_ratio_largest_over_smallest": round(growth, 2),
+                "cpu_ratio_largest_over_smallest": round(hi["cpu_s"] / lo["cpu_s"], 2),
+                "participant_ratio": hi["participants"] / lo["participants"],
+                "meets_goal_linear": growth <= hi["participants"] / lo["participants"],
+                "job_peak_rss_ratio_largest_over_smallest": round(rss_growth, 2),
+                "meets_goal_flat_memory": rss_growth <= GOALS["job_peak_rss_growth"],
+            }
+        if "kantz" not in opts.skip:
+            progress("kantz kernel")
+            args = ["--sizes", "1000", "10000", "--repeats", "2"] if opts.quick else []
+            proc = subprocess.run([str(PYTHON), str(ROOT / "benchmarks" / "bench_kantz.py"), *args],
+                                  capture_output=True, text=True, check=True, cwd=ROOT)
+            doc["kantz"] = json.loads(proc.stdout)
+    finally:
+        doc["machine"]["load_average_at_end"] = os.getloadavg()
+        doc["benchmark_wall_s"] = round(time.perf_counter() - started, 1)
+        if not (opts.keep or opts.work):
+            shutil.rmtree(base, ignore_errors=True)
+        text = json.dumps(doc, indent=1, default=str)
+        if opts.out:
+            opts.out.write_text(text + "\n")
+        print(text)
+
+
+if __name__ == "__main__":
+    main()
