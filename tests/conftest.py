@@ -73,3 +73,26 @@ def tiny_run(tmp_path_factory):
               for p in sorted((work / "raw").rglob("*")) if p.is_file()}
     run_snakemake(work, "--cores", "2")
     return work, before
+
+
+#: Simulated raw folders and their ground truth (tiny test set and the bundled demo).
+SIMULATED = [(ROOT / "tests" / "data" / "raw", ROOT / "tests" / "data" / "truth_tiny"),
+             (ROOT / "raw", ROOT / "tests" / "data" / "truth")]
+
+
+def simulated_c3d_trials():
+    """pytest params (subject folder, manifest entry, truth) of every simulated trial with C3D + controller log."""
+    import json
+
+    out = []
+    for raw, truth_dir in SIMULATED:
+        for path in sorted(truth_dir.glob("*/*.json")) if truth_dir.is_dir() else ():
+            truth = json.loads(path.read_text())
+            manifest = raw / truth.get("subject", "") / "subject.yaml"
+            if not manifest.exists():
+                continue
+            entry = next((t for t in yaml.safe_load(manifest.read_text())["trials"] if t["id"] == truth["trial"]),
+                         None)
+            if entry and {"c3d", "controller_log"} <= set(entry["files"]):
+                out.append(pytest.param(manifest.parent, entry, truth, id=f"{raw.parent.name}-{path.stem}"))
+    return out or [pytest.param(None, None, None, marks=pytest.mark.skip(reason="no simulated C3D trials"))]

@@ -4,6 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import SIMULATED, simulated_c3d_trials
 
 from gaitstats.alignment import estimate_clock_offset, offset_from_sync, sync_rising_edges
 from gaitstats.errors import GaitDataError
@@ -103,8 +104,6 @@ def test_periodic_events_warn_that_the_offset_is_ambiguous():
 
 ROOT = Path(__file__).resolve().parents[1]
 #: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
-SIMULATED = [(ROOT / "tests" / "data" / "raw", ROOT / "tests" / "data" / "truth_tiny"),
-             (ROOT / "raw", ROOT / "tests" / "data" / "truth")]
 
 
 def _simulated_sync_trial():
@@ -232,26 +231,7 @@ def test_signal_refinement_refuses_too_little_overlap():
         refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, _two_clocks()[3], initial_offset_s=100.0)
 
 
-def _simulated_marker_trials():
-    import json
-
-    import yaml
-
-    out = []
-    for raw, truth_dir in SIMULATED:
-        for path in sorted(truth_dir.glob("*/*.json")) if truth_dir.is_dir() else ():
-            truth = json.loads(path.read_text())
-            manifest = raw / truth.get("subject", "") / "subject.yaml"
-            if not manifest.exists():
-                continue
-            entry = next((t for t in yaml.safe_load(manifest.read_text())["trials"] if t["id"] == truth["trial"]),
-                         None)
-            if entry and {"c3d", "controller_log"} <= set(entry["files"]):
-                out.append(pytest.param(manifest.parent, entry, truth, id=f"{raw.parent.name}-{path.stem}"))
-    return out or [pytest.param(None, None, None, marks=pytest.mark.skip(reason="no simulated C3D trials"))]
-
-
-@pytest.mark.parametrize(("folder", "entry", "truth"), _simulated_marker_trials())
+@pytest.mark.parametrize(("folder", "entry", "truth"), simulated_c3d_trials())
 def test_simulated_joint_angle_refinement_removes_the_heel_strike_bias(folder, entry, truth):
     """raw/AMP01 disc_01, cont_01 (and the tiny copies): heel strikes are ~7 ms off, the angle < 1 ms."""
     from gaitstats.alignment import refine_offset_by_signal

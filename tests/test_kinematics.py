@@ -5,14 +5,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import simulated_c3d_trials
 
 from gaitstats.errors import GaitDataError
 from gaitstats.kinematics import ankle_angle_from_c3d, sagittal_ankle_angle_rad, sagittal_basis
 
 ROOT = Path(__file__).resolve().parents[1]
 #: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
-SIMULATED = [(ROOT / "tests" / "data" / "raw", ROOT / "tests" / "data" / "truth_tiny"),
-             (ROOT / "raw", ROOT / "tests" / "data" / "truth")]
 
 
 def _leg(shank_rad, ankle_rad, *, prefix="R", forward=(0.0, -1.0, 0.0), up=(0.0, 0.0, 1.0),
@@ -97,24 +96,7 @@ def test_refuses_bad_side_and_vertical_walking_direction():
         sagittal_basis(None, 2)
 
 
-def _simulated_c3d_trials():
-    import yaml
-
-    out = []
-    for raw, truth_dir in SIMULATED:
-        for path in sorted(truth_dir.glob("*/*.json")) if truth_dir.is_dir() else ():
-            truth = json.loads(path.read_text())
-            manifest = raw / truth.get("subject", "") / "subject.yaml"
-            if not manifest.exists():
-                continue
-            entry = next((t for t in yaml.safe_load(manifest.read_text())["trials"] if t["id"] == truth["trial"]),
-                         None)
-            if entry and {"c3d", "controller_log"} <= set(entry["files"]):
-                out.append(pytest.param(manifest.parent, entry, truth, id=f"{raw.parent.name}-{path.stem}"))
-    return out or [pytest.param(None, None, None, marks=pytest.mark.skip(reason="no simulated C3D trials"))]
-
-
-@pytest.mark.parametrize(("folder", "entry", "truth"), _simulated_c3d_trials())
+@pytest.mark.parametrize(("folder", "entry", "truth"), simulated_c3d_trials())
 def test_simulated_marker_angle_is_the_encoder_angle(folder, entry, truth):
     """The simulator's markers carry the logged ankle angle (same sign, no offset)."""
     from gaitstats.io.c3d import read_c3d
