@@ -1,7 +1,6 @@
 """Tests for gaitstats.kinematics: the sagittal ankle angle from markers."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +9,6 @@ from conftest import simulated_c3d_trials
 from gaitstats.errors import GaitDataError
 from gaitstats.kinematics import ankle_angle_from_c3d, sagittal_ankle_angle_rad, sagittal_basis
 
-ROOT = Path(__file__).resolve().parents[1]
 #: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
 
 
