@@ -32,3 +32,11 @@ def test_provenance_lists_input_checksums_relative_to_root(tmp_path):
     assert record["inputs_sha256"] == {"raw/S01/subject.yaml": hashlib.sha256(b"id: S01\n").hexdigest()}
     assert record["config_sha256"] == config_hash(CONFIG)
     assert record["software"]["ezc3d"] == "1.7.2"
+
+
+def test_provenance_of_a_folder_lists_its_own_files(tmp_path):
+    out = tmp_path / "results" / "metrics" / "brace.csv"
+    out.parent.mkdir(parents=True)
+    out.write_bytes(b"subject\nBR01\n")
+    record = provenance(CONFIG, [], root=tmp_path, outputs=[out])
+    assert record["outputs_sha256"] == {"results/metrics/brace.csv": hashlib.sha256(b"subject\nBR01\n").hexdigest()}

@@ -71,7 +71,8 @@ def test_full_run_writes_tables_and_figures(run):
                  "lyapunov/continuous_vs_discrete.csv", "metrics/brace.csv",
                  "stats/brace/migration_norm.json", "figures/fig3_9_ankle_phase_portrait.pdf",
                  "figures/fig3_9_ankle_phase_portrait.png", "figures/fig5_8_brace_forces_and_migration.pdf",
-                 "figures/fig3_1_ankle_impedance_by_set.pdf"):
+                 "figures/fig3_1_ankle_impedance_by_set.pdf", "provenance.json", "metrics/provenance.json",
+                 "stats/provenance.json", "figures/provenance.json"):
         assert (results / path).is_file(), path
 
 
@@ -85,6 +86,14 @@ def test_peak_push_off_power_matches_the_simulated_law(run):
         row = metrics[(metrics["trial"] == trial) & (metrics["metric"] == "peak_ankle_power_W_per_kg")]
         # the 20 Hz zero-lag filter and the 200 Hz log leave the peak within 5 % of the law's value
         assert row["mean"].iloc[0] == pytest.approx(sum(true_peaks) / len(true_peaks), rel=0.05)
+
+
+def test_each_results_folder_records_its_files_and_the_raw_inputs(run):
+    work, before = run
+    record = json.loads((work / "results" / "metrics" / "provenance.json").read_text())
+    assert "results/metrics/brace.csv" in record["outputs_sha256"]
+    assert {k.removeprefix("raw/") for k in record["inputs_sha256"]} == set(before) - {"README.md"}
+    assert len(record["config_sha256"]) == 64
 
 
 def test_brace_stats_with_two_subjects_are_not_computed(run):

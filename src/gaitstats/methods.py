@@ -43,16 +43,37 @@ def file_sha256(path: Path) -> str:
     return h.hexdigest()
 
 
-def provenance(config: Mapping, inputs: Iterable[Path], *, root: Path | None = None) -> dict:
-    """Version, config hash, software and the checksum of every input file."""
+def provenance(config: Mapping, inputs: Iterable[Path], *, root: Path | None = None,
+               outputs: Iterable[Path] = ()) -> dict:
+    """Version, config hash, software, the checksum of every input file (and of the outputs listed).
+
+    Parameters
+    ----------
+    config : mapping
+        The run's config (hashed).
+    inputs : iterable of path
+        Raw files the results come from.
+    root : Path, optional
+        Paths are recorded relative to it.
+    outputs : iterable of path
+        Result files to checksum too (a results folder's provenance lists its own files).
+    """
     root = Path(root) if root is not None else None
-    files = {}
-    for path in sorted(Path(p) for p in inputs):
-        key = str(path.relative_to(root)) if root is not None and path.is_relative_to(root) else str(path)
-        files[key] = file_sha256(path)
+
+    def checksums(paths):
+        files = {}
+        for path in sorted(Path(p) for p in paths):
+            key = str(path.relative_to(root)) if root is not None and path.is_relative_to(root) else str(path)
+            files[key] = file_sha256(path)
+        return files
+
     versions = software_versions()
-    return {"gaitstats_version": versions["gaitstats"], "config_sha256": config_hash(config),
-            "software": versions, "inputs_sha256": files}
+    record = {"gaitstats_version": versions["gaitstats"], "config_sha256": config_hash(config),
+              "software": versions, "inputs_sha256": checksums(inputs)}
+    outputs = list(outputs)
+    if outputs:
+        record["outputs_sha256"] = checksums(outputs)
+    return record
 
 
 def methods_text(config: Mapping) -> str:

@@ -166,6 +166,78 @@ def figure_outputs():
     ]
 
 
+def _all_trials(kind=None):
+    return [
+        (s, t.id)
+        for s in SUBJECTS
+        for t in SUBJECT_INFO[s].trials
+        if kind is None or KIND[(s, t.id)] == kind
+    ]
+
+
+def step_files():
+    """Files each results folder holds, by folder: what its provenance record lists."""
+    gait = _all_trials("gait")
+    every = _all_trials()
+    lyap = [
+        pair for study in lyapunov_studies() for pair in trials_of(study, kind="gait")
+    ]
+    gait_studies = [s for s in STUDIES if trials_of(s, kind="gait")]
+    stats = stats_targets()
+    files = {
+        "validated": validated_subjects(),
+        "ingest": [
+            p
+            for ext in (".csv.gz", ".grf.csv.gz", ".json")
+            for p in _paths(f"results/ingest/{{subject}}/{{trial}}{ext}", every)
+        ],
+        "filtered": [
+            p
+            for ext in (".csv.gz", ".grf.csv.gz")
+            for p in _paths(f"results/filtered/{{subject}}/{{trial}}{ext}", every)
+        ],
+        "events": _paths("results/events/{subject}/{trial}.csv", gait),
+        "cycles": [
+            p
+            for ext in (".csv.gz", ".table.csv")
+            for p in _paths(f"results/cycles/{{subject}}/{{trial}}{ext}", gait)
+        ],
+        "metrics": _paths("results/metrics/{subject}/{trial}.csv", every)
+        + expand("results/metrics/{study}.csv", study=STUDIES),
+        "curves": expand("results/curves/{study}.csv", study=gait_studies),
+        "lyapunov": _paths("results/lyapunov/{subject}/{trial}.json", lyap)
+        + expand("results/lyapunov/{study}.csv", study=lyapunov_studies()),
+        "portrait": _paths("results/portrait/{subject}/{trial}.csv.gz", lyap)
+        + expand("results/portrait/{study}.csv", study=lyapunov_studies()),
+        "stats": [
+            p
+            for target in stats
+            for p in (
+                target,
+                target.replace(".json", ".csv"),
+                target.replace(".json", ".posthoc.csv"),
+                target.replace(".json", ".shapiro.csv"),
+            )
+        ],
+        "figures": [
+            p
+            for pdf in figure_outputs()
+            for p in (pdf, pdf.replace(".pdf", ".png"), pdf.replace(".pdf", ".csv"))
+        ],
+    }
+    return {step: paths for step, paths in files.items() if paths}
+
+
+def folder_inputs(wildcards):
+    """The files of one results folder."""
+    return step_files()[wildcards.step]
+
+
+def provenance_records():
+    """One provenance record per results folder that this run fills."""
+    return [f"results/{step}/provenance.json" for step in step_files()]
+
+
 def validated_subjects():
     """One validation stamp per subject."""
     return expand("results/validated/{subject}.txt", subject=SUBJECTS)
@@ -182,4 +254,5 @@ def all_outputs():
         + stats_targets()
         + figure_outputs()
         + ["results/report/methods.txt", "results/provenance.json"]
+        + provenance_records()
     )

@@ -19,3 +19,18 @@ rule write_methods:
         "results/logs/write_methods/methods.log",
     script:
         "../scripts/write_methods.py"
+
+
+rule write_folder_provenance:
+    input:
+        folder_inputs,
+    output:
+        "results/{step}/provenance.json",
+    log:
+        "results/logs/write_folder_provenance/{step}.log",
+    wildcard_constraints:
+        step="validated|ingest|filtered|events|cycles|metrics|curves|lyapunov|portrait|stats|figures",
+    params:
+        raw=all_raw_files(),
+    script:
+        "../scripts/write_folder_provenance.py"
