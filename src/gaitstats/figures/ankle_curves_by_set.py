@@ -16,7 +16,7 @@ import pandas as pd
 from gaitstats.errors import GaitDataError
 from gaitstats.figures._curves import (
     SIGNAL_LABELS, add_toe_off, curve_rows, draw_curves, label_panel, legend_label, one_subject,
-    require_table, subjects_with, toe_off_handle,
+    require_table, study_rows, subjects_with, toe_off_handle,
 )
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
@@ -72,10 +72,7 @@ def figure_data(inputs, *, study: str | None = "reference_angle_sets", sets=_SET
     """
     figure = THESIS_FIGURE
     curves = require_table(inputs, "curves", _COLUMNS, figure=figure)
-    if study is not None:
-        if "study" not in curves.columns or not (curves["study"].astype(str) == study).any():
-            raise GaitDataError(f"figure {figure}: the curves table has no rows of study {study!r}.")
-        curves = curves[curves["study"].astype(str) == study]
+    curves = study_rows(curves, study, name="curves", figure=figure)
     sets = [str(s) for s in sets]
     candidates = subjects_with(curves, {"set": sets})
     if subject is None and not candidates:

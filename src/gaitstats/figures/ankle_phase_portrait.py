@@ -18,7 +18,7 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError
-from gaitstats.figures._curves import one_subject, require_table, select_rows, subjects_with
+from gaitstats.figures._curves import one_subject, require_table, select_rows, study_rows, subjects_with
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -70,12 +70,8 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
     figure = THESIS_FIGURE
     portrait = require_table(inputs, "portrait", _PORTRAIT_COLUMNS, figure=figure)
     lyapunov = require_table(inputs, "lyapunov", _LYAPUNOV_COLUMNS, figure=figure)
-    if study is not None:
-        for name, table in (("portrait", portrait), ("lyapunov", lyapunov)):
-            if "study" not in table.columns or not (table["study"].astype(str) == study).any():
-                raise GaitDataError(f"figure {figure}: the {name} table has no rows of study {study!r}.")
-        portrait = portrait[portrait["study"].astype(str) == study]
-        lyapunov = lyapunov[lyapunov["study"].astype(str) == study]
+    portrait = study_rows(portrait, study, name="portrait", figure=figure)
+    lyapunov = study_rows(lyapunov, study, name="lyapunov", figure=figure)
     schemes = [str(s) for s in schemes]
     for s in schemes:
         if not (portrait["controller"].astype(str) == s).any():

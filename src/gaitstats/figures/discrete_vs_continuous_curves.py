@@ -15,7 +15,7 @@ import pandas as pd
 from gaitstats.errors import GaitDataError
 from gaitstats.figures._curves import (
     CONTROLLER_COLORS, SIGNAL_LABELS, add_toe_off, curve_rows, draw_curves, label_panel, legend_label,
-    one_subject, require_table, subjects_with, toe_off_handle,
+    one_subject, require_table, study_rows, subjects_with, toe_off_handle,
 )
 from gaitstats.figures._style import figure_style
 
@@ -76,10 +76,7 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
     """
     figure = THESIS_FIGURE
     curves = require_table(inputs, "curves", _COLUMNS, figure=figure)
-    if study is not None:
-        if "study" not in curves.columns or not (curves["study"].astype(str) == study).any():
-            raise GaitDataError(f"figure {figure}: the curves table has no rows of study {study!r}.")
-        curves = curves[curves["study"].astype(str) == study]
+    curves = study_rows(curves, study, name="curves", figure=figure)
     schemes = [str(s) for s in schemes]
     for s in schemes:
         if not (curves["controller"].astype(str) == s).any():

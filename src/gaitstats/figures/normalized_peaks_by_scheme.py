@@ -20,7 +20,9 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError
-from gaitstats.figures._curves import CONTROLLER_COLORS, one_subject, require_table, select_rows, subjects_with
+from gaitstats.figures._curves import (
+    CONTROLLER_COLORS, one_subject, require_table, select_rows, study_rows, subjects_with,
+)
 from gaitstats.figures._style import figure_style, new_figure
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -79,10 +81,7 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
         raise GaitDataError(f"figure {figure}: grf_metric must be 'grf_peak1_BW' or 'grf_peak2_BW'; "
                             f"got {grf_metric!r}.")
     metrics = require_table(inputs, "metrics", _COLUMNS, figure=figure)
-    if study is not None:
-        if "study" not in metrics.columns or not (metrics["study"].astype(str) == study).any():
-            raise GaitDataError(f"figure {figure}: the metrics table has no rows of study {study!r}.")
-        metrics = metrics[metrics["study"].astype(str) == study]
+    metrics = study_rows(metrics, study, name="metrics", figure=figure)
     schemes = [str(s) for s in schemes]
     for s in schemes:
         if not (metrics["controller"].astype(str) == s).any():
