@@ -30,6 +30,7 @@ from gaitstats.layout import Subject, Trial
 __all__ = [
     "GRF_COLUMNS",
     "collect_curves",
+    "collect_lyapunov",
     "compute_study_stats",
     "collect_study_metrics",
     "compute_trial_metrics",
@@ -69,12 +70,16 @@ def _sha256(path) -> str:
     return file_sha256(path)
 
 
-def _report_labels(report: Mapping, table: pd.DataFrame) -> pd.DataFrame:
-    """Prepend subject, trial, study, condition labels and side columns to a per-trial table."""
-    labels = {"subject": report["subject"], "trial": report["trial"], "study": report["study"],
-              **report.get("conditions", {}), "side": report.get("side")}
+def _prepend_labels(table: pd.DataFrame, labels: Mapping[str, Any]) -> pd.DataFrame:
+    """Prepend one constant column per label (subject, trial, study, conditions...) to a table."""
     front = pd.DataFrame({k: [v] * len(table) for k, v in labels.items()})
     return pd.concat([front, table.reset_index(drop=True)], axis=1)
+
+
+def _report_labels(report: Mapping, table: pd.DataFrame) -> pd.DataFrame:
+    """Prepend subject, trial, study, condition labels and side columns to a per-trial table."""
+    return _prepend_labels(table, {"subject": report["subject"], "trial": report["trial"], "study": report["study"],
+                                   **report.get("conditions", {}), "side": report.get("side")})
 
 
 def _source(subject: Subject, trial: Trial) -> str:
@@ -515,9 +520,8 @@ def compute_trial_metrics(subject: Subject, trial: Trial, config: Mapping, *, cy
 
 
 def _label(table: pd.DataFrame, subject: Subject, trial: Trial) -> pd.DataFrame:
-    labels = {"subject": subject.id, "trial": trial.id, "study": trial.study, **trial.conditions}
-    front = pd.DataFrame({k: [v] * len(table) for k, v in labels.items()})
-    return pd.concat([front, table.reset_index(drop=True)], axis=1)
+    return _prepend_labels(table, {"subject": subject.id, "trial": trial.id, "study": trial.study,
+                                   **trial.conditions})
 
 
 # --------------------------------------------------------------------------- Lyapunov
@@ -596,20 +600,20 @@ def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mappin
     """Join the per-trial metric tables of a study; normalise as the study needs.
 
     Gait studies: ``mean_norm``/``sd_norm`` against the healthy reference when the study
-    names a ``healthy_speed_group`` (thesis fig. 3.8).  The brace study: one row per
-    subject x brace with the normalised forces and migration (thesis §5.4.2).
+    names a ``healthy_speed_group`` (thesis fig. 3.8).  A study with a ``baseline`` level (the
+    brace study): one row per subject x level with the normalised forces and migration
+    (thesis §5.4.2).
     """
     if not tables:
         raise GaitDataError(f"study {study!r}: no trials in raw/ name this study.")
     table = pd.concat(tables, ignore_index=True)
     study_cfg = config["studies"][study]
-    if study == "brace" or study_cfg.get("baseline"):
+    if study_cfg.get("baseline"):
         from gaitstats.metrics.brace import brace_metrics_table
 
         within = study_cfg["within"]
         wide = table.pivot_table(index=["subject", "trial", within], columns="metric", values="mean").reset_index()
         wide.columns.name = None
-        wide = wide.rename(columns={"f0_top_N": "f0_top_N", "f0_bottom_N": "f0_bottom_N"})
         return brace_metrics_table(wide, within=within, baseline=study_cfg.get("baseline", "Control"),
                                    source=f"study {study}")
     group = study_cfg.get("healthy_speed_group")
@@ -627,6 +631,16 @@ def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mappin
         table.loc[hit, "mean_norm"] = table.loc[hit, "mean"] / healthy
         table.loc[hit, "sd_norm"] = table.loc[hit, "sd"] / healthy.abs()
     return table
+
+
+_LYAPUNOV_LIST_FIELDS = ("separations", "cycles", "nolds_lyap_r_settings", "axis_sd")
+
+
+def collect_lyapunov(summaries: list[Mapping]) -> pd.DataFrame:
+    """One row per trial of the toe-off exponents; the per-pair lists stay in the per-trial JSON."""
+    first = ["subject", "trial", "study"]
+    keep = first + [k for k in summaries[0] if k not in set(first) | set(_LYAPUNOV_LIST_FIELDS)]
+    return pd.DataFrame(list(summaries))[keep]
 
 
 _CURVE_SIGNALS = {

@@ -23,9 +23,7 @@ try:
 except GaitDataError as exc:  # bad raw data or config: one clear message, no traceback
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
 
-TRIALS = {s: [t.id for t in SUBJECT_INFO[s].trials] for s in SUBJECTS}
-STUDY_OF = {(s, t.id): t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials}
-STUDIES = sorted(set(STUDY_OF.values()))
+STUDIES = sorted({t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials})
 
 
 wildcard_constraints:
@@ -79,12 +77,12 @@ def trial_metric_inputs(wildcards):
     }
 
 
-def trials_of(study, kind=None):
-    """(subject, trial) pairs of a study, in subject then manifest order."""
+def trials_of(study=None, kind=None):
+    """(subject, trial) pairs of a study (all studies when None), in subject then manifest order."""
     out = []
     for s in SUBJECTS:
         for t in SUBJECT_INFO[s].trials:
-            if t.study == study and (kind is None or KIND[(s, t.id)] == kind):
+            if study in (None, t.study) and kind in (None, KIND[(s, t.id)]):
                 out.append((s, t.id))
     return out
 
@@ -166,19 +164,10 @@ def figure_outputs():
     ]
 
 
-def _all_trials(kind=None):
-    return [
-        (s, t.id)
-        for s in SUBJECTS
-        for t in SUBJECT_INFO[s].trials
-        if kind is None or KIND[(s, t.id)] == kind
-    ]
-
-
 def step_files():
     """Files each results folder holds, by folder: what its provenance record lists."""
-    gait = _all_trials("gait")
-    every = _all_trials()
+    gait = trials_of(kind="gait")
+    every = trials_of()
     lyap = [
         pair for study in lyapunov_studies() for pair in trials_of(study, kind="gait")
     ]
