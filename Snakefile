@@ -12,10 +12,8 @@ report: "workflow/report/workflow.rst"
 
 
 include: "workflow/rules/common.smk"
-include: "workflow/rules/ingest.smk"
-include: "workflow/rules/signals.smk"
-include: "workflow/rules/metrics.smk"
-include: "workflow/rules/stats.smk"
+include: "workflow/rules/subjects.smk"
+include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
 

@@ -399,6 +399,15 @@ def _best_process_time(code: str, repeats: int) -> float:
     return round(min(times), 3)
 
 
+def script_of_rule(rule: str) -> str:
+    """The workflow/scripts/*.py a rule runs (rules made per subject, study or figure share one)."""
+    for prefix, script in (("render_", "render_figure"), ("process_", "process_subject"),
+                           ("analyse_", "analyse_study")):
+        if rule.startswith(prefix):
+            return script
+    return rule
+
+
 def script_imports() -> dict[str, str]:
     """The import lines of each job script of workflow/scripts, as one statement each."""
     out = {}
@@ -453,18 +462,10 @@ def incremental(work: Path, cold_run: dict, opts) -> dict:
     source, new_id = brace[0], "BR99"
     add_subject(raw, source, new_id)
     run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
-    allowed_group = {"collect_study_metrics": {"study": "brace"}, "compute_stats": {"study": "brace"},
-                     "render_fig5_8_brace_forces_and_migration": {}, "write_methods": {}, "all": {}}
-    ran, unexpected = [], []
-    for job in run["log"]:
-        label = job["rule"] + ("[" + ",".join(f"{k}={v}" for k, v in job["wildcards"].items()) + "]"
-                               if job["wildcards"] else "")
-        ran.append(label)
-        ok = job["wildcards"].get("subject") == new_id or (
-            job["rule"] in allowed_group
-            and all(job["wildcards"].get(k) == v for k, v in allowed_group[job["rule"]].items()))
-        if not ok:
-            unexpected.append(label)
+    allowed = {f"process_{new_id}", "analyse_brace", "render_fig5_8_brace_forces_and_migration",
+               "write_provenance", "all"}
+    ran = [job["rule"] for job in run["log"]]
+    unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)
     ratio = run["wall_s"] / cold_run["wall_s"]
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
@@ -528,8 +529,7 @@ def main() -> None:
             }
             ov = doc["per_job_overhead"]
             per_script = ov["script_imports_s"]
-            script_of = ["render_figure" if j["rule"].startswith("render_") else j["rule"]
-                         for j in cold_run["log"] if j["rule"] != "all"]
+            script_of = [script_of_rule(j["rule"]) for j in cold_run["log"] if j["rule"] != "all"]
             imports = sum(per_script.get(name, 0.0) for name in script_of)
             scheduling = len(script_of) * ov["snakemake_cost_per_script_job_s"]
             doc["cold"]["fixed_overhead_estimate"] = {

@@ -56,12 +56,18 @@ def test_lint_is_clean_but_for_the_conda_notice(tmp_path):
     assert problems == [], text
 
 
-def test_dry_run_lists_the_per_trial_and_group_jobs(tmp_path):
+def test_dry_run_lists_one_job_per_subject_per_study_and_per_figure(tmp_path):
     work = _copy_workflow(tmp_path / "wf", TINY)
-    out = _snakemake(work, "-n").stdout
-    for rule in ("validate_subject", "ingest_trial", "normalize_cycles", "estimate_lyapunov",
-                 "compute_stats", "render_fig3_9_ankle_phase_portrait"):
-        assert rule in out
+    out = _snakemake(work, "-n", "--quiet", "rules").stdout
+    jobs = {line.split()[0]: int(line.split()[1]) for line in out.splitlines()
+            if len(line.split()) == 2 and line.split()[1].isdigit()}
+    subjects = {f"process_{s}": 1 for s in ("AMP01", "BR01", "BR02")}
+    studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}
+    figures = {rule: 1 for rule in jobs if rule.startswith("render_")}
+    assert "render_fig3_9_ankle_phase_portrait" in figures
+    total = jobs.pop("total")
+    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "all": 1}
+    assert total == sum(jobs.values())
 
 
 def test_full_run_writes_tables_and_figures(run):
@@ -120,6 +126,26 @@ def test_broken_subject_yaml_stops_the_dry_run_naming_file_and_field(tmp_path):
     assert "Traceback" not in proc.stderr
 
 
+def test_a_subject_with_two_damaged_files_names_both_and_no_traceback(tmp_path):
+    """A subject's job reads every raw file once; it reports each bad file, not only the first."""
+    import gzip
+
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    brace = work / "raw" / "BR01" / "brace"
+    for name, damage in (("brace_sa", ("strap_top_N", "strap_tip_N")), ("brace_ppc", ("0.0111,", "0.0111x,"))):
+        path = brace / f"{name}.csv.gz"
+        text = gzip.decompress(path.read_bytes()).decode()
+        path.write_bytes(gzip.compress(text.replace(*damage, 1).encode()))
+    proc = _snakemake(work, "--cores", "2", "results/validated/BR01.txt", check=False)
+    assert proc.returncode != 0
+    log = (work / "results" / "logs" / "process_subject" / "BR01.log").read_text()
+    for text in (proc.stderr, log):
+        assert "raw/BR01/brace/brace_sa.csv.gz" in text and "strap_tip_N" in text
+        assert "raw/BR01/brace/brace_ppc.csv.gz" in text and "line 3" in text
+    assert "Traceback" not in proc.stderr
+    assert not (work / "results" / "validated" / "BR01.txt").exists()
+
+
 def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     work, _ = run
     shutil.copytree(work / "raw" / "BR02", work / "raw" / "BR03")
@@ -131,12 +157,12 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
         shutil.rmtree(work / "raw" / "BR03")
     jobs = {line.split()[0]: int(line.split()[1]) for line in out.splitlines()
             if len(line.split()) == 2 and line.split()[1].isdigit()}
-    assert jobs.get("validate_subject") == 1                    # only BR03
-    assert jobs.get("ingest_trial") == 4                        # BR03's four brace trials
-    assert "normalize_cycles" not in jobs                       # AMP01 untouched
-    assert jobs.get("collect_study_metrics") == 1               # the brace study only
-    assert "render_fig3_9_ankle_phase_portrait" not in jobs
-    assert jobs.get("render_fig5_8_brace_forces_and_migration") == 1   # the study's figure changes
+    jobs.pop("total")
+    assert jobs == {"process_BR03": 1,                              # the new subject's one job
+                    "analyse_brace": 1,                             # its study's tables and statistics
+                    "render_fig5_8_brace_forces_and_migration": 1,  # the study's figure
+                    "write_provenance": 1,                          # the raw inputs changed
+                    "all": 1}
 
 
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
@@ -155,7 +181,7 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     try:
         start = time.monotonic()
         while time.monotonic() - start < 300 and proc.poll() is None:
-            if len(list((work / "results").glob("filtered/*/*.csv.gz"))) >= 4:
+            if len(list((work / "results").glob("filtered/*/*.parquet"))) >= 4:
                 break
             time.sleep(0.1)
         assert proc.poll() is None, "the run finished before it could be interrupted"
@@ -165,7 +191,7 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
     _snakemake(work, "--cores", "2")        # the default profile re-runs incomplete jobs
-    compared = (".csv", ".gz", ".json", ".txt")
+    compared = (".csv", ".gz", ".json", ".txt", ".parquet")
     resumed = {k: v for k, v in _result_files(work / "results").items() if k.endswith(compared)}
     reference = {k: v for k, v in _result_files(clean / "results").items() if k.endswith(compared)}
     assert sorted(resumed) == sorted(reference)

@@ -13,9 +13,10 @@ from importlib import metadata
 from pathlib import Path
 from typing import Iterable, Mapping
 
-__all__ = ["config_hash", "file_sha256", "methods_text", "provenance", "software_versions"]
+__all__ = ["config_hash", "file_checksums", "file_sha256", "methods_text", "provenance", "software_versions",
+           "with_outputs"]
 
-_PACKAGES = ("gaitstats", "numpy", "pandas", "scipy", "statsmodels", "nolds", "ezc3d", "matplotlib", "snakemake")
+_PACKAGES = ("gaitstats", "numpy", "pandas", "pyarrow", "scipy", "statsmodels", "nolds", "ezc3d", "matplotlib", "snakemake")
 
 
 def software_versions() -> dict[str, str]:
@@ -58,21 +59,28 @@ def provenance(config: Mapping, inputs: Iterable[Path], *, root: Path | None = N
     outputs : iterable of path
         Result files to checksum too (a results folder's provenance lists its own files).
     """
-    root = Path(root) if root is not None else None
-
-    def checksums(paths):
-        files = {}
-        for path in sorted(Path(p) for p in paths):
-            key = str(path.relative_to(root)) if root is not None and path.is_relative_to(root) else str(path)
-            files[key] = file_sha256(path)
-        return files
-
     versions = software_versions()
     record = {"gaitstats_version": versions["gaitstats"], "config_sha256": config_hash(config),
-              "software": versions, "inputs_sha256": checksums(inputs)}
+              "software": versions, "inputs_sha256": file_checksums(inputs, root=root)}
+    return with_outputs(record, outputs, root=root)
+
+
+def file_checksums(paths: Iterable[Path], *, root: Path | None = None) -> dict[str, str]:
+    """SHA-256 of each file, keyed by its path (relative to ``root`` when under it), sorted."""
+    root = Path(root) if root is not None else None
+    files = {}
+    for path in sorted(Path(p) for p in paths):
+        key = str(path.relative_to(root)) if root is not None and path.is_relative_to(root) else str(path)
+        files[key] = file_sha256(path)
+    return files
+
+
+def with_outputs(record: Mapping, outputs: Iterable[Path], *, root: Path | None = None) -> dict:
+    """A copy of a provenance record that also lists the checksums of ``outputs`` (none: unchanged)."""
+    record = dict(record)
     outputs = list(outputs)
     if outputs:
-        record["outputs_sha256"] = checksums(outputs)
+        record["outputs_sha256"] = file_checksums(outputs, root=root)
     return record
 
 

@@ -11,7 +11,7 @@ from typing import Any
 
 import pandas as pd
 
-__all__ = ["read_table", "write_json", "write_table"]
+__all__ = ["read_product", "read_table", "write_json", "write_product", "write_table"]
 
 _FLOAT_FORMAT = "%.10g"
 
@@ -34,8 +34,36 @@ def write_table(table: pd.DataFrame, path: Path) -> None:
 
 
 def read_table(path: Path) -> pd.DataFrame:
-    """Read a table written by :func:`write_table`."""
+    """Read a table written by :func:`write_table` or :func:`write_product` (CSV or Parquet)."""
+    if str(path).endswith(".parquet"):
+        return pd.read_parquet(path)
     return pd.read_csv(path)
+
+
+def write_parquet(table: pd.DataFrame, path: Path) -> None:
+    """Write a signal table as Parquet (zstd), without the index; same table, same bytes."""
+    table.to_parquet(path, index=False, compression="zstd")
+
+
+def write_product(product: Any, path: Path) -> None:
+    """Write one product of a job by the file's extension: JSON, Parquet or CSV (``.csv.gz`` gzipped)."""
+    name = str(path)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    if name.endswith(".json"):
+        write_json(product, path)
+    elif name.endswith(".parquet"):
+        write_parquet(product, path)
+    elif name.endswith((".csv", ".csv.gz")):
+        write_table(product, path)
+    else:
+        raise ValueError(f"{path}: no writer for this extension (expected .json, .parquet, .csv or .csv.gz).")
+
+
+def read_product(path: Path) -> Any:
+    """Read a file written by :func:`write_product`."""
+    if str(path).endswith(".json"):
+        return json.loads(Path(path).read_text(encoding="utf-8"))
+    return read_table(path)
 
 
 def _plain(value: Any) -> Any:

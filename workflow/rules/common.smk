@@ -1,10 +1,12 @@
 # Functions only: config validation, subject discovery and the input functions of the rules.
+import os
 import sys
 from pathlib import Path
 
+from snakemake.io import report as _report
 from snakemake.utils import validate
 
-from gaitstats import layout, pipeline
+from gaitstats import jobs, layout, pipeline
 from gaitstats.errors import GaitDataError
 
 try:
@@ -33,13 +35,9 @@ wildcard_constraints:
     metric=r"[A-Za-z0-9_]+",
 
 
-def _trial(wildcards):
-    return SUBJECT_INFO[wildcards.subject].trial(wildcards.trial)
-
-
-def subject_inputs(wildcards):
-    """subject.yaml and every data file of a subject: what validating it reads."""
-    subject = SUBJECT_INFO[wildcards.subject]
+def subject_raw_files(subject_id):
+    """subject.yaml and every data file of a subject: what its job reads."""
+    subject = SUBJECT_INFO[subject_id]
     files = [subject.folder / "subject.yaml"]
     files += [path for t in subject.trials for path in t.files.values()]
     return [str(f) for f in files]
@@ -47,34 +45,18 @@ def subject_inputs(wildcards):
 
 def all_raw_files():
     """Every subject.yaml and data file the run reads (for the provenance record)."""
-    files = []
-    for s in SUBJECTS:
-        files.append(str(SUBJECT_INFO[s].folder / "subject.yaml"))
-        files += [str(p) for t in SUBJECT_INFO[s].trials for p in t.files.values()]
-    return files
+    return [f for s in SUBJECTS for f in subject_raw_files(s)]
 
 
-def subject_folder(wildcards):
-    """The raw folder of a subject."""
-    return str(RAW / wildcards.subject)
+def subject_output_files(subject_id):
+    """Every file a subject's job writes (gaitstats.jobs.subject_outputs)."""
+    return jobs.subject_outputs(SUBJECT_INFO[subject_id], config)
 
 
-def trial_raw_files(wildcards):
-    """The raw files of one trial and its subject's validation stamp."""
-    files = {kind: str(path) for kind, path in _trial(wildcards).files.items()}
-    files["validated"] = f"results/validated/{wildcards.subject}.txt"
-    return files
-
-
-def trial_metric_inputs(wildcards):
-    """What a trial's metrics are computed from: its cycles (gait) or its filtered signals (brace)."""
-    base = f"{wildcards.subject}/{wildcards.trial}"
-    if KIND[(wildcards.subject, wildcards.trial)] == "brace":
-        return {"signals": f"results/filtered/{base}.csv.gz"}
-    return {
-        "cycles": f"results/cycles/{base}.csv.gz",
-        "cycle_table": f"results/cycles/{base}.table.csv",
-    }
+def subject_priority(subject_id):
+    """Start the subjects with the most raw data first, so no big one is left for the end."""
+    size = sum(os.path.getsize(f) for f in subject_raw_files(subject_id))
+    return 1 + size // 1_000_000
 
 
 def trials_of(study=None, kind=None):
@@ -87,54 +69,54 @@ def trials_of(study=None, kind=None):
     return out
 
 
-def _paths(pattern, pairs):
-    return [pattern.format(subject=s, trial=t) for s, t in pairs]
+def _trial_object(pair):
+    return SUBJECT_INFO[pair[0]].trial(pair[1])
 
 
-def study_metric_tables(wildcards):
-    """Per-trial metric tables of a study."""
-    return _paths("results/metrics/{subject}/{trial}.csv", trials_of(wildcards.study))
-
-
-def study_cycle_tables(wildcards):
-    """Cycle tables of the gait trials of a study."""
-    pairs = trials_of(wildcards.study, kind="gait")
-    return {
-        "cycles": _paths("results/cycles/{subject}/{trial}.csv.gz", pairs),
-        "tables": _paths("results/cycles/{subject}/{trial}.table.csv", pairs),
-    }
-
-
-def study_gait_trials(wildcards):
-    """(subject, trial) keys of the gait trials of a study, matching study_cycle_tables."""
-    return trials_of(wildcards.study, kind="gait")
-
-
-def study_lyapunov_files(wildcards):
-    """Lyapunov summaries and portraits of a study's gait trials."""
-    pairs = trials_of(wildcards.study, kind="gait")
-    return {
-        "summaries": _paths("results/lyapunov/{subject}/{trial}.json", pairs),
-        "portraits": _paths("results/portrait/{subject}/{trial}.csv.gz", pairs),
-    }
-
-
-def lyapunov_studies():
-    """Studies whose config asks for the toe-off Lyapunov exponent and that have gait trials."""
+def study_input_files(study):
+    """The per-trial files a study's job reads (gaitstats.jobs.study_inputs)."""
     return [
-        s
-        for s in STUDIES
-        if config["studies"][s].get("lyapunov") and trials_of(s, kind="gait")
+        path
+        for pair in trials_of(study)
+        for path in jobs.study_inputs(_trial_object(pair), config).values()
     ]
 
 
-def stats_targets():
-    """One statistics JSON per study and tested metric."""
-    return [
-        f"results/stats/{study}/{metric}.json"
-        for study in STUDIES
-        for metric in config["studies"][study].get("stats_metrics", [])
-    ]
+# Captions of the study files shown in the report.
+_STUDY_REPORT = {
+    "lyapunov": ("../report/lyapunov_table.rst", "Lyapunov exponents", None, None),
+    "anova": ("../report/stats_table.rst", "Statistics", "RM-ANOVA", None),
+    "posthoc": ("../report/stats_table.rst", "Statistics", "Fisher LSD", None),
+    "shapiro": ("../report/stats_table.rst", "Statistics", "Shapiro-Wilk", None),
+}
+
+
+def study_output_files(study):
+    """Every file a study's job writes, the tables of the report wrapped with their captions."""
+    outputs = jobs.study_outputs(
+        study, config, [_trial_object(p) for p in trials_of(study)]
+    )
+    files = []
+    for name, path in outputs.items():
+        key = name.split(".")[-1]
+        if key not in _STUDY_REPORT:
+            files.append(path)
+            continue
+        caption, category, table, _ = _STUDY_REPORT[key]
+        if table is None:
+            files.append(_report(path, caption=caption, category=category))
+        else:
+            labels = {"metric": name.split(".")[1], "table": table}
+            files.append(
+                _report(
+                    path,
+                    caption=caption,
+                    category=category,
+                    subcategory=study,
+                    labels=labels,
+                )
+            )
+    return files
 
 
 # Thesis figures drawn by workflow/rules/figures.smk: name -> the study they need (None: coefficients).
@@ -164,62 +146,26 @@ def figure_outputs():
     ]
 
 
+def study_files():
+    """Every file the study jobs write."""
+    return [
+        path
+        for study in STUDIES
+        for path in jobs.study_outputs(
+            study, config, [_trial_object(p) for p in trials_of(study)]
+        ).values()
+    ]
+
+
 def step_files():
     """Files each results folder holds, by folder: what its provenance record lists."""
-    gait = trials_of(kind="gait")
-    every = trials_of()
-    lyap = [
-        pair for study in lyapunov_studies() for pair in trials_of(study, kind="gait")
-    ]
-    gait_studies = [s for s in STUDIES if trials_of(s, kind="gait")]
-    stats = stats_targets()
-    files = {
-        "validated": validated_subjects(),
-        "ingest": [
-            p
-            for ext in (".csv.gz", ".grf.csv.gz", ".json")
-            for p in _paths(f"results/ingest/{{subject}}/{{trial}}{ext}", every)
-        ],
-        "filtered": [
-            p
-            for ext in (".csv.gz", ".grf.csv.gz")
-            for p in _paths(f"results/filtered/{{subject}}/{{trial}}{ext}", every)
-        ],
-        "events": _paths("results/events/{subject}/{trial}.csv", gait),
-        "cycles": [
-            p
-            for ext in (".csv.gz", ".table.csv")
-            for p in _paths(f"results/cycles/{{subject}}/{{trial}}{ext}", gait)
-        ],
-        "metrics": _paths("results/metrics/{subject}/{trial}.csv", every)
-        + expand("results/metrics/{study}.csv", study=STUDIES),
-        "curves": expand("results/curves/{study}.csv", study=gait_studies),
-        "lyapunov": _paths("results/lyapunov/{subject}/{trial}.json", lyap)
-        + expand("results/lyapunov/{study}.csv", study=lyapunov_studies()),
-        "portrait": _paths("results/portrait/{subject}/{trial}.csv.gz", lyap)
-        + expand("results/portrait/{study}.csv", study=lyapunov_studies()),
-        "stats": [
-            p
-            for target in stats
-            for p in (
-                target,
-                target.replace(".json", ".csv"),
-                target.replace(".json", ".posthoc.csv"),
-                target.replace(".json", ".shapiro.csv"),
-            )
-        ],
-        "figures": [
-            p
-            for pdf in figure_outputs()
-            for p in (pdf, pdf.replace(".pdf", ".png"), pdf.replace(".pdf", ".csv"))
-        ],
-    }
-    return {step: paths for step, paths in files.items() if paths}
-
-
-def folder_inputs(wildcards):
-    """The files of one results folder."""
-    return step_files()[wildcards.step]
+    files = {}
+    paths = [p for s in SUBJECTS for p in subject_output_files(s)] + study_files()
+    for pdf in figure_outputs():
+        paths += [pdf, pdf.replace(".pdf", ".png"), pdf.replace(".pdf", ".csv")]
+    for path in paths:
+        files.setdefault(path.split("/")[1], []).append(path)
+    return files
 
 
 def provenance_records():
@@ -227,21 +173,10 @@ def provenance_records():
     return [f"results/{step}/provenance.json" for step in step_files()]
 
 
-def validated_subjects():
-    """One validation stamp per subject."""
-    return expand("results/validated/{subject}.txt", subject=SUBJECTS)
-
-
 def all_outputs():
-    """Everything `snakemake` builds by default."""
-    gait_studies = [s for s in STUDIES if trials_of(s, kind="gait")]
+    """Everything `snakemake` builds by default: every job's files and the provenance records."""
     return (
-        validated_subjects()
-        + expand("results/metrics/{study}.csv", study=STUDIES)
-        + expand("results/curves/{study}.csv", study=gait_studies)
-        + expand("results/lyapunov/{study}.csv", study=lyapunov_studies())
-        + stats_targets()
-        + figure_outputs()
+        [p for paths in step_files().values() for p in paths]
         + ["results/report/methods.txt", "results/provenance.json"]
         + provenance_records()
     )

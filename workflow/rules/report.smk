@@ -1,9 +1,10 @@
-# The methods text and provenance of a run, shown in `snakemake --report`.
+# The methods text and the provenance records of a run, shown in `snakemake --report`.
 
 
-rule write_methods:
+rule write_provenance:
     input:
-        all_raw_files(),
+        raw=all_raw_files(),
+        results=[p for paths in step_files().values() for p in paths],
     output:
         methods=report(
             "results/report/methods.txt",
@@ -15,22 +16,10 @@ rule write_methods:
             caption="../report/provenance.rst",
             category="Methods",
         ),
+        folders=provenance_records(),
     log:
-        "results/logs/write_methods/methods.log",
-    script:
-        "../scripts/write_methods.py"
-
-
-rule write_folder_provenance:
-    input:
-        folder_inputs,
-    output:
-        "results/{step}/provenance.json",
-    log:
-        "results/logs/write_folder_provenance/{step}.log",
-    wildcard_constraints:
-        step="validated|ingest|filtered|events|cycles|metrics|curves|lyapunov|portrait|stats|figures",
+        "results/logs/write_provenance/provenance.log",
     params:
-        raw=all_raw_files(),
+        folders=step_files(),
     script:
-        "../scripts/write_folder_provenance.py"
+        "../scripts/write_provenance.py"

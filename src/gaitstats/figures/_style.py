@@ -59,4 +59,6 @@ def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
     with figure_style():
         fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
         if png_path is not None:
+            # the PNG keeps the layout solved for the PDF: solving it again costs ~0.3 s a figure
+            fig.set_layout_engine("none")
             fig.savefig(png_path, dpi=200, metadata={"Software": None})

@@ -29,31 +29,14 @@ default-resources:
     slurm_account: ?os.environ["SBATCH_ACCOUNT"]
 
 set-resources:
-  # per subject / per trial: seconds each; memory is summed over a group's parallel jobs
-  validate_subject: {runtime: 5, mem_mb: 1000}
-  ingest_trial: {runtime: 5, mem_mb: 1000}
-  filter_trial: {runtime: 5, mem_mb: 1000}
-  detect_events: {runtime: 5, mem_mb: 1000}
-  normalize_cycles: {runtime: 5, mem_mb: 1000}
-  compute_trial_metrics: {runtime: 5, mem_mb: 1000}
-  estimate_lyapunov: {runtime: 10, mem_mb: 1000}
-  # rules that read many trials at once
-  collect_study_metrics: {runtime: 30, mem_mb: 4000}
-  compute_stats: {runtime: 30, mem_mb: 4000}
-  collect_curves: {runtime: 30, mem_mb: 4000}
-  collect_lyapunov: {runtime: 30, mem_mb: 4000}
+  # the per-subject (process_<subject>) and per-study (analyse_<study>) rules are named after
+  # the subject or study, so they take the default resources above; a long study can be given
+  # more with, for example, --set-resources analyse_brace:runtime=60
+  write_provenance: {runtime: 10, mem_mb: 1000}
 
-# The many small per-subject and per-trial jobs share one group. Each connected chain of
-# them is one component; group-components bundles that many into one cluster job, which
-# asks for `cores` CPUs, runs up to that many jobs at once, and requests a runtime of
-# (jobs per step / cores, rounded up) x 5 min summed over the steps.
-groups:
-  validate_subject: trials
-  ingest_trial: trials
-  filter_trial: trials
-  detect_events: trials
-  normalize_cycles: trials
-  compute_trial_metrics: trials
-  estimate_lyapunov: trials
+# The per-subject jobs share the group `subjects` (set in workflow/rules/subjects.smk). They do
+# not depend on each other, so each is one component; group-components bundles that many into
+# one cluster job, which asks for `cores` CPUs, runs up to that many subjects at once, and
+# requests a runtime of (subjects / cores, rounded up) x the default runtime.
 group-components:
-  trials: 20
+  subjects: 20

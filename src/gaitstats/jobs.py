@@ -1,0 +1,204 @@
+"""The jobs of the workflow: which steps run together, and the files each job writes.
+
+The steps of :mod:`gaitstats.pipeline` (read a trial onto one clock, filter it, find its
+events, normalise its cycles, compute its metrics and Lyapunov exponent) are small: on the
+demo data a step's own work is 0.01-0.3 s, while a Python process started by Snakemake
+for it costs 1-1.5 s (interpreter, Snakemake's preamble, numpy/pandas/scipy imports).  So
+the workflow runs
+
+* one job per **subject** (``process_<subject>``): every step of every trial of that
+  subject, writing every intermediate table of every step;
+* one job per **study** (``analyse_<study>``): the study's metric table, mean curves,
+  Lyapunov table and the statistics of each tested metric;
+* one job per **figure**, and one for the methods text and the provenance records.
+
+Adding a subject folder therefore adds one job, and re-runs only its study's jobs and
+figures (benchmarks/README.md has the figures).  This module names the files; the thin
+scripts in ``workflow/scripts/`` write them; the rules in ``workflow/rules/`` declare them
+with the same functions, so the two cannot drift apart.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Iterator, Mapping
+
+from gaitstats.errors import GaitDataError
+from gaitstats.layout import Subject, Trial
+
+__all__ = [
+    "analyse_study",
+    "check_declared",
+    "lyapunov_wanted",
+    "process_subject",
+    "process_trial",
+    "study_inputs",
+    "study_outputs",
+    "subject_outputs",
+    "trial_outputs",
+]
+
+RESULTS = "results"
+
+
+def lyapunov_wanted(trial: Trial, config: Mapping) -> bool:
+    """Whether a trial's study asks for the toe-off Lyapunov exponent (gait trials only)."""
+    from gaitstats.pipeline import trial_kind
+
+    return bool(config["studies"][trial.study].get("lyapunov")) and trial_kind(trial) == "gait"
+
+
+def trial_outputs(trial: Trial, config: Mapping) -> dict[str, str]:
+    """Every file the steps write for one trial: product name -> path (relative to the workdir).
+
+    Signal tables are Parquet (``*.parquet``, one column per signal, SI units in the
+    names); the small tables are CSV so they open anywhere.
+    """
+    from gaitstats.pipeline import trial_kind
+
+    base = f"{trial.subject}/{trial.id}"
+    out = {
+        "ingest_report": f"{RESULTS}/ingest/{base}.json",
+        "ingest_signals": f"{RESULTS}/ingest/{base}.parquet",
+        "ingest_grf": f"{RESULTS}/ingest/{base}.grf.parquet",
+        "filtered_signals": f"{RESULTS}/filtered/{base}.parquet",
+        "filtered_grf": f"{RESULTS}/filtered/{base}.grf.parquet",
+    }
+    if trial_kind(trial) == "gait":
+        out.update(events=f"{RESULTS}/events/{base}.csv", cycles=f"{RESULTS}/cycles/{base}.csv.gz",
+                   cycle_table=f"{RESULTS}/cycles/{base}.table.csv")
+    out["metrics"] = f"{RESULTS}/metrics/{base}.csv"
+    if lyapunov_wanted(trial, config):
+        out.update(lyapunov=f"{RESULTS}/lyapunov/{base}.json", portrait=f"{RESULTS}/portrait/{base}.csv.gz")
+    return out
+
+
+def subject_outputs(subject: Subject, config: Mapping) -> list[str]:
+    """The files of a subject's job: its validation stamp, then every trial's files in manifest order."""
+    files = [f"{RESULTS}/validated/{subject.id}.txt"]
+    for trial in subject.trials:
+        files.extend(trial_outputs(trial, config).values())
+    return files
+
+
+def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, Any]:
+    """Run every step of :mod:`gaitstats.pipeline` on one trial.
+
+    Returns
+    -------
+    dict
+        Product name (the keys of :func:`trial_outputs`) -> table or dict.
+    """
+    from gaitstats import pipeline as P
+
+    signals, grf, report = P.ingest_trial(subject, trial, config)
+    filtered, filtered_grf = P.filter_trial(signals, grf, report, config)
+    out: dict[str, Any] = {"ingest_report": report, "ingest_signals": signals, "ingest_grf": grf,
+                           "filtered_signals": filtered, "filtered_grf": filtered_grf}
+    if P.trial_kind(trial) == "brace":
+        out["metrics"] = P.compute_trial_metrics(subject, trial, config, signals=filtered)
+        return out
+    events = P.detect_trial_events(filtered, filtered_grf, report, config)
+    cycles, table = P.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
+    out.update(events=events, cycles=cycles, cycle_table=table,
+               metrics=P.compute_trial_metrics(subject, trial, config, cycles=cycles, cycle_table=table))
+    if lyapunov_wanted(trial, config):
+        out["lyapunov"], out["portrait"] = P.estimate_trial_lyapunov(
+            subject, trial, config, signals=filtered, cycles=cycles, cycle_table=table)
+    return out
+
+
+def process_subject(subject: Subject, config: Mapping) -> Iterator[tuple[Trial, dict[str, Any]]]:
+    """Process the trials of a subject one at a time; report every bad trial, not just the first.
+
+    Yields ``(trial, products)`` for each trial that worked.  Each raw file is read once:
+    the readers' checks are the validation.  After the last trial, if any trial failed,
+    raises one :class:`GaitDataError` with every problem found (one line each, naming the
+    file), so a damaged folder is fixed in one go.
+    """
+    problems: list[str] = []
+    for trial in subject.trials:
+        try:
+            products = process_trial(subject, trial, config)
+        except GaitDataError as exc:
+            problems.extend(str(exc).splitlines())
+            continue
+        yield trial, products
+    if problems:
+        raise GaitDataError("\n".join(problems))
+
+
+#: The products of a trial that its study's job reads.
+STUDY_INPUTS = ("metrics", "cycles", "cycle_table", "lyapunov", "portrait")
+
+
+def study_inputs(trial: Trial, config: Mapping) -> dict[str, str]:
+    """The files of one trial that its study's job reads: product name -> path."""
+    return {k: v for k, v in trial_outputs(trial, config).items() if k in STUDY_INPUTS}
+
+
+def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str, str]:
+    """The files of a study's job: product name -> path.
+
+    ``metrics``; with gait trials ``curves``; when the study asks for it ``lyapunov`` and
+    ``portrait``; and for each tested metric ``stats.<metric>.<table>`` with the tables
+    ``json``, ``anova``, ``posthoc``, ``shapiro``.
+    """
+    from gaitstats.pipeline import trial_kind
+
+    cfg = config["studies"][study]
+    out = {"metrics": f"{RESULTS}/metrics/{study}.csv"}
+    if any(trial_kind(t) == "gait" for t in trials):
+        out["curves"] = f"{RESULTS}/curves/{study}.csv"
+        if cfg.get("lyapunov"):
+            out.update(lyapunov=f"{RESULTS}/lyapunov/{study}.csv", portrait=f"{RESULTS}/portrait/{study}.csv")
+    for metric in cfg.get("stats_metrics", []):
+        stem = f"{RESULTS}/stats/{study}/{metric}"
+        out.update({f"stats.{metric}.json": f"{stem}.json", f"stats.{metric}.anova": f"{stem}.csv",
+                    f"stats.{metric}.posthoc": f"{stem}.posthoc.csv", f"stats.{metric}.shapiro": f"{stem}.shapiro.csv"})
+    return out
+
+
+def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial, Mapping[str, Any]]],
+                  ) -> dict[str, Any]:
+    """A study's tables and statistics from the per-trial products of its trials.
+
+    Parameters
+    ----------
+    trials : list of (Subject, Trial, dict)
+        Each trial of the study with its products as read back from the files of
+        :func:`trial_outputs` (``metrics``; gait trials ``cycles`` and ``cycle_table``;
+        with Lyapunov ``lyapunov`` and ``portrait``).
+
+    Returns
+    -------
+    dict
+        Product name (the keys of :func:`study_outputs`) -> table or dict.
+    """
+    import pandas as pd
+
+    from gaitstats import pipeline as P
+    from gaitstats import stats
+
+    out: dict[str, Any] = {"metrics": P.collect_study_metrics([p["metrics"] for _, _, p in trials], study, config)}
+    gait = [(s, t, p) for s, t, p in trials if "cycles" in p]
+    if gait:
+        out["curves"] = P.collect_curves([(s, t, p["cycles"], p["cycle_table"]) for s, t, p in gait], study, config)
+        if config["studies"][study].get("lyapunov"):
+            out["lyapunov"] = P.collect_lyapunov([p["lyapunov"] for _, _, p in gait])
+            out["portrait"] = pd.concat([p["portrait"] for _, _, p in gait], ignore_index=True)
+    for metric in config["studies"][study].get("stats_metrics", []):
+        report = P.compute_study_stats(out["metrics"], study, metric, config)
+        tables = stats.summary_tables(report)
+        out[f"stats.{metric}.json"] = stats.summary_dict(report)
+        out[f"stats.{metric}.anova"] = P.stats_summary_row(report, tables)
+        out[f"stats.{metric}.posthoc"] = tables["posthoc"]
+        out[f"stats.{metric}.shapiro"] = tables["shapiro"]
+    return out
+
+
+def check_declared(written: list[str], declared: list[str], *, job: str) -> None:
+    """Fail loudly if a job wrote other files than its rule declares (a bug, not bad data)."""
+    if sorted(map(str, written)) != sorted(map(str, declared)):
+        missing = sorted(set(map(str, declared)) - set(map(str, written)))
+        extra = sorted(set(map(str, written)) - set(map(str, declared)))
+        raise RuntimeError(f"{job}: files written differ from the rule's outputs; missing {missing}, extra {extra}.")

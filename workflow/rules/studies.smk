@@ -1,0 +1,20 @@
+# One job per study: the study's metric table, mean curves, Lyapunov table and the
+# statistics of each tested metric (Shapiro-Wilk, RM-ANOVA with sphericity, Fisher LSD).
+
+
+for _study in STUDIES:
+
+    rule:
+        name:
+            f"analyse_{_study}"
+        input:
+            study_input_files(_study),
+        output:
+            study_output_files(_study),
+        log:
+            f"results/logs/analyse_study/{_study}.log",
+        params:
+            study=_study,
+            trials=trials_of(_study),
+        script:
+            "../scripts/analyse_study.py"

@@ -1,0 +1,15 @@
+"""The methods text, the run's provenance record and one record per results folder."""
+
+from pathlib import Path
+
+from gaitstats import methods
+from gaitstats.results import write_json
+from gaitstats.workflow_io import job_log
+
+with job_log(snakemake.log[0]):
+    config = snakemake.config
+    Path(snakemake.output.methods).write_text(methods.methods_text(config) + "\n", encoding="utf-8")
+    record = methods.provenance(config, snakemake.input.raw)
+    write_json(record, snakemake.output.provenance)
+    for step, files in snakemake.params.folders.items():
+        write_json(methods.with_outputs(record, files), f"results/{step}/provenance.json")
