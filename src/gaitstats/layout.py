@@ -81,10 +81,14 @@ class Subject:
         )
 
 
+#: libyaml's loader when PyYAML was built with it (about 10x faster); the same documents come out.
+_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
 @functools.cache
 def _schema(name: str) -> dict:
     text = resources.files("gaitstats").joinpath("schemas", name).read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return yaml.load(text, Loader=_FAST_LOADER)
 
 
 def load_yaml(path: Path) -> Any:
@@ -96,6 +100,10 @@ def load_yaml(path: Path) -> Any:
         raise GaitDataError(f"{path}: file not found.") from None
     except UnicodeDecodeError as exc:
         raise GaitDataError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start}).") from None
+    try:
+        return yaml.load(text, Loader=_FAST_LOADER)
+    except yaml.YAMLError:
+        pass  # parse again with the pure-Python loader, whose messages name the problem best
     try:
         return yaml.safe_load(text)
     except yaml.YAMLError as exc:
