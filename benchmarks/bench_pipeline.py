@@ -401,7 +401,7 @@ def _best_process_time(code: str, repeats: int) -> float:
 
 def script_of_rule(rule: str) -> str:
     """The workflow/scripts/*.py a rule runs (rules made per subject, study or figure share one)."""
-    for prefix, script in (("render_", "render_figure"), ("process_", "process_subject"),
+    for prefix, script in (("render_", "render_figures"), ("process_", "process_subject"),
                            ("analyse_", "analyse_study")):
         if rule.startswith(prefix):
             return script
@@ -462,8 +462,7 @@ def incremental(work: Path, cold_run: dict, opts) -> dict:
     source, new_id = brace[0], "BR99"
     add_subject(raw, source, new_id)
     run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
-    allowed = {f"process_{new_id}", "analyse_brace", "render_fig5_8_brace_forces_and_migration",
-               "write_provenance", "all"}
+    allowed = {f"process_{new_id}", "analyse_brace", "render_brace_figures", "write_provenance", "all"}
     ran = [job["rule"] for job in run["log"]]
     unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)

@@ -63,8 +63,7 @@ def test_dry_run_lists_one_job_per_subject_per_study_and_per_figure(tmp_path):
             if len(line.split()) == 2 and line.split()[1].isdigit()}
     subjects = {f"process_{s}": 1 for s in ("AMP01", "BR01", "BR02")}
     studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}
-    figures = {rule: 1 for rule in jobs if rule.startswith("render_")}
-    assert "render_fig3_9_ankle_phase_portrait" in figures
+    figures = {f"render_{s}_figures": 1 for s in ("brace", "continuous_vs_discrete", "coefficient")}
     total = jobs.pop("total")
     assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "all": 1}
     assert total == sum(jobs.values())
@@ -160,7 +159,7 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     jobs.pop("total")
     assert jobs == {"process_BR03": 1,                              # the new subject's one job
                     "analyse_brace": 1,                             # its study's tables and statistics
-                    "render_fig5_8_brace_forces_and_migration": 1,  # the study's figure
+                    "render_brace_figures": 1,                      # the study's figure
                     "write_provenance": 1,                          # the raw inputs changed
                     "all": 1}
 

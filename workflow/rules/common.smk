@@ -7,6 +7,7 @@ from snakemake.io import report as _report
 from snakemake.utils import validate
 
 from gaitstats import jobs, layout, pipeline
+from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
 try:
@@ -53,10 +54,21 @@ def subject_output_files(subject_id):
     return jobs.subject_outputs(SUBJECT_INFO[subject_id], config)
 
 
+# Job priorities: a study's tables and figures run as soon as its subjects are done, the
+# subjects with the most raw data start first, and the coefficient figures (which need no
+# data) fill a free core at the end.  Snakemake runs the ready job of highest priority first.
+PRIORITY_STUDY = 1000
+
+
 def subject_priority(subject_id):
-    """Start the subjects with the most raw data first, so no big one is left for the end."""
+    """Subjects with more raw data first (1 per MB), so no big one is left for the end."""
     size = sum(os.path.getsize(f) for f in subject_raw_files(subject_id))
     return 1 + size // 1_000_000
+
+
+def figure_set_priority(name):
+    """Study figures as soon as possible; the coefficient figures last."""
+    return 0 if name == catalog.COEFFICIENTS else PRIORITY_STUDY
 
 
 def trials_of(study=None, kind=None):
@@ -119,30 +131,38 @@ def study_output_files(study):
     return files
 
 
-# Thesis figures drawn by workflow/rules/figures.smk: name -> the study they need (None: coefficients).
-FIGURES = {
-    "fig3_1_ankle_impedance_by_set": None,
-    "fig3_3_ankle_curves_by_set": "reference_angle_sets",
-    "fig3_5_continuous_parameter_functions": None,
-    "fig3_7_discrete_vs_continuous_curves": "continuous_vs_discrete",
-    "fig3_8_normalized_peaks_by_scheme": "continuous_vs_discrete",
-    "fig3_9_ankle_phase_portrait": "continuous_vs_discrete",
-    "fig4_2_slope_basis_and_weights": None,
-    "fig4_5_level_walking_speeds": "slopes",
-    "fig4_6_amputee_slopes": "slopes",
-    "fig4_7_able_bodied_slopes": "slopes",
-    "fig4_8_peak_push_off_power_by_slope": "slopes",
-    "fig5_8_brace_forces_and_migration": "brace",
-    "figA_2_joint_parameters_across_slopes": None,
-}
+FIGURE_SETS = catalog.figure_sets(STUDIES)
 
 
-def figure_outputs():
-    """PDF of every figure whose study has trials in raw/ (coefficient figures always)."""
+def figure_set_inputs(name):
+    """The tables the figures of one job are drawn from."""
+    return sorted(
+        {p for spec in FIGURE_SETS[name] for p in catalog.figure_inputs(spec).values()}
+    )
+
+
+def figure_set_outputs(name):
+    """PDF, PNG (in the report, with its caption) and data CSV of each figure of one job."""
+    files = []
+    for spec in FIGURE_SETS[name]:
+        paths = catalog.figure_files(spec)
+        png = _report(
+            paths["png"],
+            caption=f"../report/{spec.name}.rst",
+            category="Figures",
+            subcategory=spec.chapter,
+        )
+        files += [paths["pdf"], png, paths["data"]]
+    return files
+
+
+def figure_files():
+    """Every figure file of the run."""
     return [
-        f"results/figures/{name}.pdf"
-        for name, study in FIGURES.items()
-        if study is None or study in STUDIES
+        p
+        for specs in FIGURE_SETS.values()
+        for spec in specs
+        for p in catalog.figure_files(spec).values()
     ]
 
 
@@ -161,8 +181,7 @@ def step_files():
     """Files each results folder holds, by folder: what its provenance record lists."""
     files = {}
     paths = [p for s in SUBJECTS for p in subject_output_files(s)] + study_files()
-    for pdf in figure_outputs():
-        paths += [pdf, pdf.replace(".pdf", ".png"), pdf.replace(".pdf", ".csv")]
+    paths += figure_files()
     for path in paths:
         files.setdefault(path.split("/")[1], []).append(path)
     return files

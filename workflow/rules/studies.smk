@@ -13,6 +13,7 @@ for _study in STUDIES:
             study_output_files(_study),
         log:
             f"results/logs/analyse_study/{_study}.log",
+        priority: PRIORITY_STUDY
         params:
             study=_study,
             trials=trials_of(_study),
