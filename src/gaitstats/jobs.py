@@ -23,7 +23,7 @@ from __future__ import annotations
 from typing import Any, Iterator, Mapping
 
 from gaitstats.errors import GaitDataError
-from gaitstats.layout import Subject, Trial
+from gaitstats.layout import Subject, Trial, trial_kind
 
 __all__ = [
     "analyse_study",
@@ -42,8 +42,6 @@ RESULTS = "results"
 
 def lyapunov_wanted(trial: Trial, config: Mapping) -> bool:
     """Whether a trial's study asks for the toe-off Lyapunov exponent (gait trials only)."""
-    from gaitstats.pipeline import trial_kind
-
     return bool(config["studies"][trial.study].get("lyapunov")) and trial_kind(trial) == "gait"
 
 
@@ -53,8 +51,6 @@ def trial_outputs(trial: Trial, config: Mapping) -> dict[str, str]:
     Signal tables are Parquet (``*.parquet``, one column per signal, SI units in the
     names); the small tables are CSV so they open anywhere.
     """
-    from gaitstats.pipeline import trial_kind
-
     base = f"{trial.subject}/{trial.id}"
     out = {
         "ingest_report": f"{RESULTS}/ingest/{base}.json",
@@ -94,7 +90,7 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
     filtered, filtered_grf = P.filter_trial(signals, grf, report, config)
     out: dict[str, Any] = {"ingest_report": report, "ingest_signals": signals, "ingest_grf": grf,
                            "filtered_signals": filtered, "filtered_grf": filtered_grf}
-    if P.trial_kind(trial) == "brace":
+    if trial_kind(trial) == "brace":
         out["metrics"] = P.compute_trial_metrics(subject, trial, config, signals=filtered)
         return out
     events = P.detect_trial_events(filtered, filtered_grf, report, config)
@@ -143,8 +139,6 @@ def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str,
     ``portrait``; and for each tested metric ``stats.<metric>.<table>`` with the tables
     ``json``, ``anova``, ``posthoc``, ``shapiro``.
     """
-    from gaitstats.pipeline import trial_kind
-
     cfg = config["studies"][study]
     out = {"metrics": f"{RESULTS}/metrics/{study}.csv"}
     if any(trial_kind(t) == "gait" for t in trials):

@@ -33,6 +33,7 @@ __all__ = [
     "load_subject",
     "load_yaml",
     "subject_problems",
+    "trial_kind",
 ]
 
 #: The file kinds a trial can have, in the order the pipeline uses them.
@@ -79,6 +80,18 @@ class Subject:
             f"{self.folder / 'subject.yaml'}: no trial {trial_id!r}; "
             f"the manifest lists {[t.id for t in self.trials]}."
         )
+
+
+def trial_kind(trial: Trial) -> str:
+    """Return ``"brace"`` or ``"gait"`` for a trial, from its file kinds."""
+    if "brace_force" in trial.files:
+        return "brace"
+    if "controller_log" in trial.files or "c3d" in trial.files:
+        return "gait"
+    raise GaitDataError(
+        f"trial {trial.subject}/{trial.id}: expected a controller_log, c3d or brace_force file; "
+        f"found {sorted(trial.files)}."
+    )
 
 
 #: libyaml's loader when PyYAML was built with it (about 10x faster); the same documents come out.

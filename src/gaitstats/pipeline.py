@@ -25,7 +25,7 @@ import pandas as pd
 
 from gaitstats.conventions import joint_power_W
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.layout import Subject, Trial
+from gaitstats.layout import Subject, Trial, trial_kind
 
 __all__ = [
     "GRF_COLUMNS",
@@ -50,18 +50,6 @@ _JOINTS = ("ankle", "knee")
 #: Columns of the ingested / filtered GRF table (capture clock).
 GRF_COLUMNS = ("time_s", "prosthetic_vertical_N", "intact_vertical_N",
                "prosthetic_ap_N", "intact_ap_N")
-
-
-def trial_kind(trial: Trial) -> str:
-    """Return ``"brace"`` or ``"gait"`` for a trial, from its file kinds."""
-    if "brace_force" in trial.files:
-        return "brace"
-    if "controller_log" in trial.files or "c3d" in trial.files:
-        return "gait"
-    raise GaitDataError(
-        f"trial {trial.subject}/{trial.id}: expected a controller_log, c3d or brace_force file; "
-        f"found {sorted(trial.files)}."
-    )
 
 
 def _sha256(path) -> str:

@@ -6,7 +6,7 @@ from pathlib import Path
 from snakemake.io import report as _report
 from snakemake.utils import validate
 
-from gaitstats import jobs, layout, pipeline
+from gaitstats import jobs, layout
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
@@ -19,7 +19,7 @@ try:
         s: layout.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS
     }
     KIND = {
-        (s, t.id): pipeline.trial_kind(t)
+        (s, t.id): layout.trial_kind(t)
         for s in SUBJECTS
         for t in SUBJECT_INFO[s].trials
     }
