@@ -315,10 +315,34 @@ def summarise(run: dict) -> dict:
     }
 
 
+def benchmark_directive(work: Path) -> dict:
+    """Per rule kind, from the TSV files of the rules' ``benchmark:`` directive (results/benchmarks/).
+
+    ``s`` is the job's wall time, ``cpu_time`` its CPU seconds and ``max_rss`` its peak
+    resident memory (MB), as Snakemake measures them (psutil, every few seconds: a job
+    shorter than the first sample may show ``NA`` for memory).
+    """
+    out = {}
+    for folder in sorted((work / "results" / "benchmarks").glob("*")):
+        rows = []
+        for tsv in sorted(folder.glob("*.tsv")):
+            header, values = tsv.read_text().splitlines()[:2]
+            rows.append(dict(zip(header.split("\t"), values.split("\t"))))
+
+        def numbers(key):
+            return [float(r[key]) for r in rows if r.get(key, "NA") not in ("NA", "-", "")]
+        wall, cpu, rss = numbers("s"), numbers("cpu_time"), numbers("max_rss")
+        out[folder.name] = {"jobs": len(rows), "total_s": round(sum(wall), 2), "mean_s": round(statistics.fmean(wall), 2),
+                            "max_s": round(max(wall), 2), "cpu_s": round(sum(cpu), 2) if cpu else None,
+                            "max_rss_mb": round(max(rss), 1) if rss else None}
+    return dict(sorted(out.items(), key=lambda kv: -kv[1]["total_s"]))
+
+
 def cold(work: Path, raw: Path, cores: int, opts) -> tuple[dict, dict]:
     copy_workflow(work, raw, all_cycles=opts.quick)
     run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s)
     summary = summarise(run)
+    summary["per_rule_from_benchmark_directive"] = benchmark_directive(work)
     summary["cpu_utilisation_of_cores"] = round(run["cpu_s"] / (run["wall_s"] * cores), 3)
     return run, summary
 

@@ -14,6 +14,8 @@ for _set in FIGURE_SETS:
             figure_set_outputs(_set),
         log:
             f"results/logs/render_figures/{_set}.log",
+        benchmark:
+            f"results/benchmarks/render_figures/{_set}.tsv"
         priority: figure_set_priority(_set)
         params:
             figures=[spec.name for spec in FIGURE_SETS[_set]],

@@ -19,6 +19,8 @@ rule write_provenance:
         folders=provenance_records(),
     log:
         "results/logs/write_provenance/provenance.log",
+    benchmark:
+        "results/benchmarks/write_provenance/provenance.tsv"
     params:
         folders=step_files(),
     script:

@@ -13,6 +13,8 @@ for _study in STUDIES:
             study_output_files(_study),
         log:
             f"results/logs/analyse_study/{_study}.log",
+        benchmark:
+            f"results/benchmarks/analyse_study/{_study}.tsv"
         priority: PRIORITY_STUDY
         params:
             study=_study,

@@ -13,6 +13,8 @@ for _subject in SUBJECTS:
             subject_output_files(_subject),
         log:
             f"results/logs/process_subject/{_subject}.log",
+        benchmark:
+            f"results/benchmarks/process_subject/{_subject}.tsv"
         priority: subject_priority(_subject)
         group:
             "subjects"
