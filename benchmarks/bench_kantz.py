@@ -14,8 +14,9 @@ runs on the first ``--plain-sample`` reference points only and its time is extra
 linearly (marked ``"plain_extrapolated": true``).  Where the reference runs in full,
 the two results are compared (largest |dS| and whether every count agrees).
 
-The speed target lives here, not in the tests: at N = 1e4 the kernel should take at most
-twice TISEAN 3.0.1 ``lyap_k`` (0.14 s on the development machine for this case).
+The speed targets live here, not in the tests: at N = 1e4 the kernel should be at least 8x
+faster than the plain-NumPy reference (``meets_speedup_goal``), and take at most twice TISEAN
+3.0.1 ``lyap_k`` (0.14 s on the development machine for this case; ``meets_target``).
 Prints one JSON document.
 """
 
@@ -34,6 +35,8 @@ from gaitstats.nonlinear import kantz_stretching, lyap_k_radii
 #: lyap_k -m2 -M3 -d1 -s20 -t0 on the N = 1e4 Hénon series, seconds (development machine).
 TISEAN_SECONDS_N10K = 0.14
 TARGET_FACTOR = 2.0
+#: Issue goal: at N = 1e4 at least this many times faster than the plain-NumPy reference.
+SPEEDUP_GOAL_N10K = 8.0
 OPTIONS = {"dim_min": 2, "dim_max": 3, "delay": 1, "steps": 20, "theiler_window": 0}
 
 
@@ -124,6 +127,7 @@ def main() -> None:
              for n in args.sizes]
     target = TARGET_FACTOR * TISEAN_SECONDS_N10K
     at_10k = [c["kernel_s_best"] for c in cases if c["n"] == 10000]
+    speedup_10k = [c["speedup"] for c in cases if c["n"] == 10000]
     print(json.dumps({
         "case": "henon x, " + ", ".join(f"{k}={v}" for k, v in OPTIONS.items()) + ", 5 default lyap_k radii",
         "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
@@ -131,6 +135,8 @@ def main() -> None:
         "tisean_lyap_k_s_at_n10000": TISEAN_SECONDS_N10K,
         "target_s_at_n10000": target,
         "meets_target": (at_10k[0] <= target) if at_10k else None,
+        "speedup_goal_at_n10000": SPEEDUP_GOAL_N10K,
+        "meets_speedup_goal": (speedup_10k[0] >= SPEEDUP_GOAL_N10K) if speedup_10k else None,
         "results": cases,
     }, indent=1, default=lambda v: None if isinstance(v, float) and math.isnan(v) else v))
 
