@@ -10,10 +10,12 @@ the workflow runs
   subject, writing every intermediate table of every step;
 * one job per **study** (``analyse_<study>``): the study's metric table, mean curves,
   Lyapunov table and the statistics of each tested metric;
-* one job per **figure**, and one for the methods text and the provenance records.
+* one job per study for its **figures** (``render_<study>_figures``, see
+  :mod:`gaitstats.figures.catalog`), one for the coefficient figures, and one for the
+  methods text and the provenance records.
 
 Adding a subject folder therefore adds one job, and re-runs only its study's jobs and
-figures (benchmarks/README.md has the figures).  This module names the files; the thin
+figures (benchmarks/README.md has the timings).  This module names the files; the thin
 scripts in ``workflow/scripts/`` write them; the rules in ``workflow/rules/`` declare them
 with the same functions, so the two cannot drift apart.
 """

@@ -29,13 +29,6 @@ except GaitDataError as exc:  # bad raw data or config: one clear message, no tr
 STUDIES = sorted({t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials})
 
 
-wildcard_constraints:
-    subject=r"[A-Za-z0-9]+",
-    trial=r"[A-Za-z0-9_]+",
-    study=r"[a-z0-9_]+",
-    metric=r"[A-Za-z0-9_]+",
-
-
 def subject_raw_files(subject_id):
     """subject.yaml and every data file of a subject: what its job reads."""
     subject = SUBJECT_INFO[subject_id]
@@ -94,12 +87,12 @@ def study_input_files(study):
     ]
 
 
-# Captions of the study files shown in the report.
+# The study files shown in the report: product (last part of its name) -> caption, category, table label.
 _STUDY_REPORT = {
-    "lyapunov": ("../report/lyapunov_table.rst", "Lyapunov exponents", None, None),
-    "anova": ("../report/stats_table.rst", "Statistics", "RM-ANOVA", None),
-    "posthoc": ("../report/stats_table.rst", "Statistics", "Fisher LSD", None),
-    "shapiro": ("../report/stats_table.rst", "Statistics", "Shapiro-Wilk", None),
+    "lyapunov": ("../report/lyapunov_table.rst", "Lyapunov exponents", None),
+    "anova": ("../report/stats_table.rst", "Statistics", "RM-ANOVA"),
+    "posthoc": ("../report/stats_table.rst", "Statistics", "Fisher LSD"),
+    "shapiro": ("../report/stats_table.rst", "Statistics", "Shapiro-Wilk"),
 }
 
 
@@ -114,7 +107,7 @@ def study_output_files(study):
         if key not in _STUDY_REPORT:
             files.append(path)
             continue
-        caption, category, table, _ = _STUDY_REPORT[key]
+        caption, category, table = _STUDY_REPORT[key]
         if table is None:
             files.append(_report(path, caption=caption, category=category))
         else:
