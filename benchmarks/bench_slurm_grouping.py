@@ -2,13 +2,12 @@
 
 Run from the project root, as root (it starts a local SLURM with ``.ci/slurm-local.sh``)::
 
-    .venv/bin/python benchmarks/bench_slurm_grouping.py                  # target: all
-    .venv/bin/python benchmarks/bench_slurm_grouping.py results/metrics/BR01/brace_sa.csv
+    .venv/bin/python benchmarks/bench_slurm_grouping.py results/metrics/brace.csv   # what README reports
 
 Each case copies Snakefile, workflow/, config/ and ``tests/data/raw`` (as raw/) to a fresh
 temporary folder and runs ``snakemake --workflow-profile workflow/profiles/slurm`` on the
 partition ``debug`` with ``--cores`` = this machine's CPUs. "ungrouped" uses the same profile
-with its ``groups`` and ``group-components`` removed. Submissions are the
+with its ``group-components`` removed (each subject's job is then its own cluster job). Submissions are the
 ``submitted with SLURM jobid`` lines of the Snakemake log; wall time includes Snakemake's
 start-up and its status polling (``--slurm-init-seconds-before-status-checks``, 3 s here).
 The cluster is started (or reused) before and stopped after. Prints one JSON document.

@@ -57,14 +57,14 @@ def slurm_cluster():
             subprocess.run(["timeout", "-k", "10", "120", str(CLUSTER), "down"], check=False)
 
 
-TARGET = "results/metrics/brace.csv"  # every brace trial's chain (grouped) and one group job
+TARGET = "results/metrics/brace.csv"  # the brace subjects' jobs (grouped) and the study's job
 
 
 def test_workflow_on_slurm_matches_local_run_byte_for_byte(slurm_cluster, tiny_run, tmp_path):
     """The brace part of the workflow on SLURM gives the same bytes as the session's local run.
 
-    The brace study's table needs 26 per-subject / per-trial jobs (submitted as one grouped
-    cluster job) and one study job: enough to exercise grouping, status checks and the
+    The brace study's table needs the jobs of its two subjects (submitted as one grouped
+    cluster job) and the study's job: enough to exercise grouping, status checks and the
     shared file system, while keeping the test to a few minutes.
     """
     local, _ = tiny_run
@@ -82,7 +82,8 @@ def test_workflow_on_slurm_matches_local_run_byte_for_byte(slurm_cluster, tiny_r
     log = proc.stderr
     job_ids = SUBMITTED.findall(log)
     assert job_ids, f"no SLURM submission in the snakemake log:\n{log[-3000:]}"
-    assert len(job_ids) <= 3, f"grouping should submit a few cluster jobs, not {len(job_ids)}"
+    # both subjects' jobs in one grouped submission, then the study's job (ungrouped: 3)
+    assert len(job_ids) == 2, f"expected 2 cluster jobs (subjects grouped, then the study), not {len(job_ids)}"
     sacct = subprocess.run(
         ["sacct", "-X", "-n", "-P", "-j", ",".join(job_ids), "--format=JobID,Partition,State"],
         capture_output=True,
