@@ -101,6 +101,19 @@ def test_each_results_folder_records_its_files_and_the_raw_inputs(run):
     assert len(record["config_sha256"]) == 64
 
 
+def test_report_shows_each_figure_and_fills_every_caption(run, tmp_path):
+    """`snakemake --report` (README): self-contained HTML, captions filled from the jobs' params."""
+    work, _ = run
+    report = tmp_path / "report.html"
+    _snakemake(work, "--report", str(report))
+    html = report.read_text(encoding="utf-8", errors="replace")
+    assert "Toe-off Lyapunov exponents of study continuous_vs_discrete" in html
+    assert "Study brace, the metric and table named in the labels: Shapiro-Wilk per condition" in html
+    assert "of study  (" not in html and "Study , the" not in html   # no caption with an empty field
+    for png in (work / "results" / "figures").glob("*.png"):
+        assert png.name in html
+
+
 def test_brace_stats_with_two_subjects_are_not_computed(run):
     work, _ = run
     summary = json.loads((work / "results" / "stats" / "brace" / "migration_norm.json").read_text())

@@ -19,5 +19,6 @@ for _study in STUDIES:
         params:
             study=_study,
             trials=trials_of(_study),
+            what="Shapiro-Wilk per condition, one-way repeated-measures ANOVA with Mauchly's test and Greenhouse-Geisser / Huynh-Feldt corrections, and Fisher LSD post-hoc tests",
         script:
             "../scripts/analyse_study.py"
