@@ -177,6 +177,30 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
                     "all": 1}
 
 
+def test_a_config_change_reruns_exactly_the_jobs_that_read_it(tmp_path):
+    """Editing config/config.yaml must not leave stale results: each job's settings are its params."""
+    work = _copy_workflow(tmp_path / "wf", TINY)
+    target = "results/metrics/brace.csv"
+    _snakemake(work, "--cores", "2", target)
+    path = work / "config" / "config.yaml"
+    original = yaml.safe_load(path.read_text())
+
+    def planned(change):
+        config = yaml.safe_load(yaml.safe_dump(original))
+        change(config)
+        path.write_text(yaml.safe_dump(config, sort_keys=False))
+        out = _snakemake(work, target, "-n", "--quiet", "rules").stdout
+        return {line.split()[0] for line in out.splitlines()
+                if len(line.split()) == 2 and line.split()[1].isdigit()} - {"total"}
+
+    assert planned(lambda c: None) == set()
+    assert planned(lambda c: c["stats"].update(alpha=0.01)) == {"analyse_brace"}
+    assert planned(lambda c: c["filter"]["brace_force"].update(cutoff_hz=8.0)) == {
+        "process_BR01", "process_BR02", "analyse_brace"}
+    # another study's settings: nothing the brace table needs
+    assert planned(lambda c: c["studies"]["continuous_vs_discrete"].update(lyapunov=False)) == set()
+
+
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
 

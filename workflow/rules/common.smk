@@ -1,4 +1,5 @@
 # Functions only: config validation, subject discovery and the input functions of the rules.
+import json
 import os
 import sys
 from pathlib import Path
@@ -6,7 +7,7 @@ from pathlib import Path
 from snakemake.io import report as _report
 from snakemake.utils import validate
 
-from gaitstats import jobs, layout
+from gaitstats import jobs, layout, methods
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
@@ -45,6 +46,45 @@ def all_raw_files():
 def subject_output_files(subject_id):
     """Every file a subject's job writes (gaitstats.jobs.subject_outputs)."""
     return jobs.subject_outputs(SUBJECT_INFO[subject_id], config)
+
+
+# The settings each job reads, passed as a param: Snakemake re-runs a job when its params
+# change, so editing config/config.yaml re-runs exactly the jobs whose settings changed.
+# Canonical JSON (sorted keys), so reordering the YAML re-runs nothing.
+_STUDY_KEYS = ("studies", "stats", "healthy_reference")
+
+
+def _canonical(settings):
+    return json.dumps(settings, sort_keys=True, default=str)
+
+
+#: Python and package versions: upgrading any of them re-runs every job (a param of each rule).
+SOFTWARE = _canonical(methods.software_versions())
+
+
+def subject_settings(subject_id):
+    """What a subject's job reads: every reader/filter/event/cycle setting and its studies."""
+    studies = sorted({t.study for t in SUBJECT_INFO[subject_id].trials})
+    settings = {k: v for k, v in config.items() if k not in _STUDY_KEYS}
+    settings["studies"] = {s: config["studies"][s] for s in studies}
+    return _canonical(settings)
+
+
+def study_settings(study):
+    """What a study's job reads: the study's settings, the statistics and the healthy reference."""
+    return _canonical(
+        {
+            "studies": {study: config["studies"][study]},
+            "stats": config.get("stats"),
+            "healthy_reference": config.get("healthy_reference"),
+        }
+    )
+
+
+def healthy_reference_file():
+    """A lab's own healthy-reference table, when config names one (an input of the study jobs)."""
+    path = config.get("healthy_reference")
+    return [path] if path else []
 
 
 # Job priorities: a study's tables and figures run as soon as its subjects are done, the

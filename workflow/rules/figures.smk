@@ -19,5 +19,6 @@ for _set in FIGURE_SETS:
         priority: figure_set_priority(_set)
         params:
             figures=[spec.name for spec in FIGURE_SETS[_set]],
+            software=SOFTWARE,
         script:
             "../scripts/render_figures.py"

@@ -9,6 +9,7 @@ for _study in STUDIES:
             f"analyse_{_study}"
         input:
             study_input_files(_study),
+            healthy_reference_file(),
         output:
             study_output_files(_study),
         log:
@@ -18,6 +19,8 @@ for _study in STUDIES:
         priority: PRIORITY_STUDY
         params:
             study=_study,
+            settings=study_settings(_study),
+            software=SOFTWARE,
             trials=trials_of(_study),
             what="Shapiro-Wilk per condition, one-way repeated-measures ANOVA with Mauchly's test and Greenhouse-Geisser / Huynh-Feldt corrections, and Fisher LSD post-hoc tests",
         script:

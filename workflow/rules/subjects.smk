@@ -20,5 +20,7 @@ for _subject in SUBJECTS:
             "subjects"
         params:
             subject=_subject,
+            settings=subject_settings(_subject),
+            software=SOFTWARE,
         script:
             "../scripts/process_subject.py"
