@@ -37,6 +37,20 @@ def copy_workflow(dest: Path, raw: Path = TINY) -> Path:
     return dest
 
 
+#: Two damages to BR01's brace logs (file stem, text, replacement): a renamed column, a bad number on line 3.
+BRACE_DAMAGE = (("brace_sa", "strap_top_N", "strap_tip_N"), ("brace_ppc", "0.0111,", "0.0111x,"))
+
+
+def damage_brace_logs(subject_folder: Path) -> None:
+    """Apply :data:`BRACE_DAMAGE` to the gzipped brace logs of a copy of tests/data/raw/BR01."""
+    import gzip
+
+    for name, old, new in BRACE_DAMAGE:
+        path = subject_folder / "brace" / f"{name}.csv.gz"
+        text = gzip.decompress(path.read_bytes()).decode()
+        path.write_bytes(gzip.compress(text.replace(old, new, 1).encode()))
+
+
 def run_snakemake(workdir: Path, *args: str, check: bool = True, env: dict | None = None,
                   timeout_s: float = 900) -> subprocess.CompletedProcess:
     """Run snakemake in ``workdir``; on failure show the end of its output."""

@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import gzip
 import shutil
 from pathlib import Path
 
 import pytest
 
+from conftest import damage_brace_logs
 from gaitstats import jobs
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.layout import load_config, load_subject
@@ -76,9 +76,7 @@ def test_process_trial_products_match_the_declared_files(config):
 def test_process_subject_reports_every_bad_file_then_stops(config, tmp_path):
     raw = tmp_path / "raw"
     shutil.copytree(TINY / "BR01", raw / "BR01")
-    for name, old, new in (("brace_sa", "strap_top_N", "strap_tip_N"), ("brace_ppc", "0.0111,", "0.0111x,")):
-        path = raw / "BR01" / "brace" / f"{name}.csv.gz"
-        path.write_bytes(gzip.compress(gzip.decompress(path.read_bytes()).decode().replace(old, new, 1).encode()))
+    damage_brace_logs(raw / "BR01")
     subject = load_subject(raw, "BR01", studies=config["studies"])
     done = []
     with pytest.raises(GaitDataError) as err:

@@ -23,6 +23,7 @@ import pytest
 import yaml
 
 from conftest import copy_workflow as _copy_workflow
+from conftest import damage_brace_logs
 from conftest import result_files as _result_files
 from conftest import run_snakemake
 
@@ -140,14 +141,8 @@ def test_broken_subject_yaml_stops_the_dry_run_naming_file_and_field(tmp_path):
 
 def test_a_subject_with_two_damaged_files_names_both_and_no_traceback(tmp_path):
     """A subject's job reads every raw file once; it reports each bad file, not only the first."""
-    import gzip
-
     work = _copy_workflow(tmp_path / "wf", TINY)
-    brace = work / "raw" / "BR01" / "brace"
-    for name, damage in (("brace_sa", ("strap_top_N", "strap_tip_N")), ("brace_ppc", ("0.0111,", "0.0111x,"))):
-        path = brace / f"{name}.csv.gz"
-        text = gzip.decompress(path.read_bytes()).decode()
-        path.write_bytes(gzip.compress(text.replace(*damage, 1).encode()))
+    damage_brace_logs(work / "raw" / "BR01")
     proc = _snakemake(work, "--cores", "2", "results/validated/BR01.txt", check=False)
     assert proc.returncode != 0
     log = (work / "results" / "logs" / "process_subject" / "BR01.log").read_text()

@@ -33,6 +33,7 @@ __all__ = [
     "lyapunov_wanted",
     "process_subject",
     "process_trial",
+    "read_study_inputs",
     "study_inputs",
     "study_outputs",
     "subject_outputs",
@@ -132,6 +133,28 @@ STUDY_INPUTS = ("metrics", "cycles", "cycle_table", "lyapunov", "portrait")
 def study_inputs(trial: Trial, config: Mapping) -> dict[str, str]:
     """The files of one trial that its study's job reads: product name -> path."""
     return {k: v for k, v in trial_outputs(trial, config).items() if k in STUDY_INPUTS}
+
+
+def read_study_inputs(config: Mapping, pairs) -> list[tuple[Subject, Trial, dict[str, Any]]]:
+    """The trials of a study with the products its job reads, each subject's manifest loaded once.
+
+    Parameters
+    ----------
+    pairs : iterable of (str, str)
+        ``(subject id, trial id)`` of the study's trials, in the order to keep.
+    """
+    from gaitstats.layout import load_subject
+    from gaitstats.results import read_product
+
+    subjects: dict[str, Subject] = {}
+    out = []
+    for subject_id, trial_id in pairs:
+        if subject_id not in subjects:
+            subjects[subject_id] = load_subject(config["raw_dir"], subject_id, studies=config["studies"])
+        trial = subjects[subject_id].trial(trial_id)
+        products = {name: read_product(path) for name, path in study_inputs(trial, config).items()}
+        out.append((subjects[subject_id], trial, products))
+    return out
 
 
 def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str, str]:

@@ -41,7 +41,6 @@ __all__ = [
     "normalize_trial_cycles",
     "stats_conditions",
     "stats_summary_row",
-    "trial_context",
     "trial_kind",
 ]
 
@@ -676,14 +675,6 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
 
 
 # --------------------------------------------------------------------------- glue for the scripts
-def trial_context(config: Mapping, subject_id: str, trial_id: str) -> tuple[Subject, Trial]:
-    """Return the subject and trial objects a rule works on."""
-    from gaitstats.layout import load_subject
-
-    subject = load_subject(config["raw_dir"], subject_id, studies=config["studies"])
-    return subject, subject.trial(trial_id)
-
-
 def stats_conditions(config: Mapping, study: str) -> list:
     """The within-subject levels the statistics compare: the declared levels minus the baseline."""
     cfg = config["studies"][study]

@@ -1,16 +1,12 @@
 """A study's tables and statistics from its trials' files (gaitstats.jobs.analyse_study)."""
 
-from gaitstats import jobs, pipeline
-from gaitstats.results import read_product, write_product
+from gaitstats import jobs
+from gaitstats.results import write_product
 from gaitstats.workflow_io import job_log
 
 with job_log(snakemake.log[0]):
     config, study = snakemake.config, snakemake.params.study
-    trials = []
-    for subject_id, trial_id in snakemake.params.trials:
-        subject, trial = pipeline.trial_context(config, subject_id, trial_id)
-        products = {name: read_product(path) for name, path in jobs.study_inputs(trial, config).items()}
-        trials.append((subject, trial, products))
+    trials = jobs.read_study_inputs(config, snakemake.params.trials)
     products = jobs.analyse_study(study, config, trials)
     outputs = jobs.study_outputs(study, config, [t for _, t, _ in trials])
     for name, path in outputs.items():

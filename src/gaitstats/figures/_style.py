@@ -60,5 +60,9 @@ def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
         fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
         if png_path is not None:
             # the PNG keeps the layout solved for the PDF: solving it again costs ~0.3 s a figure
+            engine = fig.get_layout_engine()
             fig.set_layout_engine("none")
-            fig.savefig(png_path, dpi=200, metadata={"Software": None})
+            try:
+                fig.savefig(png_path, dpi=200, metadata={"Software": None})
+            finally:
+                fig.set_layout_engine(engine)

@@ -838,9 +838,13 @@ class _PlateInFileUnits:
         Plate moment rotated into the lab frame, units of the moment channels (ezc3d:
         FORCE_PLATFORM:UNITS x POINT:UNITS); types 2-4: about the point the sensor
         moment is moved to by ``force x origin``.
+    channels : tuple of int
+        The plate's analog channels from FORCE_PLATFORM:CHANNEL, 1-based, checked against
+        the file's analog channels (6, or 8 for type 3).
     """
 
     type: int
+    channels: tuple
     corners: np.ndarray
     origin: np.ndarray
     force: np.ndarray
@@ -1136,7 +1140,8 @@ def _plate_in_file_units(path, params, analog, k):
         force, moment = _matrix_times_rows(rotation, force), _matrix_times_rows(rotation, moment)
     # Column-major, as the transposed (3, n) arrays of ezc3d's wrapper were: NumPy's matrix
     # products downstream (centre of pressure) then round exactly as they did with them.
-    return _PlateInFileUnits(type=plate_type, corners=np.asfortranarray(corners), origin=origin,
+    return _PlateInFileUnits(type=plate_type, channels=tuple(c + 1 for c in channels),
+                             corners=np.asfortranarray(corners), origin=origin,
                              force=np.asfortranarray(force), moment=np.asfortranarray(moment))
 
 
@@ -1228,7 +1233,6 @@ def _plates(path, c3d, params, platforms, analog_labels, raw_units, length_m, ma
     """
     if not platforms:
         return (), {}
-    channel_table = np.asarray(_param(params, "FORCE_PLATFORM", "CHANNEL"), dtype=int)
     zero = _param(params, "FORCE_PLATFORM", "ZERO")
     ratio = int(round(c3d["header"]["analogs"]["frame_rate"] / c3d["header"]["points"]["frame_rate"]))
     zero_samples = None
@@ -1240,7 +1244,7 @@ def _plates(path, c3d, params, platforms, analog_labels, raw_units, length_m, ma
     valid = [m for m in markers.values() if np.isfinite(m).any()]
     plates, moment_units = [], {}
     for k, pf in enumerate(platforms):
-        channels = tuple(int(c) for c in channel_table[:6, k])
+        channels = pf.channels[:6]
         corners = pf.corners * length_m
         normal = np.cross(corners[0] - corners[1], corners[0] - corners[3])
         axis = int(np.argmax(np.abs(normal)))
