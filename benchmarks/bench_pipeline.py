@@ -19,12 +19,12 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    the *input floor*: the wall time of one Python process (start-up and imports
    included) that reads every raw file.  Two floors are timed: ``plain`` (``ezc3d.c3d``
    and ``pandas.read_csv``, no checks) and ``readers`` (the project's readers via
-   ``gaitstats.validation.read_trial_file``, with the checks validation runs).  The goal
+   ``gaitstats.workflow.validation.read_trial_file``, with the checks validation runs).  The goal
    [<= 5x] is judged against ``readers``.  Where the time goes: per rule, the number of
    jobs, total and mean wall time, from two sources -- the job script's process (sampled,
    below) and the Snakemake log (``[date]`` ... ``jobid: N`` ... ``Finished jobid: N``;
    1 s resolution, includes Snakemake's own per-job work).  The per-job fixed overhead is
-   timed separately: ``python -c pass``, ``python -c "import gaitstats.pipeline, pandas,
+   timed separately: ``python -c pass``, ``python -c "import gaitstats.workflow.steps, pandas,
    scipy.signal"``, the import line of each job script, and a null workflow (a rule whose
    script does nothing, run for 1 and for 11 jobs) whose difference / 10 is Snakemake's
    whole cost per script job; the null script also reports how long after its process
@@ -359,7 +359,7 @@ def floor_main(mode: str, raw: str, config_path: str) -> None:
         import ezc3d
         import pandas as pd
     else:
-        from gaitstats.validation import read_trial_file
+        from gaitstats.workflow.validation import read_trial_file
     t_imports = time.perf_counter() - t0
     files = []
     for subject in layout.find_subjects(Path(raw), studies=config["studies"]):
@@ -392,7 +392,7 @@ def input_floor(raw: Path, config: Path, repeats: int) -> dict:
         out[mode] = {"process_wall_s_best": round(min(walls), 3), "process_wall_s_all": [round(w, 3) for w in walls],
                      **{k: (round(v, 3) if isinstance(v, float) else v) for k, v in inner.items()}}
     out["method"] = ("one `python` process per floor, wall time including start-up and imports, best of "
-                     f"{repeats}; plain = ezc3d.c3d + pandas.read_csv, readers = gaitstats.validation.read_trial_file")
+                     f"{repeats}; plain = ezc3d.c3d + pandas.read_csv, readers = gaitstats.workflow.validation.read_trial_file")
     return out
 
 
@@ -445,7 +445,7 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
     result = {
         "python_c_pass_s": _best_process_time("pass", repeats),
         "import_gaitstats_pipeline_pandas_scipy_signal_s":
-            _best_process_time("import gaitstats.pipeline, pandas, scipy.signal", repeats),
+            _best_process_time("import gaitstats.workflow.steps, pandas, scipy.signal", repeats),
         "import_snakemake_script_preamble_s":
             _best_process_time("import pickle, snakemake.logging, snakemake.iocontainers", repeats),
         "script_imports_s": {name: _best_process_time(code, repeats) for name, code in script_imports().items()},

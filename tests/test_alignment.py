@@ -1,4 +1,4 @@
-"""Tests for gaitstats.alignment: controller <-> C3D clock offset."""
+"""Tests for gaitstats.signals.alignment: controller <-> C3D clock offset."""
 
 from pathlib import Path
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import SIMULATED, simulated_c3d_trials
 
-from gaitstats.alignment import estimate_clock_offset, offset_from_sync, sync_rising_edges
+from gaitstats.signals.alignment import estimate_clock_offset, offset_from_sync, sync_rising_edges
 from gaitstats.errors import GaitDataError
 
 
@@ -124,9 +124,9 @@ def _simulated_sync_trial():
 
 
 def test_simulated_sync_pulse_recovers_the_offset():
-    from gaitstats.events import controller_events
+    from gaitstats.signals.events import controller_events
     from gaitstats.io.c3d import read_c3d
-    from gaitstats.io.controller import read_controller_log
+    from gaitstats.io.prosthesis_log import read_controller_log
 
     entry, truth, folder = _simulated_sync_trial()
     trial = read_c3d(folder / entry["files"]["c3d"])
@@ -160,7 +160,7 @@ def _two_clocks(offset_s=2.0213, *, bias=0.05, scale=1.0, noise=0.0, seed=0, dur
 
 @pytest.mark.parametrize("start_error_s", [0.007, -0.012, 0.0, 0.0186])
 def test_signal_refinement_recovers_the_shift_with_constant_offset(start_error_s):
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(bias=0.087)   # 5 deg marker-placement offset
     fit = refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=2.0213 + start_error_s)
@@ -174,7 +174,7 @@ def test_signal_refinement_recovers_the_shift_with_constant_offset(start_error_s
 
 
 def test_signal_refinement_with_scale_noise_and_gaps():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(bias=-0.03, scale=0.93, noise=np.deg2rad(0.5))
     y_cap[1000:1150] = np.nan                                # a marker gap
@@ -188,7 +188,7 @@ def test_signal_refinement_with_scale_noise_and_gaps():
 
 
 def test_signal_refinement_fixed_scale():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks(offset_s=-12.5, bias=0.2)
     fit = refine_offset_by_signal(t_ctrl, x_ctrl, t_cap, y_cap, initial_offset_s=-12.51, fit_scale=False)
@@ -196,7 +196,7 @@ def test_signal_refinement_fixed_scale():
 
 
 def test_signal_refinement_refuses_a_minimum_at_the_window_edge():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
     with pytest.raises(GaitDataError, match="no clear minimum.*at the edge"):
@@ -204,7 +204,7 @@ def test_signal_refinement_refuses_a_minimum_at_the_window_edge():
 
 
 def test_signal_refinement_refuses_unrelated_signals():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     rng = np.random.default_rng(7)
     t_ctrl, x_ctrl, t_cap, _ = _two_clocks()
@@ -213,7 +213,7 @@ def test_signal_refinement_refuses_unrelated_signals():
 
 
 def test_signal_refinement_refuses_opposite_signs():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
     with pytest.raises(GaitDataError, match="do not match.*scale"):
@@ -221,7 +221,7 @@ def test_signal_refinement_refuses_opposite_signs():
 
 
 def test_signal_refinement_refuses_too_little_overlap():
-    from gaitstats.alignment import refine_offset_by_signal
+    from gaitstats.signals.alignment import refine_offset_by_signal
 
     t_ctrl, x_ctrl, t_cap, y_cap = _two_clocks()
     y_cap[50:] = np.nan
@@ -234,12 +234,12 @@ def test_signal_refinement_refuses_too_little_overlap():
 @pytest.mark.parametrize(("folder", "entry", "truth"), simulated_c3d_trials())
 def test_simulated_joint_angle_refinement_removes_the_heel_strike_bias(folder, entry, truth):
     """raw/AMP01 disc_01, cont_01 (and the tiny copies): heel strikes are ~7 ms off, the angle < 1 ms."""
-    from gaitstats.alignment import refine_offset_by_signal
-    from gaitstats.events import identify_prosthetic_belt
+    from gaitstats.signals.alignment import refine_offset_by_signal
+    from gaitstats.signals.events import identify_prosthetic_belt
     from gaitstats.io.c3d import read_c3d
-    from gaitstats.io.controller import read_controller_log
+    from gaitstats.io.prosthesis_log import read_controller_log
     from gaitstats.io.treadmill import belts_from_c3d
-    from gaitstats.pipeline import _belt_strikes, _controller_detections
+    from gaitstats.workflow.steps import _belt_strikes, _controller_detections
 
     c3d = read_c3d(folder / entry["files"]["c3d"])
     log = read_controller_log(folder / entry["files"]["controller_log"])
@@ -250,7 +250,7 @@ def test_simulated_joint_angle_refinement_removes_the_heel_strike_bias(folder, e
     true = truth["controller"]["time_offset_s"]
     assert 0.003 < heel - true < 0.012                     # the bias this refinement removes
 
-    from gaitstats.kinematics import ankle_angle_from_c3d
+    from gaitstats.signals.kinematics import ankle_angle_from_c3d
 
     time, angle = ankle_angle_from_c3d(c3d, truth["prosthetic_side"])
     fit = refine_offset_by_signal(log.time_s, log.data["ankle_angle_rad"].to_numpy(), time, angle,

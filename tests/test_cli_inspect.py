@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from gaitstats.cli import main
-from gaitstats.events import STANDARD_GRAVITY_M_S2
+from gaitstats.signals.events import STANDARD_GRAVITY_M_S2
 
 ROOT = Path(__file__).resolve().parents[1]
 C3D_DIR = ROOT / ".." / "shared" / "data" / "c3d"
@@ -127,7 +127,7 @@ def test_mips_c3d_exits_1_with_one_line(capsys):
 
 
 def test_csv_is_delegated_to_layout_inspect_table(capsys):
-    from gaitstats.layout import inspect_table
+    from gaitstats.manifest import inspect_table
 
     path = ROOT / "tests" / "data" / "raw" / "AMP01" / "controller" / "cont_01.csv.gz"
     code, out, err = _inspect(capsys, path, "--json")

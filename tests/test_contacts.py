@@ -1,4 +1,4 @@
-"""Tests for gaitstats.contacts: analytic signals and the Fukuchi et al. (2018) treadmill GRF."""
+"""Tests for gaitstats.signals.contacts: analytic signals and the Fukuchi et al. (2018) treadmill GRF."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from gaitstats.contacts import contact_threshold_N, detect_contacts
+from gaitstats.signals.contacts import contact_threshold_N, detect_contacts
 
 FUKUCHI = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "reference" / "fukuchi2018"
 FS = 1000.0

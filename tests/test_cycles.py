@@ -1,10 +1,10 @@
-"""Tests for gaitstats.cycles: cycle table, normalisation to 101 points, mean ± SD."""
+"""Tests for gaitstats.signals.cycles: cycle table, normalisation to 101 points, mean ± SD."""
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from gaitstats.cycles import cycle_mean_sd, cycle_table, normalize_to_cycles, robust_z
+from gaitstats.signals.cycles import cycle_mean_sd, cycle_table, normalize_to_cycles, robust_z
 from gaitstats.errors import GaitDataError, GaitDataWarning
 
 FS = 100.0

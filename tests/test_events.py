@@ -1,4 +1,4 @@
-"""Tests for gaitstats.events: heel strikes and toe-offs from belt loads and the heel sensor."""
+"""Tests for gaitstats.signals.events: heel strikes and toe-offs from belt loads and the heel sensor."""
 
 import warnings
 from pathlib import Path
@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.events import (
+from gaitstats.signals.events import (
     EVENT_COLUMNS,
     belt_events,
     contact_intervals,
@@ -17,7 +17,7 @@ from gaitstats.events import (
     identify_prosthetic_belt,
     label_feet,
 )
-from gaitstats.filtering import butterworth_lowpass
+from gaitstats.signals.filtering import butterworth_lowpass
 
 SHARED = Path(__file__).resolve().parents[1] / ".." / "shared"
 FUKUCHI = SHARED / "data" / "reference" / "fukuchi2018"
@@ -336,7 +336,7 @@ def test_simulated_c3d_events_recover_truth():
 
 @pytest.mark.parametrize("kinds", [("treadmill", "controller_log"), ("c3d", "controller_log")])
 def test_simulated_prosthetic_belt_and_offset_recovered(kinds):
-    from gaitstats.io.controller import read_controller_log
+    from gaitstats.io.prosthesis_log import read_controller_log
 
     manifest, entry, truth, folder = _first_simulated(kinds)
     _, events = _capture_strikes_and_events(manifest, entry, folder)
@@ -353,7 +353,7 @@ def test_simulated_prosthetic_belt_and_offset_recovered(kinds):
 
 
 def test_simulated_toe_off_instants_and_cycles():
-    from gaitstats.cycles import cycle_table
+    from gaitstats.signals.cycles import cycle_table
 
     manifest, entry, truth, folder = _first_simulated(("c3d", "controller_log"))
     _, events = _capture_strikes_and_events(manifest, entry, folder)

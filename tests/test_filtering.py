@@ -1,4 +1,4 @@
-"""Tests for gaitstats.filtering: zero-lag Butterworth low-pass and short-gap filling."""
+"""Tests for gaitstats.signals.filtering: zero-lag Butterworth low-pass and short-gap filling."""
 
 from functools import partial
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.filtering import butterworth_lowpass, fill_short_gaps, sosfiltfilt_padlen
+from gaitstats.signals.filtering import butterworth_lowpass, fill_short_gaps, sosfiltfilt_padlen
 
 FS = 1000.0
 T = np.arange(0.0, 4.0, 1.0 / FS)

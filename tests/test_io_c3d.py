@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from gaitstats.contacts import detect_contacts
+from gaitstats.signals.contacts import detect_contacts
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io.c3d import check_c3d_file, read_c3d, remove_plate_offset
 

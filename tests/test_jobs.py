@@ -1,4 +1,4 @@
-"""The jobs of the workflow (gaitstats.jobs): the files each writes, and a subject's job end to end."""
+"""The jobs of the workflow (gaitstats.workflow.jobs): the files each writes, and a subject's job end to end."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 
 from conftest import damage_brace_logs
-from gaitstats import jobs
+from gaitstats.workflow import jobs
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.layout import load_config, load_subject
+from gaitstats.manifest import load_config, load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "raw"

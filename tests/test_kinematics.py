@@ -1,4 +1,4 @@
-"""Tests for gaitstats.kinematics: the sagittal ankle angle from markers."""
+"""Tests for gaitstats.signals.kinematics: the sagittal ankle angle from markers."""
 
 import json
 
@@ -7,7 +7,7 @@ import pytest
 from conftest import simulated_c3d_trials
 
 from gaitstats.errors import GaitDataError
-from gaitstats.kinematics import ankle_angle_from_c3d, sagittal_ankle_angle_rad, sagittal_basis
+from gaitstats.signals.kinematics import ankle_angle_from_c3d, sagittal_ankle_angle_rad, sagittal_basis
 
 #: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
 
@@ -98,7 +98,7 @@ def test_refuses_bad_side_and_vertical_walking_direction():
 def test_simulated_marker_angle_is_the_encoder_angle(folder, entry, truth):
     """The simulator's markers carry the logged ankle angle (same sign, no offset)."""
     from gaitstats.io.c3d import read_c3d
-    from gaitstats.io.controller import read_controller_log
+    from gaitstats.io.prosthesis_log import read_controller_log
 
     c3d = read_c3d(folder / entry["files"]["c3d"])
     log = read_controller_log(folder / entry["files"]["controller_log"])

@@ -23,7 +23,7 @@ What limits the recovery (measured on these trials and over 65 further simulator
   and is what moved disc_01 to -0.0385 [-0.0422, -0.0349], just missing -0.0428.
 
 Without a sync pulse the pipeline now refines the heel-strike offset by matching the
-controller's ankle angle against the marker ankle angle (``gaitstats.alignment.
+controller's ankle angle against the marker ankle angle (``gaitstats.signals.alignment.
 refine_offset_by_signal``), which removes that bias; with a sync pulse the pulse offset is
 used as exact.  The same pipeline run with the true offset checks every later step.
 """
@@ -35,8 +35,8 @@ from pathlib import Path
 
 import pytest
 
-from gaitstats import pipeline as P
-from gaitstats.layout import load_config, load_subject
+from gaitstats.workflow import steps as P
+from gaitstats.manifest import load_config, load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 RAW = ROOT / "raw"

@@ -10,7 +10,7 @@ import pytest
 
 from gaitstats.errors import GaitDataError
 from gaitstats.io.brace import read_brace_force
-from gaitstats.layout import load_config, load_subject
+from gaitstats.manifest import load_config, load_subject
 from gaitstats.metrics.brace import (
     METRIC_COLUMNS,
     brace_metrics_table,

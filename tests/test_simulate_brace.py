@@ -7,7 +7,7 @@ import jsonschema
 import pytest
 import yaml
 
-from gaitstats.layout import load_config, subject_problems
+from gaitstats.manifest import load_config, subject_problems
 from gaitstats.simulate.brace import BRACES, load_participants, study_participants, write_brace_study
 
 ROOT = Path(__file__).resolve().parents[1]

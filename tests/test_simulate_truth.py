@@ -1,7 +1,7 @@
 """Tests of the committed simulated data (raw/) against its ground truth (tests/data/truth/).
 
 The truth times must be on the clock the truth names (``clock``), and the logged
-controller parameters must be the values of :mod:`gaitstats.controller`, so the
+controller parameters must be the values of :mod:`gaitstats.impedance.published`, so the
 pipeline's results can be compared with the truth without corrections.
 """
 
@@ -13,8 +13,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from gaitstats import controller, pipeline
-from gaitstats.layout import load_config, load_subject
+from gaitstats.impedance import published
+from gaitstats.workflow import steps as pipeline
+from gaitstats.manifest import load_config, load_subject
 
 ROOT = Path(__file__).parent.parent
 RAW = ROOT / "raw"
@@ -102,20 +103,20 @@ def test_pipeline_toe_offs_match_truth_within_the_stated_tolerance(set_events, n
 
 def _expected_parameters(scheme, joint, phase, *, mass_kg, set_name=None, slope_deg=0.0):
     if scheme == "level_set":
-        return controller.level_set_parameters(set_name, phase, tuned=True)
+        return published.level_set_parameters(set_name, phase, tuned=True)
     if scheme == "continuous":
-        return controller.continuous_parameters(joint, phase)
+        return published.continuous_parameters(joint, phase)
     if scheme == "discrete":
-        return controller.discrete_parameters(joint, phase, mass_kg=mass_kg)
-    return controller.slope_parameters(joint, phase, slope_deg=slope_deg, mass_kg=mass_kg)
+        return published.discrete_parameters(joint, phase, mass_kg=mass_kg)
+    return published.slope_parameters(joint, phase, slope_deg=slope_deg, mass_kg=mass_kg)
 
 
 def _expected_state(scheme, phase, *, set_name=None, slope_deg=0.0):
     if scheme == "level_set":
-        return controller.level_set_state(set_name, phase)
+        return published.level_set_state(set_name, phase)
     if scheme == "slope":
-        return controller.slope_state(phase, slope_deg=slope_deg)
-    return controller.level_set_state("A", phase)
+        return published.slope_state(phase, slope_deg=slope_deg)
+    return published.level_set_state("A", phase)
 
 
 @pytest.mark.parametrize(("subject", "trial"), [("AB01", "set_A"), ("AMP01", "disc_01"), ("AMP01", "cont_01"),
@@ -128,7 +129,7 @@ def test_logged_stiffness_damping_and_state_are_the_controller_values(subject, t
     keys = {"set_name": conditions.get("set"), "slope_deg": float(conditions.get("slope_deg", 0.0))}
     phase = log["phase"].to_numpy()
     np.testing.assert_array_equal(log["state"], _expected_state(scheme, phase, **keys))
-    joints = [j for j in controller.JOINTS if f"{j}_stiffness_Nm_per_rad" in log]
+    joints = [j for j in published.JOINTS if f"{j}_stiffness_Nm_per_rad" in log]
     for joint in joints:
         K, D, _ = _expected_parameters(scheme, joint, phase, mass_kg=manifest["mass_kg"], **keys)
         # the log keeps 4 (K) and 5 (D) decimals of the value at the logged phase: nothing clipped

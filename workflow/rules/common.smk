@@ -7,7 +7,7 @@ from pathlib import Path
 from snakemake.io import report as _report
 from snakemake.utils import validate
 
-from gaitstats import jobs, layout, methods
+from gaitstats.workflow import jobs, layout, methods
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
@@ -44,7 +44,7 @@ def all_raw_files():
 
 
 def subject_output_files(subject_id):
-    """Every file a subject's job writes (gaitstats.jobs.subject_outputs)."""
+    """Every file a subject's job writes (gaitstats.workflow.jobs.subject_outputs)."""
     return jobs.subject_outputs(SUBJECT_INFO[subject_id], config)
 
 
@@ -119,7 +119,7 @@ def _trial_object(pair):
 
 
 def study_input_files(study):
-    """The per-trial files a study's job reads (gaitstats.jobs.study_inputs)."""
+    """The per-trial files a study's job reads (gaitstats.workflow.jobs.study_inputs)."""
     return [
         path
         for pair in trials_of(study)

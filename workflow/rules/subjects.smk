@@ -1,5 +1,5 @@
 # One job per subject: read (and so validate) every raw file of the subject once, then run
-# every step on each trial and write each step's tables (gaitstats.jobs says why one job).
+# every step on each trial and write each step's tables (gaitstats.workflow.jobs says why one job).
 
 
 for _subject in SUBJECTS:

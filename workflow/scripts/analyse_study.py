@@ -1,8 +1,8 @@
-"""A study's tables and statistics from its trials' files (gaitstats.jobs.analyse_study)."""
+"""A study's tables and statistics from its trials' files (gaitstats.workflow.jobs.analyse_study)."""
 
-from gaitstats import jobs
-from gaitstats.results import write_product
-from gaitstats.workflow_io import job_log
+from gaitstats.workflow import jobs
+from gaitstats.workflow.products import write_product
+from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
     config, study = snakemake.config, snakemake.params.study

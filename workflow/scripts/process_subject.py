@@ -1,10 +1,10 @@
-"""Validate one subject folder and run every step on each of its trials (gaitstats.jobs)."""
+"""Validate one subject folder and run every step on each of its trials (gaitstats.workflow.jobs)."""
 
-from gaitstats import jobs
-from gaitstats.layout import load_subject
-from gaitstats.results import write_product
-from gaitstats.validation import write_validation_report
-from gaitstats.workflow_io import job_log
+from gaitstats.workflow import jobs
+from gaitstats.manifest import load_subject
+from gaitstats.workflow.products import write_product
+from gaitstats.workflow.validation import write_validation_report
+from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
     config = snakemake.config

@@ -2,7 +2,7 @@
 
 from gaitstats.figures import catalog
 from gaitstats.figures.render import render_figure
-from gaitstats.workflow_io import job_log
+from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
     specs = {spec.name: spec for spec in catalog.FIGURES}

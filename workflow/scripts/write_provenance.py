@@ -3,8 +3,8 @@
 from pathlib import Path
 
 from gaitstats import methods
-from gaitstats.results import write_json
-from gaitstats.workflow_io import job_log
+from gaitstats.workflow.products import write_json
+from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
     config = snakemake.config

@@ -3,7 +3,7 @@
 Prints K(t), D(t) and theta_ref(t) of the chapter 4 controller (eq. 4.10-4.11 with the
 basis functions of table A.3, the weights of table 4.2 and the tuning of section 4.5),
 or with ``--reference-angles`` the state reference angles of table 4.1 interpolated
-linearly to the slope.  All numbers come from :mod:`gaitstats.controller`.
+linearly to the slope.  All numbers come from :mod:`gaitstats.impedance.published`.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sys
 import numpy as np
 import pandas as pd
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.errors import GaitDataError
 
 __all__ = ["HELP", "NAME", "add_arguments", "run"]
@@ -46,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _check_slope(slope_deg: float) -> None:
-    tabulated = controller.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
+    tabulated = published.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
     low, high = float(min(tabulated)), float(max(tabulated))
     if not (math.isfinite(slope_deg) and low <= slope_deg <= high):
         raise GaitDataError(
@@ -63,8 +63,8 @@ def _check_mass(mass_kg: float) -> None:
 def _reference_angle_table(slope_deg: float, joints) -> pd.DataFrame:
     rows = []
     for joint in joints:
-        tuned = controller.reference_angles_deg(slope_deg, joint, tuned=True)
-        optimized = controller.reference_angles_deg(slope_deg, joint, tuned=False)
+        tuned = published.reference_angles_deg(slope_deg, joint, tuned=True)
+        optimized = published.reference_angles_deg(slope_deg, joint, tuned=False)
         for state, (a, b) in enumerate(zip(tuned, optimized), start=1):
             rows.append({"joint": joint, "state": state, "ref_angle_tuned_deg": float(a),
                          "ref_angle_optimized_deg": float(b)})
@@ -73,10 +73,10 @@ def _reference_angle_table(slope_deg: float, joints) -> pd.DataFrame:
 
 def _parameter_table(slope_deg: float, mass_kg: float, joints, n_points: int) -> pd.DataFrame:
     t = np.linspace(0.0, 1.0, n_points)
-    state = controller.slope_state(t, slope_deg=slope_deg)
+    state = published.slope_state(t, slope_deg=slope_deg)
     frames = []
     for joint in joints:
-        stiffness, damping, ref_rad = controller.slope_parameters(joint, t, slope_deg=slope_deg, mass_kg=mass_kg)
+        stiffness, damping, ref_rad = published.slope_parameters(joint, t, slope_deg=slope_deg, mass_kg=mass_kg)
         frames.append(pd.DataFrame({
             "joint": joint, "cycle_pct": 100.0 * t, "state": state, "stiffness_Nm_per_rad": stiffness,
             "damping_Nms_per_rad": damping, "ref_angle_deg": np.rad2deg(ref_rad),
@@ -86,15 +86,15 @@ def _parameter_table(slope_deg: float, mass_kg: float, joints, n_points: int) ->
 
 def _settings(slope_deg: float, mass_kg: float | None, joints) -> dict:
     """The numbers behind the table: tuning, state bounds, weights (for the header and JSON)."""
-    tune = controller.coefficients()["slopes"]["tuning"]
-    bounds = controller.slope_state_bounds(slope_deg=slope_deg)
+    tune = published.coefficients()["slopes"]["tuning"]
+    bounds = published.slope_state_bounds(slope_deg=slope_deg)
     return {
         "slope_deg": slope_deg,
         "mass_kg": mass_kg,
         "tuning": {"alpha": tune["alpha_downslope"] if slope_deg < 0 else tune["alpha"], "beta": tune["beta"],
                    "gamma_Nm_per_rad": tune["gamma"]},
         "state_bounds_pct": dict(zip(("flat_foot", "heel_off", "toe_off"), (100.0 * b for b in bounds))),
-        "weights": {joint: controller.slope_weights(joint, slope_deg=slope_deg) for joint in joints},
+        "weights": {joint: published.slope_weights(joint, slope_deg=slope_deg) for joint in joints},
     }
 
 
@@ -105,7 +105,7 @@ def _print_csv(table: pd.DataFrame) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print the controller parameters (or reference angles) for ``args``; return the exit code."""
     _check_slope(args.slope)
-    joints = controller.JOINTS if args.joint == "both" else (args.joint,)
+    joints = published.JOINTS if args.joint == "both" else (args.joint,)
     if args.mass is not None:
         _check_mass(args.mass)
     if args.reference_angles:
@@ -137,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.json:
         doc = dict(settings)
-        doc["reference_angles_deg"] = {j: controller.reference_angles_deg(args.slope, j).tolist() for j in joints}
+        doc["reference_angles_deg"] = {j: published.reference_angles_deg(args.slope, j).tolist() for j in joints}
         doc["parameters"] = {
             joint: {col: table.loc[table["joint"] == joint, col].tolist()
                     for col in ("cycle_pct", "state", "stiffness_Nm_per_rad", "damping_Nms_per_rad", "ref_angle_deg")}

@@ -3,14 +3,14 @@
 For a C3D file: rates, frames, first frame, markers, analog channels, force plates
 (type, corners, vertical axis, peak vertical force, the contacts found after
 removing each plate's unloaded offset, and the detected gait events), and the
-file's own events.  Other files go to :func:`gaitstats.layout.inspect_table`.
+file's own events.  Other files go to :func:`gaitstats.manifest.inspect_table`.
 
-Detected gait events are those of the pipeline (:func:`gaitstats.events.belt_events`):
+Detected gait events are those of the pipeline (:func:`gaitstats.signals.events.belt_events`):
 the offset-corrected vertical force of each plate, low-pass filtered as in
 ``config/config.yaml`` (``filter.grf``: 20 Hz, order 2), toe-off below 10 % of body
 weight, heel strike at the load onset (20 N, or the toe-off threshold if lower).
 Body weight is ``--body-mass-kg`` × g, or else estimated by
-:func:`gaitstats.events.estimate_body_weight_N` (mean total vertical force of the
+:func:`gaitstats.signals.events.estimate_body_weight_N` (mean total vertical force of the
 loaded plates), which holds only while the subject stays on the plates (treadmill);
 a note says so when the total force is near 0 N for more than 10 % of the trial.
 """
@@ -44,16 +44,16 @@ def add_arguments(parser):
     parser.add_argument("file", type=Path, help="the file to inspect (.c3d, or a table the layout knows)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     parser.add_argument("--threshold-n", type=float, default=None,
-                        help="contact threshold, N (default: gaitstats.contacts default)")
+                        help="contact threshold, N (default: gaitstats.signals.contacts default)")
     parser.add_argument("--body-mass-kg", type=float, default=None,
                         help="body mass, kg, for the 10 %% body-weight toe-off threshold of the detected "
                              "events (default: body weight estimated from the plates)")
 
 
 def _detected_events(trial, corrected, *, body_mass_kg=None):
-    """Heel strikes and toe-offs per plate (:func:`gaitstats.events.belt_events`), and how."""
-    from gaitstats.events import STANDARD_GRAVITY_M_S2, belt_events, estimate_body_weight_N
-    from gaitstats.filtering import butterworth_lowpass
+    """Heel strikes and toe-offs per plate (:func:`gaitstats.signals.events.belt_events`), and how."""
+    from gaitstats.signals.events import STANDARD_GRAVITY_M_S2, belt_events, estimate_body_weight_N
+    from gaitstats.signals.filtering import butterworth_lowpass
 
     time = trial.analog_time_s
     loaded = [p for p in corrected if p.loaded]
@@ -115,7 +115,7 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
     path : str or Path
         The C3D file.
     threshold_N : float, optional
-        Contact threshold, N; default that of :func:`gaitstats.contacts.detect_contacts`.
+        Contact threshold, N; default that of :func:`gaitstats.signals.contacts.detect_contacts`.
     body_mass_kg : float, optional
         Body mass for the detected events, kg; default: body weight estimated from
         the plates (module notes).
@@ -130,7 +130,7 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
         ``error``, or None without a body weight); the top-level ``detected_events``
         says how they were found.  ``events`` are the file's own events.
     """
-    from gaitstats.contacts import detect_contacts
+    from gaitstats.signals.contacts import detect_contacts
     from gaitstats.io.c3d import read_c3d, remove_plate_offset
 
     trial = read_c3d(path)
@@ -232,9 +232,9 @@ def _table_events(path, kind, *, body_mass_kg=None):
     """Detected gait events of a CSV raw file: controller heel strikes / toe-offs, or belt events."""
     import numpy as np
 
-    from gaitstats.events import STANDARD_GRAVITY_M_S2, belt_events, controller_events, estimate_body_weight_N
-    from gaitstats.filtering import butterworth_lowpass
-    from gaitstats.validation import read_trial_file
+    from gaitstats.signals.events import STANDARD_GRAVITY_M_S2, belt_events, controller_events, estimate_body_weight_N
+    from gaitstats.signals.filtering import butterworth_lowpass
+    from gaitstats.workflow.validation import read_trial_file
 
     if kind == "controller_log":
         log = read_trial_file(kind, path)
@@ -271,12 +271,12 @@ def run(args):
             _print_text(summary)
         return 0
     try:
-        from gaitstats.layout import inspect_table
+        from gaitstats.manifest import inspect_table
     except ImportError:
         inspect_table = None
     if inspect_table is None:
         raise GaitDataError(f"{path}: unknown file kind (expected a .c3d file or a table that "
-                            "gaitstats.layout recognises).")
+                            "gaitstats.manifest recognises).")
     result = inspect_table(path)
     result["detected_events"] = _table_events(path, result["kind"], body_mass_kg=args.body_mass_kg)
     if args.json:

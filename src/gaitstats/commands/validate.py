@@ -21,8 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gaitstats.layout import _subject_folders, load_config, subject_problems
-    from gaitstats.validation import validate_raw
+    from gaitstats.manifest import _subject_folders, load_config, subject_problems
+    from gaitstats.workflow.validation import validate_raw
 
     config = load_config(args.config)
     if args.metadata_only:

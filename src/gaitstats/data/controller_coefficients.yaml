@@ -1,6 +1,6 @@
 # Impedance-controller coefficients of the AMPRO II controllers, transcribed from the
 # dissertation (N. Anil Kumar, Texas A&M University) via /work/shared/thesis/tables.yaml.
-# The package reads this file (gaitstats.controller); it never reads /work/shared.
+# The package reads this file (gaitstats.impedance.published); it never reads /work/shared.
 # Gait phase t runs 0..1.  Polynomials: value(t) = sum_i c_i * t**i, c_0 first.
 # Angles in rad unless the key says _deg; dorsiflexion and knee flexion positive.
 

@@ -5,7 +5,7 @@ Section 3.2.1 of the dissertation shows the optimized ankle stiffness (top) and 
 table A.1.  Each curve is the quartic for ``t < 0.63`` and its constant term ``k_0`` /
 ``d_0`` from toe-off on (eq. 3.2-3.3).  Beside the optimized curves this figure draws the
 tuned ones, ``alpha K + gamma`` and ``beta D`` (eq. 3.9-3.10, section 3.2.2.3), which
-are what the prosthesis ran.  All values come from :func:`gaitstats.controller.level_set_parameters`.
+are what the prosthesis ran.  All values come from :func:`gaitstats.impedance.published.level_set_parameters`.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -51,13 +51,13 @@ def figure_data(inputs=None, *, n_points: int = 101) -> pd.DataFrame:
     """
     if int(n_points) < 2:
         raise ValueError(f"n_points must be 2 or more; got {n_points}.")
-    stance_end = controller.coefficients()["stance_end"]
+    stance_end = published.coefficients()["stance_end"]
     # the last instant before toe off, so that the step to k_0 / d_0 is drawn vertical
     phase = np.union1d(np.linspace(0.0, 1.0, int(n_points)), [np.nextafter(stance_end, 0.0)])
     frames = []
-    for set_name in controller.LEVEL_SETS:
+    for set_name in published.LEVEL_SETS:
         for variant in _VARIANTS:
-            stiffness, damping, _ = controller.level_set_parameters(set_name, phase, tuned=variant == "tuned")
+            stiffness, damping, _ = published.level_set_parameters(set_name, phase, tuned=variant == "tuned")
             for parameter, values in (("stiffness", stiffness), ("damping", damping)):
                 panel, _, unit = _PANELS[parameter]
                 frames.append(pd.DataFrame({

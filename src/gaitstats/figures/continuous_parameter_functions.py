@@ -6,7 +6,7 @@ section 3.2 by stance polynomials for K(t), D(t) and theta_ref(t) of both joints
 runs in stance only, so K and D are drawn for ``t < 0.63``; panel C joins the stance
 reference to the swing reference.  The thesis joins it to healthy swing trajectories
 (its reference [45]), which are not published with it; here the swing part is the
-controller's own bridge (:func:`gaitstats.controller.swing_bridge` without a trajectory:
+controller's own bridge (:func:`gaitstats.impedance.published.swing_bridge` without a trajectory:
 a cubic Hermite curve matching the stance polynomial's value and slope at toe-off and
 theta_ref(0) at the next heel strike), drawn dashed.
 """
@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -55,14 +55,14 @@ def figure_data(inputs=None, *, n_points: int = 101) -> pd.DataFrame:
     """
     if int(n_points) < 2:
         raise ValueError(f"n_points must be 2 or more; got {n_points}.")
-    stance_end = controller.coefficients()["stance_end"]
+    stance_end = published.coefficients()["stance_end"]
     # the last stance instant, so that the stance curves reach toe off
     t = np.union1d(np.linspace(0.0, 1.0, int(n_points)), [np.nextafter(stance_end, 0.0)])
     stance = t < stance_end
     phase = np.where(stance, "stance", "swing")
     frames = []
-    for joint in controller.JOINTS:
-        stiffness, damping, ref_rad = controller.continuous_parameters(joint, t)
+    for joint in published.JOINTS:
+        stiffness, damping, ref_rad = published.continuous_parameters(joint, t)
         for parameter, values, keep in (("stiffness", stiffness, stance), ("damping", damping, stance),
                                         ("ref_angle", np.rad2deg(ref_rad), np.ones_like(stance))):
             panel, _, unit = _PANELS[parameter]

@@ -3,13 +3,13 @@
 Appendix A.2 of the dissertation shows (A) ankle stiffness, (B) knee stiffness and
 (C) knee damping at the slopes of the experiments.  Here they are rebuilt from the basis
 functions (table A.3) and their weights (table 4.2) with eq. 4.10-4.11, through
-:func:`gaitstats.controller.slope_parameters`: the polynomials until toe off and their
+:func:`gaitstats.impedance.published.slope_parameters`: the polynomials until toe off and their
 constant terms after it (eq. 4.1-4.2).  By default the functions are per kg of body
 mass and untuned (``alpha = beta = 1``, ``gamma = 0``), as the optimization produced
 them; given ``mass_kg`` they are the tuned functions of section 4.5 for that mass.
 
 The controller's states end at the same phases (0.13, 0.40, 0.63) on every slope
-(:func:`gaitstats.controller.slope_state_bounds`; section 4.7 names slope-dependent toe-off
+(:func:`gaitstats.impedance.published.slope_state_bounds`; section 4.7 names slope-dependent toe-off
 timing as future work).
 """
 
@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.figures._curves import format_slope, slope_color
 from gaitstats.figures._style import figure_style, new_figure
 
@@ -70,7 +70,7 @@ def figure_data(inputs=None, *, n_points: int = 101, slopes_deg=SLOPES_DEG, mass
     """
     if int(n_points) < 2:
         raise ValueError(f"n_points must be 2 or more; got {n_points}.")
-    tabulated = controller.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
+    tabulated = published.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
     low, high = float(min(tabulated)), float(max(tabulated))
     bad = [float(s) for s in slopes_deg if not low <= float(s) <= high]
     if bad:
@@ -80,11 +80,11 @@ def figure_data(inputs=None, *, n_points: int = 101, slopes_deg=SLOPES_DEG, mass
     tuned = mass_kg is not None
     frames = []
     for slope in slopes_deg:
-        toe_off = controller.slope_state_bounds(slope_deg=float(slope))[2]
+        toe_off = published.slope_state_bounds(slope_deg=float(slope))[2]
         t = np.union1d(np.linspace(0.0, 1.0, int(n_points)), [np.nextafter(toe_off, 0.0)])
-        params = {joint: controller.slope_parameters(joint, t, slope_deg=float(slope),
+        params = {joint: published.slope_parameters(joint, t, slope_deg=float(slope),
                                                      mass_kg=1.0 if mass_kg is None else float(mass_kg), tuned=tuned)
-                  for joint in controller.JOINTS}
+                  for joint in published.JOINTS}
         for panel, joint, parameter, _, unit in _PANELS:
             stiffness, damping, _ = params[joint]
             frames.append(pd.DataFrame({

@@ -12,7 +12,7 @@ from typing import Mapping
 import pandas as pd
 
 from gaitstats.figures._style import save_figure
-from gaitstats.results import write_table
+from gaitstats.workflow.products import write_table
 
 __all__ = ["render_figure"]
 

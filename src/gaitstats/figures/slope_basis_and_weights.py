@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 
 __all__ = ["NAME", "THESIS_FIGURE", "TITLE", "build", "figure_data"]
@@ -33,7 +33,7 @@ _COMPONENT_COLORS = {1: COLORS[0], 2: COLORS[1]}
 
 
 def _slope_range_deg() -> tuple[float, float]:
-    slopes = controller.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
+    slopes = published.coefficients()["slopes"]["reference_angles_deg"]["slopes_deg"]
     return float(min(slopes)), float(max(slopes))
 
 
@@ -63,7 +63,7 @@ def figure_data(inputs=None, *, n_points: int = 101, n_slopes: int = 81) -> pd.D
     """
     if int(n_points) < 2 or int(n_slopes) < 2:
         raise ValueError(f"n_points and n_slopes must be 2 or more; got {n_points} and {n_slopes}.")
-    c = controller.coefficients()
+    c = published.coefficients()
     stance_end = c["stance_end"]
     t = np.linspace(0.0, 1.0, int(n_points))
     t = np.union1d(t[t < stance_end], [np.nextafter(stance_end, 0.0)])
@@ -72,12 +72,12 @@ def figure_data(inputs=None, *, n_points: int = 101, n_slopes: int = 81) -> pd.D
     frames = []
     for letter, joint, parameter, prefix, unit, _ in _ROWS:
         basis = c["slopes"]["basis_coeffs_per_kg"][joint][parameter]
-        weights = [controller.slope_weights(joint, slope_deg=float(p)) for p in psi]
+        weights = [published.slope_weights(joint, slope_deg=float(p)) for p in psi]
         for component in (1, 2):
             frames.append(pd.DataFrame({
                 "figure_panel": f"{letter}1", "joint": joint, "parameter": parameter, "quantity": "basis",
                 "component": component, "series": f"Comp{component}", "cycle_pct": 100.0 * t,
-                "slope_deg": np.nan, "value": controller.polynomial(basis[f"comp{component}"], t), "unit": unit,
+                "slope_deg": np.nan, "value": published.polynomial(basis[f"comp{component}"], t), "unit": unit,
             }))
             name = f"{prefix}{component}"
             frames.append(pd.DataFrame({

@@ -1332,7 +1332,7 @@ def _walking_direction(markers, plates, vertical_axis):
                 direction = np.zeros(3)
                 direction[axis] = np.sign(travel[axis])
                 return direction, "marker progression (overground)"
-    from gaitstats.contacts import detect_contacts
+    from gaitstats.signals.contacts import detect_contacts
 
     cop_travel = np.zeros(3)
     for plate in plates:

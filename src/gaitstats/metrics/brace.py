@@ -88,11 +88,11 @@ def _padlen(sos) -> int:
 
 
 def _external_lowpass():
-    """Return ``gaitstats.filtering.butterworth_lowpass`` if that module exists, else None."""
+    """Return ``gaitstats.signals.filtering.butterworth_lowpass`` if that module exists, else None."""
     try:
-        from gaitstats.filtering import butterworth_lowpass
+        from gaitstats.signals.filtering import butterworth_lowpass
     except ModuleNotFoundError as exc:
-        if exc.name != "gaitstats.filtering":
+        if exc.name != "gaitstats.signals.filtering":
             raise
         return None
     return butterworth_lowpass
@@ -136,7 +136,7 @@ def lowpass_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, s
     output="sos")``) is run forwards and backwards (``sosfiltfilt``), which
     cancels its phase lag and squares its gain.  The -3 dB point of one pass is
     therefore the -6 dB point (gain 0.5) of the result, and the effective order
-    doubles.  When :mod:`gaitstats.filtering` provides ``butterworth_lowpass``,
+    doubles.  When :mod:`gaitstats.signals.filtering` provides ``butterworth_lowpass``,
     that shared implementation of the same filter is used; the checks above run
     here first either way.
     """

@@ -199,7 +199,7 @@ reference-angle sets, continuous vs discrete control, sloped walking{', knee bra
   `src/gaitstats/data/README.md`) interpolated in walking speed, plus the slope, speed and
   controller effects reported in the dissertation, plus smooth cycle-to-cycle variability.
 * Controller logs (200 Hz): the impedance law tau = K (theta - theta_ref) + D dtheta/dt of
-  thesis eq. 3.1 with the published coefficients (`gaitstats.controller`), evaluated at the
+  thesis eq. 3.1 with the published coefficients (`gaitstats.impedance.published`), evaluated at the
   logged phase, angle and velocity; the logged torque is exactly that law of the logged
   K, D and theta_ref. The published K and D go slightly negative in places and are logged
   as they are, not clipped. The state machine switches at the fixed phases 0.13, 0.40,

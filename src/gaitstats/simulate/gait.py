@@ -22,7 +22,7 @@ How a trial is made
 4. **Controller log** (200 Hz, its own clock): the controller detects heel strike at
    its first sample at least ``latency`` after the true heel strike; its phase grows
    linearly from 0 with the previous detected stride time as the duration (section
-   3.2.2.2) and saturates at 1; K, D, theta_ref are :mod:`gaitstats.controller`'s values
+   3.2.2.2) and saturates at 1; K, D, theta_ref are :mod:`gaitstats.impedance.published`'s values
    at the logged phase, rounded to the logged decimals and never clipped (the published
    K and D go slightly negative in places), and the torque is the impedance law of those
    logged K, D, theta_ref at the logged angle and velocity.
@@ -50,7 +50,7 @@ import numpy as np
 import pandas as pd
 from scipy.interpolate import CubicSpline
 
-from gaitstats import controller
+from gaitstats.impedance import published
 from gaitstats.conventions import joint_power_W
 
 __all__ = ["Subject", "TrialSpec", "SimulatedTrial", "simulate_trial", "template"]
@@ -453,7 +453,7 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
             K, D, ref = _controller_parameters(spec, joint, phase, ankle_curve, knee_curve)
             theta, omega = np.round(ang[joint][0], 6), np.round(ang[joint][1], 5)
             K, D, ref = np.round(K, 4), np.round(D, 5), np.round(ref, 6)
-            tau = controller.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=K, damping_Nms_per_rad=D,
+            tau = published.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=K, damping_Nms_per_rad=D,
                                                  ref_angle_rad=ref)
             columns[joint] = (theta, omega, tau, K, D, ref)
         log["state"] = _controller_state(spec, phase)
@@ -543,24 +543,24 @@ def _controller_parameters(spec, joint, phase, ankle_curve, knee_curve):
     traj = swing_knee if joint == "knee" else swing_ankle
     scalar = {"swing_trajectory": lambda p: traj(p)[0] if np.ndim(p) == 0 else traj(p)}
     if spec.scheme == "level_set":
-        return controller.level_set_parameters(spec.set_name, phase, tuned=True)
+        return published.level_set_parameters(spec.set_name, phase, tuned=True)
     if spec.scheme == "continuous":
-        return controller.continuous_parameters(joint, phase, **scalar)
+        return published.continuous_parameters(joint, phase, **scalar)
     if spec.scheme == "discrete":
-        return controller.discrete_parameters(joint, phase, mass_kg=spec.subject.mass_kg, **scalar)
+        return published.discrete_parameters(joint, phase, mass_kg=spec.subject.mass_kg, **scalar)
     if spec.scheme == "slope":
         extra = scalar if joint == "knee" else {}
-        return controller.slope_parameters(joint, phase, slope_deg=spec.slope_deg, mass_kg=spec.subject.mass_kg,
+        return published.slope_parameters(joint, phase, slope_deg=spec.slope_deg, mass_kg=spec.subject.mass_kg,
                                            **extra)
     raise ValueError(f"scheme {spec.scheme!r} has no controller log")
 
 
 def _controller_state(spec, phase):
     if spec.scheme == "level_set":
-        return controller.level_set_state(spec.set_name, phase)
+        return published.level_set_state(spec.set_name, phase)
     if spec.scheme == "slope":
-        return controller.slope_state(phase, slope_deg=spec.slope_deg)
-    return controller.level_set_state("A", phase)   # continuous / discrete: set-A state bounds (3.3.3)
+        return published.slope_state(phase, slope_deg=spec.slope_deg)
+    return published.level_set_state("A", phase)   # continuous / discrete: set-A state bounds (3.3.3)
 
 
 def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m):

@@ -1,6 +1,6 @@
 """Deep validation of a raw-data folder: metadata and the contents of every file.
 
-:func:`gaitstats.layout.find_subjects` checks the metadata only (it runs each
+:func:`gaitstats.manifest.find_subjects` checks the metadata only (it runs each
 time Snakemake parses the workflow and must be fast).  :func:`validate_raw`
 also opens every data file with the reader of its kind, so that ``gaitstats
 validate raw/`` finds a damaged file before the pipeline does.
@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.layout import _subject_folders, load_subject, subject_problems
+from gaitstats.manifest import _subject_folders, load_subject, subject_problems
 
 __all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validation_report"]
 
@@ -22,7 +22,7 @@ __all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validat
 _READERS = {
     "c3d": ("gaitstats.io.c3d", "read_c3d", None),
     "treadmill": ("gaitstats.io.treadmill", "read_treadmill_csv", "treadmill"),
-    "controller_log": ("gaitstats.io.controller", "read_controller_log", "controller_log"),
+    "controller_log": ("gaitstats.io.prosthesis_log", "read_controller_log", "controller_log"),
     "brace_force": ("gaitstats.io.brace", "read_brace_force", "brace_force"),
 }
 

@@ -1,6 +1,6 @@
 """Joint angles from marker trajectories (sagittal plane).
 
-Used to align the controller clock to the capture clock (:func:`gaitstats.alignment.
+Used to align the controller clock to the capture clock (:func:`gaitstats.signals.alignment.
 refine_offset_by_signal`): the ankle angle the prosthesis encoder logs and the ankle angle
 of the C3D markers are the same motion, up to a constant (marker placement) and a scale
 near 1.

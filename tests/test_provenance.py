@@ -1,10 +1,10 @@
-"""Methods text and provenance (gaitstats.methods)."""
+"""Methods text and provenance (gaitstats.workflow.provenance)."""
 
 import hashlib
 from pathlib import Path
 
-from gaitstats.layout import load_config
-from gaitstats.methods import config_hash, methods_text, provenance
+from gaitstats.manifest import load_config
+from gaitstats.workflow.provenance import config_hash, methods_text, provenance
 
 CONFIG = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
 

@@ -13,7 +13,7 @@ Three ways to estimate it:
 * :func:`refine_offset_by_signal` -- refines an offset (typically the heel-strike one)
   within a few tens of ms by least-squares matching of one signal recorded on both clocks,
   the controller's ankle angle against the ankle angle of the C3D markers
-  (:mod:`gaitstats.kinematics`).  Heel strikes carry the controller's detection latency
+  (:mod:`gaitstats.signals.kinematics`).  Heel strikes carry the controller's detection latency
   (about 10 ms plus up to one sample) minus the lag of the belt's load onset, so their
   offset is typically 5-10 ms off; the angle match has no such bias.
 
@@ -319,7 +319,7 @@ def offset_from_sync(controller_edges_s, c3d_time_s, c3d_sync, *,
         Controller-clock times of the instants the pulse marks, s: the rising edges of a
         logged sync column (:func:`sync_rising_edges` with ``interpolate=False``), or the
         controller's heel-strike detections when the controller emits a pulse at each
-        (:func:`gaitstats.events.controller_events`).
+        (:func:`gaitstats.signals.events.controller_events`).
     c3d_time_s, c3d_sync : array_like, shape (m,)
         C3D analog clock, s, and the pulse channel (``measurements.sync_channel``), V.
     match_tolerance_s : float, optional
@@ -460,7 +460,7 @@ def refine_offset_by_signal(
         angle, rad).  NaN samples are skipped.
     capture_time_s, capture_signal : array_like, shape (m,)
         Capture clock, s, and the same signal measured there (e.g.
-        :func:`gaitstats.kinematics.ankle_angle_from_c3d`), same unit.  NaN (marker gaps)
+        :func:`gaitstats.signals.kinematics.ankle_angle_from_c3d`), same unit.  NaN (marker gaps)
         are skipped.
     initial_offset_s : float
         Starting offset, controller time minus capture time, s.

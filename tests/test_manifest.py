@@ -1,4 +1,4 @@
-"""Subject discovery and metadata checks (gaitstats.layout)."""
+"""Subject discovery and metadata checks (gaitstats.manifest)."""
 
 from pathlib import Path
 
@@ -6,7 +6,7 @@ import pytest
 import yaml
 
 from gaitstats.errors import GaitDataError
-from gaitstats.layout import check_config, find_subjects, find_trials, load_config, load_subject
+from gaitstats.manifest import check_config, find_subjects, find_trials, load_config, load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = load_config(ROOT / "config" / "config.yaml")

@@ -110,7 +110,7 @@ def butterworth_lowpass(x, *, sampling_rate_hz: float, cutoff_hz: float, order: 
         raise GaitDataError(
             f"{name}: {bad.size} sample(s) are NaN or infinite (first at sample {bad[0]}). "
             "The filter needs a complete signal; fill short gaps with "
-            "gaitstats.filtering.fill_short_gaps first."
+            "gaitstats.signals.filtering.fill_short_gaps first."
         )
     return signal.sosfiltfilt(sos, x, axis=0)
 

@@ -25,7 +25,7 @@ import pandas as pd
 
 from gaitstats.conventions import joint_power_W
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.layout import Subject, Trial, trial_kind
+from gaitstats.manifest import Subject, Trial, trial_kind
 
 __all__ = [
     "GRF_COLUMNS",
@@ -52,7 +52,7 @@ GRF_COLUMNS = ("time_s", "prosthetic_vertical_N", "intact_vertical_N",
 
 
 def _sha256(path) -> str:
-    from gaitstats.methods import file_sha256
+    from gaitstats.workflow.provenance import file_sha256
 
     return file_sha256(path)
 
@@ -123,8 +123,8 @@ def _model_output_signals(c3d, subject: Subject, trial: Trial) -> pd.DataFrame:
 
 
 def _belt_strikes(grf, *, body_weight_N: float, config: Mapping) -> dict[str, np.ndarray]:
-    from gaitstats.events import belt_events
-    from gaitstats.filtering import butterworth_lowpass
+    from gaitstats.signals.events import belt_events
+    from gaitstats.signals.filtering import butterworth_lowpass
 
     grf_filter = config.get("filter", {}).get("grf", {"cutoff_hz": 20.0, "order": 2})
     strikes = {}
@@ -137,7 +137,7 @@ def _belt_strikes(grf, *, body_weight_N: float, config: Mapping) -> dict[str, np
 
 
 def _belt_options(config: Mapping) -> dict:
-    """The event-detection settings of config ``events`` that :func:`gaitstats.events.belt_events` takes."""
+    """The event-detection settings of config ``events`` that :func:`gaitstats.signals.events.belt_events` takes."""
     ev = config.get("events", {})
     return {
         "toe_off_fraction_of_body_weight": ev.get("toe_off_fraction_of_body_weight", 0.10),
@@ -180,10 +180,10 @@ def _refine_offset_by_ankle_angle(log, c3d, subject: Subject, initial_offset_s: 
     to a constant marker-placement difference) has no such bias.  Returns the offset to
     use; keeps the heel-strike offset, with a report warning, when the markers or the fit
     do not allow the refinement.  Settings: config ``alignment.joint_angle`` (keyword
-    arguments of :func:`gaitstats.alignment.refine_offset_by_signal`, e.g. ``search_s``).
+    arguments of :func:`gaitstats.signals.alignment.refine_offset_by_signal`, e.g. ``search_s``).
     """
-    from gaitstats.alignment import refine_offset_by_signal
-    from gaitstats.kinematics import ankle_angle_from_c3d
+    from gaitstats.signals.alignment import refine_offset_by_signal
+    from gaitstats.signals.kinematics import ankle_angle_from_c3d
 
     if "ankle" not in log.joints or subject.device_side not in ("left", "right"):
         return initial_offset_s
@@ -224,7 +224,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         Kind, clock, sampling rates, which belt carries the prosthetic foot, the clock
         offset and how it was found, and every reader warning.
     """
-    from gaitstats.validation import read_trial_file
+    from gaitstats.workflow.validation import read_trial_file
 
     source = _source(subject, trial)
     report: dict[str, Any] = {"subject": subject.id, "trial": trial.id, "study": trial.study,
@@ -278,8 +278,8 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     known = trial.measurements.get("time_offset_s")
     sync = trial.measurements.get("sync_channel")
     if log is not None:
-        from gaitstats.alignment import offset_from_sync
-        from gaitstats.events import identify_prosthetic_belt
+        from gaitstats.signals.alignment import offset_from_sync
+        from gaitstats.signals.events import identify_prosthetic_belt
 
         ctrl_strikes = _controller_detections(log)
         if known is None and sync is not None:
@@ -356,7 +356,7 @@ def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, conf
     Joint power is derived here, from the filtered moment and angular velocity
     (:func:`gaitstats.conventions.joint_power_W`).
     """
-    from gaitstats.filtering import butterworth_lowpass
+    from gaitstats.signals.filtering import butterworth_lowpass
 
     settings = config.get("filter", {})
     source = f"{report['subject']}/{report['trial']}"
@@ -391,7 +391,7 @@ def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mappin
     (controller log only): heel strike from the heel sensor, toe-off at the
     controller's stance-to-swing transition (state 0 begins).
     """
-    from gaitstats.events import belt_events, controller_events
+    from gaitstats.signals.events import belt_events, controller_events
 
     ev = config.get("events", {})
     if len(grf):
@@ -438,7 +438,7 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
         One row per cycle: times, ``stance_pct``, outlier flag and the toe-off state
         (``ankle_angle_rad_at_toe_off``, ``ankle_velocity_rad_s_at_toe_off``).
     """
-    from gaitstats.cycles import cycle_table, normalize_to_cycles
+    from gaitstats.signals.cycles import cycle_table, normalize_to_cycles
 
     cfg = config.get("cycles", {})
     n_points = int(cfg.get("n_points", 101))
@@ -641,7 +641,7 @@ _CURVE_SIGNALS = {
 def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]], study: str,
                    config: Mapping) -> pd.DataFrame:
     """Mean and SD curves over the analysed cycles of every trial of a study (long table)."""
-    from gaitstats.cycles import cycle_mean_sd
+    from gaitstats.signals.cycles import cycle_mean_sd
 
     out = []
     for subject, trial, cycles, table in items:

@@ -1,6 +1,6 @@
 """The jobs of the workflow: which steps run together, and the files each job writes.
 
-The steps of :mod:`gaitstats.pipeline` (read a trial onto one clock, filter it, find its
+The steps of :mod:`gaitstats.workflow.steps` (read a trial onto one clock, filter it, find its
 events, normalise its cycles, compute its metrics and Lyapunov exponent) are small: on the
 demo data a step's own work is 0.01-0.3 s, while a Python process started by Snakemake
 for it costs 1-1.5 s (interpreter, Snakemake's preamble, numpy/pandas/scipy imports).  So
@@ -25,7 +25,7 @@ from __future__ import annotations
 from typing import Any, Iterator, Mapping
 
 from gaitstats.errors import GaitDataError
-from gaitstats.layout import Subject, Trial, trial_kind
+from gaitstats.manifest import Subject, Trial, trial_kind
 
 __all__ = [
     "analyse_study",
@@ -80,14 +80,14 @@ def subject_outputs(subject: Subject, config: Mapping) -> list[str]:
 
 
 def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, Any]:
-    """Run every step of :mod:`gaitstats.pipeline` on one trial.
+    """Run every step of :mod:`gaitstats.workflow.steps` on one trial.
 
     Returns
     -------
     dict
         Product name (the keys of :func:`trial_outputs`) -> table or dict.
     """
-    from gaitstats import pipeline as P
+    from gaitstats.workflow import steps as P
 
     signals, grf, report = P.ingest_trial(subject, trial, config)
     filtered, filtered_grf = P.filter_trial(signals, grf, report, config)
@@ -143,8 +143,8 @@ def read_study_inputs(config: Mapping, pairs) -> list[tuple[Subject, Trial, dict
     pairs : iterable of (str, str)
         ``(subject id, trial id)`` of the study's trials, in the order to keep.
     """
-    from gaitstats.layout import load_subject
-    from gaitstats.results import read_product
+    from gaitstats.manifest import load_subject
+    from gaitstats.workflow.products import read_product
 
     subjects: dict[str, Subject] = {}
     out = []
@@ -195,7 +195,7 @@ def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial
     """
     import pandas as pd
 
-    from gaitstats import pipeline as P
+    from gaitstats.workflow import steps as P
     from gaitstats import stats
 
     out: dict[str, Any] = {"metrics": P.collect_study_metrics([p["metrics"] for _, _, p in trials], study, config)}

@@ -39,8 +39,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from gaitstats.alignment import ClockAlignment, estimate_clock_offset
-from gaitstats.contacts import detect_contacts
+from gaitstats.signals.alignment import ClockAlignment, estimate_clock_offset
+from gaitstats.signals.contacts import detect_contacts
 from gaitstats.errors import GaitDataError, GaitDataWarning
 
 __all__ = [
@@ -73,7 +73,7 @@ def _empty_events() -> pd.DataFrame:
 def contact_intervals(fz_N, *, sampling_rate_hz: float, threshold_N: float,
                       hysteresis_N: float = 0.0, min_contact_s: float = 0.20,
                       min_swing_s: float = 0.10) -> np.ndarray:
-    """Return the loaded intervals of a vertical force (via :mod:`gaitstats.contacts`).
+    """Return the loaded intervals of a vertical force (via :mod:`gaitstats.signals.contacts`).
 
     Parameters
     ----------
@@ -315,7 +315,7 @@ def identify_prosthetic_belt(controller_heel_strikes_s, belt_heel_strikes_s: Map
     """Find the belt under the prosthetic foot from the controller's heel strikes.
 
     Each belt's heel strikes are aligned with the controller's heel-sensor heel strikes
-    (:func:`~gaitstats.alignment.estimate_clock_offset`); the belt whose strikes line up
+    (:func:`~gaitstats.signals.alignment.estimate_clock_offset`); the belt whose strikes line up
     with the smallest residual RMS wins.  With a known ``time_offset_s`` the search is
     restricted to within the match tolerance of it.
 
@@ -330,7 +330,7 @@ def identify_prosthetic_belt(controller_heel_strikes_s, belt_heel_strikes_s: Map
     source : str, optional
         Trial name for messages.
     **alignment_options
-        Passed to :func:`~gaitstats.alignment.estimate_clock_offset`.
+        Passed to :func:`~gaitstats.signals.alignment.estimate_clock_offset`.
 
     Returns
     -------

@@ -5,7 +5,7 @@ the workflow, so every subject folder under ``raw/`` with a ``subject.yaml`` joi
 the run without editing anything else.  Metadata are checked here, once, at the
 boundary: a folder that does not follow the format stops the run with a message
 naming the file and the field.  The contents of the data files are checked by
-the readers in :mod:`gaitstats.io` (see :func:`gaitstats.validation.validate_raw`).
+the readers in :mod:`gaitstats.io` (see :func:`gaitstats.workflow.validation.validate_raw`).
 """
 
 from __future__ import annotations

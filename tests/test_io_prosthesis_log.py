@@ -1,4 +1,4 @@
-"""Tests for gaitstats.io.controller and the shared CSV checks of gaitstats.io._table."""
+"""Tests for gaitstats.io.prosthesis_log and the shared CSV checks of gaitstats.io._table."""
 
 import gzip
 import warnings
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.io.controller import JOINT_QUANTITIES, read_controller_log
+from gaitstats.io.prosthesis_log import JOINT_QUANTITIES, read_controller_log
 from gaitstats.io._table import nan_runs
 
 N = 400  # 2 s at 200 Hz
