@@ -352,7 +352,7 @@ def cold(work: Path, raw: Path, cores: int, opts) -> tuple[dict, dict]:
 def floor_main(mode: str, raw: str, config_path: str) -> None:
     """Child process: read every raw file of ``raw`` once (``plain`` or ``readers``); print JSON."""
     t0 = time.perf_counter()
-    from gaitstats import layout
+    from gaitstats import manifest
 
     config = yaml.safe_load(Path(config_path).read_text())
     if mode == "plain":
@@ -362,8 +362,8 @@ def floor_main(mode: str, raw: str, config_path: str) -> None:
         from gaitstats.workflow.validation import read_trial_file
     t_imports = time.perf_counter() - t0
     files = []
-    for subject in layout.find_subjects(Path(raw), studies=config["studies"]):
-        for trial in layout.load_subject(Path(raw), subject, studies=config["studies"]).trials:
+    for subject in manifest.find_subjects(Path(raw), studies=config["studies"]):
+        for trial in manifest.load_subject(Path(raw), subject, studies=config["studies"]).trials:
             files += list(trial.files.items())
     nbytes = 0
     t1 = time.perf_counter()

@@ -7,20 +7,21 @@ from pathlib import Path
 from snakemake.io import report as _report
 from snakemake.utils import validate
 
-from gaitstats.workflow import jobs, layout, methods
+from gaitstats import manifest
+from gaitstats.workflow import jobs, provenance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
 try:
-    layout.check_config(config, source="config/config.yaml")
+    manifest.check_config(config, source="config/config.yaml")
     validate(config, "../schemas/config.schema.yaml")
     RAW = Path(config["raw_dir"])
-    SUBJECTS = layout.find_subjects(RAW, studies=config["studies"])
+    SUBJECTS = manifest.find_subjects(RAW, studies=config["studies"])
     SUBJECT_INFO = {
-        s: layout.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS
+        s: manifest.load_subject(RAW, s, studies=config["studies"]) for s in SUBJECTS
     }
     KIND = {
-        (s, t.id): layout.trial_kind(t)
+        (s, t.id): manifest.trial_kind(t)
         for s in SUBJECTS
         for t in SUBJECT_INFO[s].trials
     }
@@ -59,7 +60,7 @@ def _canonical(settings):
 
 
 #: Python and package versions: upgrading any of them re-runs every job (a param of each rule).
-SOFTWARE = _canonical(methods.software_versions())
+SOFTWARE = _canonical(provenance.software_versions())
 
 
 def subject_settings(subject_id):

@@ -23,7 +23,7 @@ rule write_provenance:
         "results/benchmarks/write_provenance/provenance.tsv"
     params:
         folders=step_files(),
-        config_sha256=methods.config_hash(config),
+        config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
     script:
         "../scripts/write_provenance.py"

@@ -2,14 +2,14 @@
 
 from pathlib import Path
 
-from gaitstats import methods
+from gaitstats.workflow import provenance
 from gaitstats.workflow.products import write_json
 from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
     config = snakemake.config
-    Path(snakemake.output.methods).write_text(methods.methods_text(config) + "\n", encoding="utf-8")
-    record = methods.provenance(config, snakemake.input.raw)
+    Path(snakemake.output.methods).write_text(provenance.methods_text(config) + "\n", encoding="utf-8")
+    record = provenance.provenance(config, snakemake.input.raw)
     write_json(record, snakemake.output.provenance)
     for step, files in snakemake.params.folders.items():
-        write_json(methods.with_outputs(record, files), f"results/{step}/provenance.json")
+        write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
