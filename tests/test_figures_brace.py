@@ -15,7 +15,8 @@ from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.figures import brace_forces_and_migration as fig58
 from gaitstats.figures.render import render_figure
 from gaitstats.io.brace import read_brace_force
-from gaitstats.manifest import load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import load_subject
 from gaitstats.metrics.brace import brace_metrics_table, strap_force_peaks
 from gaitstats.workflow.products import write_table
 from gaitstats.simulate.brace import write_brace_study

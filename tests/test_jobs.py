@@ -10,7 +10,8 @@ import pytest
 from conftest import damage_brace_logs
 from gaitstats.workflow import jobs
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.manifest import load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "raw"

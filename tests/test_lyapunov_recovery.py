@@ -36,7 +36,8 @@ from pathlib import Path
 import pytest
 
 from gaitstats.workflow import steps as P
-from gaitstats.manifest import load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 RAW = ROOT / "raw"

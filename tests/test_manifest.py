@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from gaitstats.errors import GaitDataError
-from gaitstats.manifest import check_config, find_subjects, find_trials, load_config, load_subject
+from gaitstats.config import check_config, load_config
+from gaitstats.manifest import find_subjects, find_trials, load_subject
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = load_config(ROOT / "config" / "config.yaml")

@@ -3,7 +3,7 @@
 import hashlib
 from pathlib import Path
 
-from gaitstats.manifest import load_config
+from gaitstats.config import load_config
 from gaitstats.workflow.provenance import config_hash, methods_text, provenance
 
 CONFIG = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")

@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 
 from gaitstats.cli import main
-from gaitstats.manifest import find_subjects, load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import find_subjects, load_subject
 from gaitstats.workflow.validation import read_trial_file, validate_raw
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,7 +7,8 @@ import jsonschema
 import pytest
 import yaml
 
-from gaitstats.manifest import load_config, subject_problems
+from gaitstats.config import load_config
+from gaitstats.manifest import subject_problems
 from gaitstats.simulate.brace import BRACES, load_participants, study_participants, write_brace_study
 
 ROOT = Path(__file__).resolve().parents[1]

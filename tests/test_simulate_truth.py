@@ -15,7 +15,8 @@ import yaml
 
 from gaitstats.impedance import published
 from gaitstats.workflow import steps as pipeline
-from gaitstats.manifest import load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import load_subject
 
 ROOT = Path(__file__).parent.parent
 RAW = ROOT / "raw"

@@ -10,28 +10,22 @@ the readers in :mod:`gaitstats.io` (see :func:`gaitstats.workflow.validation.val
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
-
 from gaitstats.errors import GaitDataError
+from gaitstats.schema import load_yaml, schema, schema_problems
 
 __all__ = [
     "FILE_KINDS",
     "Subject",
     "Trial",
-    "check_config",
     "find_subjects",
     "find_trials",
     "inspect_table",
-    "load_config",
     "load_subject",
-    "load_yaml",
     "subject_problems",
     "trial_kind",
 ]
@@ -94,113 +88,6 @@ def trial_kind(trial: Trial) -> str:
     )
 
 
-#: libyaml's loader when PyYAML was built with it (about 10x faster); the same documents come out.
-_FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-
-
-@functools.cache
-def _schema(name: str) -> dict:
-    text = resources.files("gaitstats").joinpath("schemas", name).read_text(encoding="utf-8")
-    return yaml.load(text, Loader=_FAST_LOADER)
-
-
-def load_yaml(path: Path) -> Any:
-    """Read a YAML file; a syntax error becomes a GaitDataError with line and column."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise GaitDataError(f"{path}: file not found.") from None
-    except UnicodeDecodeError as exc:
-        raise GaitDataError(f"{path}: not UTF-8 text ({exc.reason} at byte {exc.start}).") from None
-    try:
-        return yaml.load(text, Loader=_FAST_LOADER)
-    except yaml.YAMLError:
-        pass  # parse again with the pure-Python loader, whose messages name the problem best
-    try:
-        return yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        problem = getattr(exc, "problem", None) or str(exc)
-        raise GaitDataError(f"{path}:{where}: not valid YAML ({problem}).") from None
-
-
-def _field_path(error) -> str:
-    parts = []
-    for p in error.absolute_path:
-        parts.append(f"[{p}]" if isinstance(p, int) else (f".{p}" if parts else str(p)))
-    return "".join(parts) or "(top level)"
-
-
-def _schema_problems(data: Any, schema: dict, where: Path, *, label: str = "") -> list[str]:
-    import jsonschema  # imported here: importing gaitstats stays cheap
-
-    validator = jsonschema.Draft202012Validator(schema)
-    problems = []
-    for error in sorted(validator.iter_errors(data), key=lambda e: list(map(str, e.absolute_path))):
-        found = error.instance
-        shown = repr(found) if not isinstance(found, (dict, list)) else type(found).__name__
-        if error.validator == "required":
-            missing = error.message.split("'")[1] if "'" in error.message else error.message
-            problems.append(f"{where}: field {_field_path(error)}: missing required field {missing!r}.")
-        elif error.validator == "additionalProperties":
-            problems.append(f"{where}: field {_field_path(error)}: {error.message}.")
-        else:
-            expected = _describe_expected(error)
-            problems.append(f"{where}: field {_field_path(error)}: expected {expected}; found {shown}.")
-    return problems
-
-
-def _describe_expected(error) -> str:
-    v, s = error.validator, error.schema
-    if v == "enum":
-        return f"one of {s['enum']}"
-    if v == "const":
-        return repr(s["const"])
-    if v == "type":
-        return f"type {s['type']}"
-    if v in ("minimum", "maximum", "exclusiveMinimum", "exclusiveMaximum"):
-        parts = []
-        for key, sym in (("exclusiveMinimum", ">"), ("minimum", ">="), ("exclusiveMaximum", "<"), ("maximum", "<=")):
-            if key in s:
-                parts.append(f"{sym} {s[key]}")
-        unit = f" ({s['description']})" if "description" in s else ""
-        return "a number " + " and ".join(parts) + unit
-    if v == "pattern":
-        return f"text matching {s['pattern']!r}"
-    if v == "minItems":
-        return f"at least {s['minItems']} item(s)"
-    if v == "minProperties":
-        return f"at least {s['minProperties']} entry(ies)"
-    return error.message
-
-
-def check_config(config: Any, *, source: str = "config/config.yaml") -> dict:
-    """Validate a config mapping against ``config.schema.yaml``; return it unchanged.
-
-    Raises
-    ------
-    GaitDataError
-        Naming ``source`` and every key that does not follow the schema.
-    """
-    problems = _schema_problems(config, _schema("config.schema.yaml"), Path(source))
-    if problems:
-        raise GaitDataError("\n".join(problems))
-    return config
-
-
-def load_config(path: Path) -> dict:
-    """Read and validate ``config/config.yaml`` against its schema.
-
-    Raises
-    ------
-    GaitDataError
-        Naming the file and every key that does not follow the schema.
-    """
-    return check_config(load_yaml(Path(path)), source=str(path))
-
-
 def _condition_problems(where: Path, index: int, trial: Mapping, studies: Mapping) -> list[str]:
     study_name = trial.get("study")
     prefix = f"{where}: field trials[{index}]"
@@ -259,7 +146,7 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
         return [str(exc)]
     if not isinstance(data, dict):
         return [f"{where}: expected a mapping of fields (id, sex, mass_kg, ..., trials); found {type(data).__name__}."]
-    problems = _schema_problems(data, _schema("subject.schema.yaml"), where)
+    problems = schema_problems(data, schema("subject.schema.yaml"), where)
     if data.get("id") is not None and data.get("id") != folder.name:
         problems.append(f"{where}: field id: expected the folder name {folder.name!r}; found {data.get('id')!r}.")
     if data.get("group") in _AMPUTEE_GROUPS and not data.get("device_side"):

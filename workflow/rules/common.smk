@@ -8,12 +8,13 @@ from snakemake.io import report as _report
 from snakemake.utils import validate
 
 from gaitstats import manifest
+from gaitstats.config import check_config
 from gaitstats.workflow import jobs, provenance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
 try:
-    manifest.check_config(config, source="config/config.yaml")
+    check_config(config, source="config/config.yaml")
     validate(config, "../schemas/config.schema.yaml")
     RAW = Path(config["raw_dir"])
     SUBJECTS = manifest.find_subjects(RAW, studies=config["studies"])

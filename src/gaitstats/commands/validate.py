@@ -21,7 +21,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gaitstats.manifest import _subject_folders, load_config, subject_problems
+    from gaitstats.config import load_config
+    from gaitstats.manifest import _subject_folders, subject_problems
     from gaitstats.workflow.validation import validate_raw
 
     config = load_config(args.config)

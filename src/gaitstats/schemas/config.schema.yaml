@@ -41,6 +41,7 @@ $defs:
       baseline: {type: string, description: "Level of `within` that other levels are normalised to (not tested)."}
       cycles:
         type: object
+        default: {}
         additionalProperties: false
         description: "Which cycles of each trial the metrics use: `count` consecutive usable cycles from index `first`."
         properties:
@@ -67,19 +68,21 @@ $defs:
             levels: {type: array, minItems: 1}
 properties:
   raw_dir: {type: string, default: raw, description: "Folder holding one folder per subject; read-only."}
-  controller_log: {$ref: "#/$defs/reader", description: "Prosthesis controller logs (200 Hz)."}
+  controller_log: {$ref: "#/$defs/reader", default: {rate_hz: 200.0}, description: "Prosthesis controller logs (200 Hz)."}
   treadmill:
     description: "Treadmill GRF CSV exports (and the unloaded-offset search used for C3D plates too)."
     type: object
+    default: {rate_hz: 1000.0}
     additionalProperties: false
     required: [rate_hz]
     properties:
       rate_hz: {$ref: "#/$defs/rate_hz"}
-      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct"}
-      rename: {$ref: "#/$defs/rename"}
-      scale: {$ref: "#/$defs/scale"}
+      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct", default: 1.0}
+      rename: {$ref: "#/$defs/rename", default: {}}
+      scale: {$ref: "#/$defs/scale", default: {}}
       offset:
         type: object
+        default: {}
         additionalProperties: false
         description: "Unloaded-offset search per belt (quiet swing periods)."
         properties:
@@ -90,22 +93,26 @@ properties:
   brace_force:
     description: "Brace strap-force logs (90 Hz)."
     type: object
+    default: {rate_hz: 90.0}
     additionalProperties: false
     required: [rate_hz]
     properties:
       rate_hz: {$ref: "#/$defs/rate_hz"}
-      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct"}
-      rename: {$ref: "#/$defs/rename"}
-      scale: {$ref: "#/$defs/scale"}
+      rate_tolerance_pct: {type: number, minimum: 0, maximum: 50, default: 2.0,
+                           description: "Largest accepted difference between measured and declared rate, % (the loggers drift more than the controller)."}
+      rename: {$ref: "#/$defs/rename", default: {}}
+      scale: {$ref: "#/$defs/scale", default: {}}
       saturation_min_s: {type: number, exclusiveMinimum: 0, default: 0.5,
                          description: "Time at the sensor maximum that counts as saturation, s."}
   alignment:
     type: object
+    default: {}
     additionalProperties: false
     description: "Controller-log to capture clock alignment."
     properties:
       heel_strikes:
         type: object
+        default: {}
         additionalProperties: false
         properties:
           match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.06, description: "Events match when this close, s."}
@@ -113,20 +120,41 @@ properties:
           max_residual_rms_s: {type: number, exclusiveMinimum: 0, default: 0.03, description: "Largest accepted RMS residual, s."}
       sync:
         type: object
+        default: {}
         additionalProperties: false
         properties:
           match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.02, description: "Pulses match when this close, s."}
           max_residual_rms_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Largest accepted RMS residual, s."}
+      file_events:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "C3D-only trials: which plate carries the device foot, from the file's own Foot Strike events."
+        properties:
+          match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.05, description: "A file event matches a plate's load onset this close, s."}
+          min_matched: {type: integer, minimum: 1, default: 2, description: "Fewest matched events the plate needs."}
+      joint_angle:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Refinement of a heel-strike offset by matching the logged and the marker ankle angle (no sync pulse)."
+        properties:
+          search_s: {type: number, exclusiveMinimum: 0, default: 0.02, description: "Shifts tried either side of the heel-strike offset, s."}
+          fit_scale: {type: boolean, default: true, description: "Fit a scale factor between the two angles as well as a bias."}
+          min_samples: {type: integer, minimum: 10, default: 100, description: "Fewest overlapping samples."}
+          min_r_squared: {type: number, minimum: 0, maximum: 1, default: 0.5, description: "Least R^2 of the angle match."}
   filter:
     type: object
+    default: {}
     additionalProperties: false
     properties:
-      kinematics: {$ref: "#/$defs/lowpass"}
-      kinetics: {$ref: "#/$defs/lowpass"}
-      grf: {$ref: "#/$defs/lowpass"}
-      brace_force: {$ref: "#/$defs/lowpass"}
+      kinematics: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 20.0}, description: "Joint angles and velocities (thesis ch. 4: 20 Hz)."}
+      kinetics: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 20.0}, description: "Joint torques and moments (thesis ch. 4: 20 Hz)."}
+      grf: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 20.0}, description: "Ground reaction forces (thesis ch. 4: 20 Hz)."}
+      brace_force: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 10.0}, description: "Brace strap forces (thesis ch. 5: 10 Hz)."}
   events:
     type: object
+    default: {}
     additionalProperties: false
     properties:
       toe_off_fraction_of_body_weight: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1,
@@ -139,6 +167,7 @@ properties:
                               description: "Shortest heel-sensor contact or gap that counts, s."}
   cycles:
     type: object
+    default: {}
     additionalProperties: false
     properties:
       n_points: {type: integer, minimum: 11, maximum: 1001, default: 101, description: "Samples per cycle, 0-100 % inclusive."}
@@ -146,6 +175,7 @@ properties:
                              description: "Cycle-duration outlier rule: |duration - median| / (1.4826 MAD) above this flags a cycle."}
   lyapunov:
     type: object
+    default: {}
     additionalProperties: false
     properties:
       scale: {enum: [sd, raw], default: sd,
@@ -158,6 +188,7 @@ properties:
     description: "CSV of healthy reference values (metric, speed_group, mean, sd); null: the bundled Schwartz 2008 table (children)."
   stats:
     type: object
+    default: {}
     additionalProperties: false
     properties:
       alpha: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05, description: "Significance level."}
