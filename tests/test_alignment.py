@@ -234,19 +234,26 @@ def test_signal_refinement_refuses_too_little_overlap():
 @pytest.mark.parametrize(("folder", "entry", "truth"), simulated_c3d_trials())
 def test_simulated_joint_angle_refinement_removes_the_heel_strike_bias(folder, entry, truth):
     """raw/AMP01 disc_01, cont_01 (and the tiny copies): heel strikes are ~7 ms off, the angle < 1 ms."""
-    from gaitstats.signals.alignment import refine_offset_by_signal
-    from gaitstats.signals.events import identify_prosthetic_belt
+    from gaitstats.config import load_config
     from gaitstats.io.c3d import read_c3d
     from gaitstats.io.prosthesis_log import read_controller_log
     from gaitstats.io.treadmill import belts_from_c3d
-    from gaitstats.workflow.steps import _belt_strikes, _controller_detections
+    from gaitstats.signals.alignment import refine_offset_by_signal
+    from gaitstats.signals.events import belt_heel_strikes_s, identify_prosthetic_belt, phase_reset_times_s
 
     c3d = read_c3d(folder / entry["files"]["c3d"])
     log = read_controller_log(folder / entry["files"]["controller_log"])
     mass = __import__("yaml").safe_load((folder / "subject.yaml").read_text())["mass_kg"]
-    # default event settings (20 Hz GRF filter, 10 % BW toe-off), as config/config.yaml
-    strikes = _belt_strikes(belts_from_c3d(c3d), body_weight_N=mass * 9.80665, config={})
-    heel = identify_prosthetic_belt(_controller_detections(log), strikes).alignment.offset_s
+    # the event settings of config/config.yaml (20 Hz GRF filter, 10 % BW toe-off)
+    defaults = load_config(ROOT / "config" / "config.yaml")
+    ev = defaults["events"]
+    options = {key: ev[key] for key in ("toe_off_fraction_of_body_weight", "heel_strike_threshold_N",
+                                        "min_contact_s", "min_swing_s")}
+    strikes = belt_heel_strikes_s(belts_from_c3d(c3d), body_weight_N=mass * 9.80665,
+                                  cutoff_hz=defaults["filter"]["grf"]["cutoff_hz"],
+                                  order=defaults["filter"]["grf"]["order"], **options)
+    controller_strikes = phase_reset_times_s(log.time_s, log.data["phase"])
+    heel = identify_prosthetic_belt(controller_strikes, strikes).alignment.offset_s
     true = truth["controller"]["time_offset_s"]
     assert 0.003 < heel - true < 0.012                     # the bias this refinement removes
 

@@ -15,7 +15,9 @@ from gaitstats.signals.events import (
     controller_events,
     estimate_body_weight_N,
     identify_prosthetic_belt,
-    label_feet,
+    belt_matching_file_events,
+    controller_toe_offs,
+    phase_reset_times_s,
 )
 from gaitstats.signals.filtering import butterworth_lowpass
 
@@ -132,12 +134,26 @@ def test_identify_prosthetic_belt_fails_without_matches():
         identify_prosthetic_belt([1.0, 2.0, 3.0, 4.0], {"belt1": [10.5], "belt2": []})
 
 
-def test_label_feet():
-    events = pd.DataFrame({"belt": ["belt1", "belt2", "controller"], "kind": ["heel_strike"] * 3,
-                           "time_s": [0.0, 0.5, 1.0], "sample": [0, 5, 10]})
-    out = label_feet(events, prosthetic_belt="belt2", device_side="left")
-    assert out["foot"].tolist() == ["intact", "prosthetic", "prosthetic"]
-    assert out["side"].tolist() == ["right", "left", "left"]
+def test_phase_resets_are_the_controllers_heel_strike_detections():
+    time = np.arange(0.0, 3.0, 0.005)
+    phase = (time / 1.1) % 1.0          # a stride of 1.1 s
+    np.testing.assert_allclose(phase_reset_times_s(time, phase), [1.1, 2.2], atol=0.005)
+
+
+def test_controller_toe_offs_are_the_first_swing_samples():
+    state = np.array([0, 1, 1, 2, 0, 0, 1, 2, 2, 0])   # starts in swing: no toe-off at sample 0
+    out = controller_toe_offs(np.arange(10) * 0.005, state)
+    assert out["sample"].tolist() == [4, 9]
+    assert set(out["kind"]) == {"toe_off"} and set(out["belt"]) == {"controller"}
+    np.testing.assert_allclose(out["time_s"], [0.02, 0.045])
+
+
+def test_the_belt_matching_the_files_strikes_wins_and_too_few_matches_give_none():
+    nexus = [1.0, 2.1, 3.2, 4.3]
+    belts = {"belt1": [0.45, 1.55, 2.65], "belt2": [1.02, 2.08, 3.5, 4.33]}
+    assert belt_matching_file_events(nexus, belts) == "belt2"          # 3 of 4 within 50 ms
+    assert belt_matching_file_events(nexus, belts, match_tolerance_s=0.01) is None
+    assert belt_matching_file_events([1.0], belts) is None              # fewer events than min_matched
 
 
 # --- real data -------------------------------------------------------------------------

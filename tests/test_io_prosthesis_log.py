@@ -269,3 +269,14 @@ def test_unknown_column_is_refused(tmp_path):
     rows = [r + ",12.1" for r in _rows()]
     with pytest.raises(GaitDataError, match=r"unknown column\(s\) \['battery_V'\].*controller_log\.rename"):
         read_controller_log(_write(tmp_path / "walk.csv", rows, columns=_columns() + ["battery_V"]))
+
+
+def test_signals_name_the_commanded_torque_as_the_internal_moment(tmp_path):
+    from pathlib import Path
+
+    src = sorted((Path(__file__).resolve().parent / "data" / "raw").glob("*/controller/*.csv*"))[0]
+    log = read_controller_log(src)
+    table = log.signals()
+    assert list(table.columns[:3]) == ["time_s", "ankle_angle_rad", "ankle_velocity_rad_s"]
+    np.testing.assert_array_equal(table["ankle_moment_Nm"], log.data["ankle_torque_Nm"])
+    assert "ankle_torque_Nm" not in table and list(table.columns[-3:]) == ["phase", "state", "heel_contact"]

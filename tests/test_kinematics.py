@@ -7,7 +7,12 @@ import pytest
 from conftest import simulated_c3d_trials
 
 from gaitstats.errors import GaitDataError
-from gaitstats.signals.kinematics import ankle_angle_from_c3d, sagittal_ankle_angle_rad, sagittal_basis
+from gaitstats.signals.kinematics import (
+    ankle_angle_from_c3d,
+    sagittal_ankle_angle_rad,
+    sagittal_basis,
+    sagittal_model_outputs,
+)
 
 #: (raw folder, truth folder) pairs written by `gaitstats simulate`, tiny set first.
 
@@ -108,3 +113,32 @@ def test_simulated_marker_angle_is_the_encoder_angle(folder, entry, truth):
     encoder = np.interp(on_log[inside], log.time_s, log.data["ankle_angle_rad"].to_numpy())
     assert inside.sum() > 100
     np.testing.assert_allclose(angle[inside], encoder, atol=1e-3)
+
+
+def _model_c3d(**outputs):
+    from types import SimpleNamespace
+
+    time = np.arange(0.0, 1.0, 0.01)
+    return SimpleNamespace(path="trial.c3d", point_time_s=time, model_outputs=outputs)
+
+
+def test_model_outputs_give_the_sagittal_component_of_the_asked_side_and_its_rate():
+    time = np.arange(0.0, 1.0, 0.01)
+    ankle = np.stack([0.2 * np.sin(2 * np.pi * time), np.ones_like(time), np.zeros_like(time)], axis=1)
+    c3d = _model_c3d(angles={"RAnkleAngles": ankle, "LAnkleAngles": -ankle},
+                     moments={"RAnkleMoment": 3.0 * ankle})
+    table = sagittal_model_outputs(c3d, "right")
+    assert list(table.columns) == ["time_s", "ankle_angle_rad", "ankle_velocity_rad_s", "ankle_moment_Nm"]
+    np.testing.assert_array_equal(table["ankle_angle_rad"], ankle[:, 0])
+    np.testing.assert_array_equal(table["ankle_moment_Nm"], 3.0 * ankle[:, 0])
+    # d/dt 0.2 sin(2 pi t) = 0.4 pi cos(2 pi t); central differences at 100 Hz: error < 0.2 % of the peak
+    core = slice(1, -1)
+    np.testing.assert_allclose(table["ankle_velocity_rad_s"][core], 0.4 * np.pi * np.cos(2 * np.pi * time)[core],
+                               atol=2e-3 * 0.4 * np.pi)
+
+
+def test_model_outputs_without_that_sides_ankle_angles_are_refused_naming_the_file():
+    with pytest.raises(GaitDataError, match=r"trial.c3d: no LAnkleAngles .* found angles \['RAnkleAngles'\]"):
+        sagittal_model_outputs(_model_c3d(angles={"RAnkleAngles": np.zeros((100, 3))}), "left")
+    with pytest.raises(GaitDataError, match="must be 'left' or 'right'"):
+        sagittal_model_outputs(_model_c3d(angles={}), None)

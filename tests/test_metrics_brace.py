@@ -10,7 +10,8 @@ import pytest
 
 from gaitstats.errors import GaitDataError
 from gaitstats.io.brace import read_brace_force
-from gaitstats.manifest import load_config, load_subject
+from gaitstats.config import load_config
+from gaitstats.manifest import load_subject
 from gaitstats.metrics.brace import (
     METRIC_COLUMNS,
     brace_metrics_table,
@@ -49,19 +50,19 @@ def test_lowpass_halves_a_sine_at_the_cutoff():
 
 
 def test_cutoff_at_or_above_nyquist_is_refused():
-    with pytest.raises(GaitDataError, match=r"cut-off 45.0 Hz is at or above the Nyquist frequency 45.0 Hz"):
+    with pytest.raises(GaitDataError, match=r"cut-off 45.0 Hz is not between 0 and the Nyquist frequency 45 Hz"):
         lowpass_strap_force(np.ones(100), sampling_rate_hz=FS, cutoff_hz=45.0)
 
 
 def test_too_short_signal_is_refused():
-    with pytest.raises(GaitDataError, match=r"too short to filter: 9 samples; .* needs at least 10"):
+    with pytest.raises(GaitDataError, match=r"9 samples are too short .* more than 9 are needed"):
         lowpass(np.ones(9))
 
 
 def test_non_finite_signal_is_refused():
     x = np.ones(100)
     x[40] = np.nan
-    with pytest.raises(GaitDataError, match=r"1 non-finite force value\(s\), the first at sample 40"):
+    with pytest.raises(GaitDataError, match=r"1 sample\(s\) are NaN or infinite \(first at sample 40\)"):
         lowpass(x)
 
 

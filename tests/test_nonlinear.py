@@ -327,3 +327,12 @@ def test_importing_nonlinear_does_not_import_nolds():
     code = "import sys, gaitstats.nonlinear; print('nolds' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+def test_nolds_cross_check_decimates_to_about_50_hz_and_excludes_one_stride():
+    from gaitstats.nonlinear import nolds_cross_check_settings
+
+    s = nolds_cross_check_settings(sampling_rate_hz=200.0, stride_s=1.1)
+    assert (s["step"], s["sampling_rate_hz"]) == (4, 50.0)
+    assert (s["lag_samples"], s["min_tsep_samples"]) == (2, 55)       # 0.04 s and 1.1 s at 50 Hz
+    assert nolds_cross_check_settings(sampling_rate_hz=40.0, stride_s=1.0)["step"] == 1   # never upsampled

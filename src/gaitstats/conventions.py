@@ -38,6 +38,8 @@ import numpy as np
 __all__ = [
     "ANGLE_POSITIVE",
     "MOMENT_POSITIVE",
+    "STANDARD_GRAVITY_M_S2",
+    "body_weight_N",
     "joint_power_W",
     "moment_aligned_velocity_rad_s",
 ]
@@ -46,6 +48,17 @@ __all__ = [
 ANGLE_POSITIVE = {"ankle": "dorsiflexion", "knee": "flexion"}
 #: Which internal moment is positive, per joint.
 MOMENT_POSITIVE = {"ankle": "plantarflexor", "knee": "extensor"}
+#: Standard gravity (CGPM 1901), m/s^2: turns body mass into body weight.
+STANDARD_GRAVITY_M_S2 = 9.80665
+
+
+def body_weight_N(mass_kg: float) -> float:
+    """Return the weight of a body of ``mass_kg`` kilograms at standard gravity, N.
+
+    >>> body_weight_N(70.0)
+    686.4655
+    """
+    return mass_kg * STANDARD_GRAVITY_M_S2
 
 
 def moment_aligned_velocity_rad_s(angular_velocity_rad_s):

@@ -51,6 +51,7 @@ __all__ = [
     "kantz_stretching",
     "lyap_k_radii",
     "lyapunov_kantz_toe_off",
+    "nolds_cross_check_settings",
     "nolds_lyap_r",
 ]
 
@@ -634,3 +635,41 @@ def nolds_lyap_r(x, *, emb_dim, lag, min_tsep, trajectory_len) -> float:
         min_tsep=_count(min_tsep, "min_tsep", minimum=0), tau=1,
         trajectory_len=_count(trajectory_len, "trajectory_len", minimum=2), fit="poly", fit_offset=0,
     ))
+
+
+#: The rate the continuous angle is decimated to for :func:`nolds_lyap_r` (O(N^2) in samples), Hz.
+NOLDS_RATE_HZ = 50.0
+#: Embedding delay of the cross-check, s (about a tenth of the stance phase).
+NOLDS_LAG_S = 0.04
+
+
+def nolds_cross_check_settings(*, sampling_rate_hz: float, stride_s: float) -> dict:
+    """The settings of the ``nolds.lyap_r`` cross-check of a trial's continuous ankle angle.
+
+    The angle (already low-passed) is decimated to about :data:`NOLDS_RATE_HZ`; it is
+    embedded in 4 dimensions with a delay of :data:`NOLDS_LAG_S`; neighbours closer in
+    time than one mean stride are excluded (Theiler window) and the divergence is
+    followed for 20 steps.
+
+    Parameters
+    ----------
+    sampling_rate_hz : float
+        Rate of the angle signal, Hz.
+    stride_s : float
+        Mean duration of the analysed strides, s.
+
+    Returns
+    -------
+    dict
+        ``step`` (decimation factor), ``emb_dim``, ``lag_samples``, ``min_tsep_samples``,
+        ``trajectory_len`` and ``sampling_rate_hz`` (after decimation).
+
+    Examples
+    --------
+    >>> nolds_cross_check_settings(sampling_rate_hz=200.0, stride_s=1.1)["min_tsep_samples"]
+    55
+    """
+    step = max(1, int(round(sampling_rate_hz / NOLDS_RATE_HZ)))
+    rate = sampling_rate_hz / step
+    return {"step": step, "emb_dim": 4, "lag_samples": int(round(NOLDS_LAG_S * rate)),
+            "min_tsep_samples": int(round(stride_s * rate)), "trajectory_len": 20, "sampling_rate_hz": rate}

@@ -59,6 +59,15 @@ _MAX_DAMAGED_FRACTION = 0.001
 _GAP_SAMPLES = 1.5
 #: At most this many examples are listed in one message.
 _LIST_AT_MOST = 5
+#: File line number of the first data row: the header is line 1, as a text editor counts.
+_FIRST_DATA_LINE = 2
+#: Characters of a damaged line quoted in its warning.
+_DAMAGED_LINE_SHOWN = 40
+#: The last field of a file without a final newline is a number cut short when it is one of
+#: these, or ends in one of the tails (an exponent without its digits).
+_CUT_NUMBER_WHOLE = frozenset({"+", "-", "."})
+_CUT_NUMBER_TAILS = ("e", "E", "e-", "E-", "e+", "E+")
+_MS_PER_S = 1e3
 
 
 @dataclass(frozen=True)
@@ -311,36 +320,88 @@ def read_log_table(
     units = dict(units or {})
     messages: list[str] = []
 
-    def report(message: str) -> None:
-        messages.append(message)
+    def report(new: Sequence[str]) -> None:
+        messages.extend(new)
         if warn:
-            warnings.warn(message, GaitDataWarning, stacklevel=3)
+            emit_warnings(new, stacklevel=4)  # emit_warnings < report < read_log_table < its caller
 
     text, ends_with_newline = _read_text(path)
     lines = _split_lines(text)
-    expected = f"{list(required)}" + (
+    columns = _header_columns(
+        path, lines, kind=kind, required=required, optional=optional, rename=rename, scale=scale, units=units
+    )
+    body_lines, line_numbers, dropped, damage = _drop_damaged_lines(
+        path, lines[1:], n_fields=len(columns), ends_with_newline=ends_with_newline
+    )
+    report(damage)
+    data = _parse_numbers(
+        path, body_lines, columns=columns, line_numbers=line_numbers, units=units, scale=scale
+    )
+    time = data["time_s"].to_numpy()
+    step = _time_steps(path, time, line_numbers=line_numbers)
+    rate_measured = _measured_rate(
+        path, time, step, kind=kind, rate_hz=rate_hz, rate_tolerance_pct=rate_tolerance_pct
+    )
+    report(_time_gap_messages(path, time, step, line_numbers=line_numbers, rate_hz=rate_hz))
+    _check_complete_columns(path, data, complete=complete, line_numbers=line_numbers, kind=kind, units=units)
+    report(_nan_run_messages(path, data, columns=columns, complete=complete, line_numbers=line_numbers))
+    return LogTable(
+        path=path,
+        data=data,
+        rate_hz_measured=rate_measured,
+        warnings=tuple(messages),
+        line_numbers=line_numbers,
+        dropped_lines=dropped,
+    )
+
+
+# --- columns: rename, then check ------------------------------------------------------
+
+
+def _expected_columns(required: Sequence[str], units: Mapping[str, str]) -> str:
+    """The required columns as messages show them, with their units when all are known."""
+    return f"{list(required)}" + (
         f" ({', '.join(units[c] for c in required)})" if all(c in units for c in required) else ""
     )
+
+
+def _header_columns(path: Path, lines: list[str], *, kind: str, required: Sequence[str],
+                    optional: Sequence[str], rename: Mapping[str, str], scale: Mapping[str, float],
+                    units: Mapping[str, str]) -> list[str]:
+    """Return the gaitstats names of the header's columns; raise unless they are the expected ones."""
     if not lines:
         raise GaitDataError(
             f"{path}: the file is empty. Expected a header line and data rows, with the columns "
-            f"{expected}."
+            f"{_expected_columns(required, units)}."
         )
     header_lab = [name.strip().strip('"').lstrip("\ufeff") for name in lines[0].split(",")]
     columns = [rename.get(name, name) for name in header_lab]
-    found = f"{header_lab}" + (f" (after renaming: {columns})" if columns != header_lab else "")
-
-    # --- columns: rename, then check --------------------------------------------------
     duplicated = sorted({name for name in columns if columns.count(name) > 1})
     if duplicated:
         raise GaitDataError(
             f"{path}: column(s) {duplicated} appear more than once (after the rename map "
             f"{kind}.rename). Found {header_lab}. Each gaitstats name must come from one column."
         )
+    _check_known_columns(path, header_lab, columns, kind=kind, required=required, optional=optional,
+                         units=units)
+    unscaled = [name for name in scale if name not in columns]
+    if unscaled:
+        raise GaitDataError(
+            f"{path}: {kind}.scale in config/config.yaml names column(s) {unscaled} that the "
+            f"file does not have (after renaming: {columns}). Use the gaitstats names."
+        )
+    return columns
+
+
+def _check_known_columns(path: Path, header_lab: list[str], columns: list[str], *, kind: str,
+                         required: Sequence[str], optional: Sequence[str],
+                         units: Mapping[str, str]) -> None:
+    """Raise if a required column is missing or a column is neither required nor optional."""
+    found = f"{header_lab}" + (f" (after renaming: {columns})" if columns != header_lab else "")
     missing = [name for name in required if name not in columns]
     if missing:
         raise GaitDataError(
-            f"{path}: missing column(s) {missing}. Expected columns {expected}"
+            f"{path}: missing column(s) {missing}. Expected columns {_expected_columns(required, units)}"
             + (f" (optional: {list(optional)})" if optional else "")
             + f"; found {found}. If the lab uses other names, map them under "
             f"{kind}.rename in config/config.yaml (the lab's name: the gaitstats name)."
@@ -354,16 +415,19 @@ def read_log_table(
             + f". Map them to gaitstats names under {kind}.rename in config/config.yaml, "
             "or remove them from the export."
         )
-    unscaled = [name for name in scale if name not in columns]
-    if unscaled:
-        raise GaitDataError(
-            f"{path}: {kind}.scale in config/config.yaml names column(s) {unscaled} that the "
-            f"file does not have (after renaming: {columns}). Use the gaitstats names."
-        )
 
-    # --- serial-logger damage: wrong field count, control characters, a cut last value --
-    n_fields = len(columns)
-    body_lines = lines[1:]
+
+# --- serial-logger damage: wrong field count, control characters, a cut last value ----
+
+
+def _is_cut_number(field: str) -> bool:
+    """True when the last field of a file without a final newline is a number cut short."""
+    return field == "" or field in _CUT_NUMBER_WHOLE or field.endswith(_CUT_NUMBER_TAILS)
+
+
+def _find_damage(body_lines: list[str], *, n_fields: int, ends_with_newline: bool):
+    """Return the field count of each data line, which hold control characters, whether the
+    last value is cut short, and which lines are damaged (any of the three)."""
     counts = np.fromiter((line.count(",") + 1 for line in body_lines), dtype=np.int64,
                          count=len(body_lines))
     damaged = counts != n_fields
@@ -374,50 +438,67 @@ def read_log_table(
         damaged |= control
     cut_value = False
     if body_lines and not ends_with_newline and not damaged[-1]:
-        last = body_lines[-1].rsplit(",", 1)[-1].strip()
-        cut_value = last == "" or last in {"+", "-", "."} or last.endswith(("e", "E", "e-", "E-", "e+", "E+"))
+        cut_value = _is_cut_number(body_lines[-1].rsplit(",", 1)[-1].strip())
         damaged[-1] |= cut_value
-    if damaged.any():
-        bad = np.flatnonzero(damaged)
-        limit = max(_MAX_DAMAGED_LINES, int(_MAX_DAMAGED_FRACTION * len(body_lines)))
-        if bad.size > limit:
-            wrong = int((counts != n_fields).sum())
-            parts = []
-            if wrong:
-                parts.append(f"{wrong} lines do not have the {n_fields} fields of the header")
-            if control.any():
-                parts.append(f"{int(control.sum())} hold control characters or unreadable bytes")
-            raise GaitDataError(
-                f"{path}: {bad.size} of {len(body_lines)} data lines are damaged, more than logger "
-                f"damage explains (at most {limit}): {', '.join(parts)} (first at line "
-                f"{_join(bad + 2)}). Check the delimiter (',') and that the header matches the "
-                "data, or copy the file again from the logger."
-            )
-        for i in bad:
-            line_no = i + 2
-            is_last = i == len(body_lines) - 1
-            if is_last and counts[i] < n_fields and not control[i]:
-                report(f"{path}: line {line_no} (the last) is truncated ({counts[i]} of "
-                       f"{n_fields} fields); dropped it.")
-            elif is_last and cut_value:
-                report(f"{path}: line {line_no} (the last) is truncated (an incomplete last value, "
-                       "no final newline); dropped it.")
-            else:
-                what = (["control characters"] if control[i] else []) + (
-                    [f"{counts[i]} fields, expected {n_fields}"] if counts[i] != n_fields else [])
-                report(f"{path}: line {line_no} is damaged ({', '.join(what)}): "
-                       f"{body_lines[i][:40]!r}; dropped it.")
-        keep = np.flatnonzero(~damaged)
-        body_lines = [body_lines[i] for i in keep]
-        line_numbers = keep + 2
-        dropped = tuple(int(i) + 2 for i in bad)
-    else:
-        line_numbers = np.arange(2, len(body_lines) + 2)
-        dropped = ()
+    return counts, control, cut_value, damaged
+
+
+def _drop_damaged_lines(path: Path, body_lines: list[str], *, n_fields: int, ends_with_newline: bool):
+    """Return the undamaged data lines, their file line numbers, the dropped line numbers and
+    one message per dropped line; raise if more lines are damaged than logger damage explains."""
+    counts, control, cut_value, damaged = _find_damage(
+        body_lines, n_fields=n_fields, ends_with_newline=ends_with_newline
+    )
+    if not damaged.any():
+        return body_lines, np.arange(_FIRST_DATA_LINE, len(body_lines) + _FIRST_DATA_LINE), (), []
+    bad = np.flatnonzero(damaged)
+    limit = max(_MAX_DAMAGED_LINES, int(_MAX_DAMAGED_FRACTION * len(body_lines)))
+    if bad.size > limit:
+        wrong = int((counts != n_fields).sum())
+        parts = []
+        if wrong:
+            parts.append(f"{wrong} lines do not have the {n_fields} fields of the header")
+        if control.any():
+            parts.append(f"{int(control.sum())} hold control characters or unreadable bytes")
+        raise GaitDataError(
+            f"{path}: {bad.size} of {len(body_lines)} data lines are damaged, more than logger "
+            f"damage explains (at most {limit}): {', '.join(parts)} (first at line "
+            f"{_join(bad + _FIRST_DATA_LINE)}). Check the delimiter (',') and that the header matches the "
+            "data, or copy the file again from the logger."
+        )
+    last_index = len(body_lines) - 1
+    messages = [
+        _damage_message(path, body_lines[i], i + _FIRST_DATA_LINE, n_found=counts[i], n_fields=n_fields,
+                        control=control[i], cut_value=cut_value and i == last_index, last=i == last_index)
+        for i in bad
+    ]
+    keep = np.flatnonzero(~damaged)
+    dropped = tuple(int(i) + _FIRST_DATA_LINE for i in bad)
+    return [body_lines[i] for i in keep], keep + _FIRST_DATA_LINE, dropped, messages
+
+
+def _damage_message(path: Path, line: str, line_no: int, *, n_found: int, n_fields: int, control: bool,
+                    cut_value: bool, last: bool) -> str:
+    """The warning for one dropped line."""
+    if last and n_found < n_fields and not control:
+        return f"{path}: line {line_no} (the last) is truncated ({n_found} of {n_fields} fields); dropped it."
+    if cut_value:
+        return (f"{path}: line {line_no} (the last) is truncated (an incomplete last value, "
+                "no final newline); dropped it.")
+    what = (["control characters"] if control else []) + (
+        [f"{n_found} fields, expected {n_fields}"] if n_found != n_fields else [])
+    return (f"{path}: line {line_no} is damaged ({', '.join(what)}): "
+            f"{line[:_DAMAGED_LINE_SHOWN]!r}; dropped it.")
+
+
+# --- numbers (fast path; locate bad fields only when it fails) --------------------------
+
+
+def _parse_numbers(path: Path, body_lines: list[str], *, columns: list[str], line_numbers: np.ndarray,
+                   units: Mapping[str, str], scale: Mapping[str, float]) -> pd.DataFrame:
+    """Return the data lines as float64 columns scaled to SI; raise on text or infinite values."""
     if not body_lines:
         raise GaitDataError(f"{path}: no data rows after the header. Expected samples.")
-
-    # --- numbers (fast path; locate bad fields only when it fails) --------------------
     body = "\n".join(body_lines)
     data = None
     try:
@@ -442,9 +523,14 @@ def read_log_table(
             f"{path}: infinite value(s) at {where}. Expected finite numbers; the logger "
             "overflowed there. Fix or remove those lines, or re-export the file."
         )
+    return data
 
-    # --- time ---------------------------------------------------------------------------
-    time = data["time_s"].to_numpy()
+
+# --- time -------------------------------------------------------------------------------
+
+
+def _time_steps(path: Path, time: np.ndarray, *, line_numbers: np.ndarray) -> np.ndarray:
+    """Return the steps between time stamps, s; raise unless every stamp is present and they increase."""
     if np.isnan(time).any():
         lines_nan = line_numbers[np.isnan(time)]
         raise GaitDataError(
@@ -470,6 +556,12 @@ def read_log_table(
             f"{path}: duplicated time stamps at {where}. Expected strictly increasing "
             "time_s; remove the repeated rows."
         )
+    return step
+
+
+def _measured_rate(path: Path, time: np.ndarray, step: np.ndarray, *, kind: str, rate_hz: float,
+                   rate_tolerance_pct: float) -> float:
+    """Return the sampling rate measured over the time span, Hz; raise if it is off the declared one."""
     # Steps over the span: robust to rounded stamps (unlike 1 / median step), and a gap
     # counts as the samples it lost, so a dropped line does not bias the rate.
     typical = float(np.median(step))
@@ -485,48 +577,64 @@ def read_log_table(
             f"{kind}.rate_tolerance_pct). Check the time unit (s) and the declared rate; a clock in "
             f"ms needs {kind}.scale: {{time_s: 0.001}}."
         )
+    return rate_measured
+
+
+def _time_gap_messages(path: Path, time: np.ndarray, step: np.ndarray, *, line_numbers: np.ndarray,
+                       rate_hz: float) -> list[str]:
+    """The warning for time steps longer than ``_GAP_SAMPLES`` periods not explained by dropped lines."""
     lost = np.diff(line_numbers) - 1  # dropped lines between consecutive rows
     gaps = np.flatnonzero(step > (_GAP_SAMPLES + lost) / rate_hz)
-    if gaps.size:
-        where = _join(f"line {line_numbers[i + 1]} ({step[i] * 1e3:.4g} ms after "
-                      f"{time[i]:g} s)" for i in gaps)
-        report(f"{path}: {gaps.size} time gap(s) longer than {_GAP_SAMPLES} samples of "
-               f"{rate_hz:g} Hz: {where}.")
+    if not gaps.size:
+        return []
+    where = _join(f"line {line_numbers[i + 1]} ({step[i] * _MS_PER_S:.4g} ms after "
+                  f"{time[i]:g} s)" for i in gaps)
+    return [f"{path}: {gaps.size} time gap(s) longer than {_GAP_SAMPLES} samples of "
+            f"{rate_hz:g} Hz: {where}."]
 
-    # --- missing values --------------------------------------------------------------------
+
+# --- missing values ---------------------------------------------------------------------
+
+
+def _plural(count: int) -> str:
+    return "s" if count > 1 else ""
+
+
+def _check_complete_columns(path: Path, data: pd.DataFrame, *, complete: Sequence[str],
+                            line_numbers: np.ndarray, kind: str, units: Mapping[str, str]) -> None:
+    """Raise if a column that must be complete holds a missing value, naming its longest run."""
     for name in complete:
         runs = nan_runs(data[name].to_numpy())
-        if runs:
-            count = sum(length for _, length in runs)
-            start, length = max(runs, key=lambda run: run[1])
-            lines_of = (f"line {line_numbers[start]}" if length == 1 else
-                        f"lines {line_numbers[start]}-{line_numbers[start + length - 1]}")
-            if len(runs) == 1:
-                where = f"at {lines_of}"
-            else:
-                where = (f"in {len(runs)} runs, the first at line {line_numbers[runs[0][0]]}, the "
-                         f"longest {length} sample{'s' if length > 1 else ''} at {lines_of}")
-            raise GaitDataError(
-                f"{path}: column '{name}': {count} missing value{'s' if count > 1 else ''} ('nan') "
-                f"{where}; expected a number{_unit(units, name)} in every sample (this column of a "
-                f"{kind} file must be complete). Re-export the trial, cut it to the part without "
-                "missing values, or re-record it."
-            )
+        if not runs:
+            continue
+        count = sum(length for _, length in runs)
+        start, length = max(runs, key=lambda run: run[1])
+        lines_of = (f"line {line_numbers[start]}" if length == 1 else
+                    f"lines {line_numbers[start]}-{line_numbers[start + length - 1]}")
+        if len(runs) == 1:
+            where = f"at {lines_of}"
+        else:
+            where = (f"in {len(runs)} runs, the first at line {line_numbers[runs[0][0]]}, the "
+                     f"longest {length} sample{_plural(length)} at {lines_of}")
+        raise GaitDataError(
+            f"{path}: column '{name}': {count} missing value{_plural(count)} ('nan') "
+            f"{where}; expected a number{_unit(units, name)} in every sample (this column of a "
+            f"{kind} file must be complete). Re-export the trial, cut it to the part without "
+            "missing values, or re-record it."
+        )
+
+
+def _nan_run_messages(path: Path, data: pd.DataFrame, *, columns: list[str], complete: Sequence[str],
+                      line_numbers: np.ndarray) -> list[str]:
+    """One warning per column (but time and the complete ones) holding runs of missing values."""
+    messages = []
     for name in columns:
         if name == "time_s" or name in complete:
             continue
         runs = nan_runs(data[name].to_numpy())
         if runs:
-            where = _join(f"line {line_numbers[first]} ({length} sample"
-                          f"{'s' if length > 1 else ''})" for first, length in runs)
-            report(f"{path}: column '{name}' has {len(runs)} run(s) of missing values "
-                   f"starting at {where}.")
-
-    return LogTable(
-        path=path,
-        data=data,
-        rate_hz_measured=rate_measured,
-        warnings=tuple(messages),
-        line_numbers=line_numbers,
-        dropped_lines=dropped,
-    )
+            where = _join(f"line {line_numbers[first]} ({length} sample{_plural(length)})"
+                          for first, length in runs)
+            messages.append(f"{path}: column '{name}' has {len(runs)} run(s) of missing values "
+                            f"starting at {where}.")
+    return messages

@@ -76,6 +76,24 @@ class ControllerLog:
         """Heel sensor, 1 = loaded, 0 = unloaded, shape (n,)."""
         return self.data["heel_contact"].to_numpy()
 
+    def signals(self) -> pd.DataFrame:
+        """The log as a signal table in the names every source shares (SI, controller clock).
+
+        The commanded torque is the joint's internal moment (``<joint>_moment_Nm``,
+        :mod:`gaitstats.conventions`: plantarflexor / extensor positive); angles,
+        velocities, K, D and the reference angle keep their names; ``phase``, ``state``
+        and ``heel_contact`` follow.
+        """
+        data = self.data
+        out = {"time_s": data["time_s"].to_numpy(dtype=float)}
+        for joint in self.joints:
+            for quantity in JOINT_QUANTITIES:
+                name = f"{joint}_{quantity}".replace("_torque_Nm", "_moment_Nm")
+                out[name] = data[f"{joint}_{quantity}"].to_numpy(dtype=float)
+        for col in ("phase", "state", "heel_contact"):
+            out[col] = data[col].to_numpy()
+        return pd.DataFrame(out)
+
 
 def _bad_rows(path: Path, column: str, mask: np.ndarray, values: np.ndarray,
               line_numbers: np.ndarray, expected: str, fix: str) -> None:

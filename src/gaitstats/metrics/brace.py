@@ -25,9 +25,9 @@ from typing import Any, Mapping
 
 import numpy as np
 import pandas as pd
-from scipy.signal import butter, sosfiltfilt
 
 from gaitstats.errors import GaitDataError
+from gaitstats.signals.filtering import butterworth_lowpass
 
 __all__ = [
     "BASELINE_BRACE",
@@ -60,46 +60,8 @@ METRIC_COLUMNS = (
 # --------------------------------------------------------------------------- filtering
 
 
-def _filter_sos(*, sampling_rate_hz, cutoff_hz, order, source):
-    """Check the filter settings and return the second-order sections of one pass."""
-    for name, value in (("sampling_rate_hz", sampling_rate_hz), ("cutoff_hz", cutoff_hz)):
-        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-            raise TypeError(f"{name} must be a number, not {type(value).__name__}")
-        if not (math.isfinite(value) and value > 0):
-            raise GaitDataError(f"{source}: {name} must be a positive finite number (Hz); found {value!r}.")
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)):
-        raise TypeError(f"order must be an integer, not {type(order).__name__}")
-    if order < 1:
-        raise GaitDataError(f"{source}: filter order must be at least 1; found {order}.")
-    nyquist_hz = sampling_rate_hz / 2.0
-    if cutoff_hz >= nyquist_hz:
-        raise GaitDataError(
-            f"{source}: low-pass cut-off {cutoff_hz} Hz is at or above the Nyquist frequency "
-            f"{nyquist_hz} Hz of a {sampling_rate_hz} Hz signal. Expected a cut-off below {nyquist_hz} Hz; "
-            "lower filter.brace_force.cutoff_hz in config/config.yaml or check the sampling rate."
-        )
-    return butter(order, cutoff_hz, btype="low", fs=sampling_rate_hz, output="sos")
-
-
-def _padlen(sos) -> int:
-    """Edge padding :func:`scipy.signal.sosfiltfilt` uses by default for ``sos``."""
-    zeros = min(int((sos[:, 2] == 0).sum()), int((sos[:, 5] == 0).sum()))
-    return 3 * (2 * len(sos) + 1 - zeros)
-
-
-def _external_lowpass():
-    """Return ``gaitstats.signals.filtering.butterworth_lowpass`` if that module exists, else None."""
-    try:
-        from gaitstats.signals.filtering import butterworth_lowpass
-    except ModuleNotFoundError as exc:
-        if exc.name != "gaitstats.signals.filtering":
-            raise
-        return None
-    return butterworth_lowpass
-
-
 def lowpass_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, source="signal"):
-    """Return a strap-force signal low-pass filtered without phase lag.
+    """Return a strap-force signal low-pass filtered without phase lag (thesis §5.4.2).
 
     Parameters
     ----------
@@ -112,7 +74,7 @@ def lowpass_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, s
         config ``filter.brace_force.cutoff_hz``).  Must be below the Nyquist
         frequency ``sampling_rate_hz / 2``.
     order : int, optional
-        Order of one pass (config ``filter.brace_force.order``, default 2).
+        Order of one pass (config ``filter.brace_force.order``).
     source : str, optional
         Name of the signal (file, subject, trial) used in error messages.
 
@@ -124,46 +86,19 @@ def lowpass_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, s
     Raises
     ------
     GaitDataError
-        If the cut-off is at or above Nyquist, the signal is not finite, or it is too
-        short for the edge padding of the forward-backward filter
-        (more than ``3 * (2 * n_sections + 1)`` samples are needed; 9 for order 2).
-    TypeError
-        If a setting is not a number.
+        If the signal is not 1-D, or as :func:`gaitstats.signals.filtering.butterworth_lowpass`
+        (cut-off at or above Nyquist, too short for the edge padding, non-finite values).
 
     Notes
     -----
-    A Butterworth low-pass (``scipy.signal.butter(order, cutoff_hz, fs=...,
-    output="sos")``) is run forwards and backwards (``sosfiltfilt``), which
-    cancels its phase lag and squares its gain.  The -3 dB point of one pass is
-    therefore the -6 dB point (gain 0.5) of the result, and the effective order
-    doubles.  When :mod:`gaitstats.signals.filtering` provides ``butterworth_lowpass``,
-    that shared implementation of the same filter is used; the checks above run
-    here first either way.
+    The filter is the project's one zero-lag Butterworth,
+    :func:`gaitstats.signals.filtering.butterworth_lowpass`: gain 0.5 at ``cutoff_hz``.
     """
-    sos = _filter_sos(sampling_rate_hz=sampling_rate_hz, cutoff_hz=cutoff_hz, order=order, source=source)
     x = np.asarray(force_N, dtype=float)
     if x.ndim != 1:
         raise GaitDataError(f"{source}: expected a 1-D force signal; found shape {x.shape}.")
-    need = _padlen(sos) + 1
-    if x.size < need:
-        raise GaitDataError(
-            f"{source}: signal too short to filter: {x.size} samples; a zero-lag order-{order} "
-            f"Butterworth filter needs at least {need}. Check that the file holds the whole trial."
-        )
-    bad = ~np.isfinite(x)
-    if bad.any():
-        first = int(np.flatnonzero(bad)[0])
-        raise GaitDataError(
-            f"{source}: {int(bad.sum())} non-finite force value(s), the first at sample {first}; "
-            "expected finite forces (N). The reader should have stopped on these."
-        )
-    external = _external_lowpass()
-    if external is not None:
-        return np.asarray(
-            external(x, sampling_rate_hz=float(sampling_rate_hz), cutoff_hz=float(cutoff_hz), order=int(order)),
-            dtype=float,
-        )
-    return sosfiltfilt(sos, x)
+    return butterworth_lowpass(x, sampling_rate_hz=float(sampling_rate_hz), cutoff_hz=float(cutoff_hz),
+                               order=order, name=source)
 
 
 def peak_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, source="signal"):

@@ -33,19 +33,20 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 
+from gaitstats.conventions import body_weight_N
 from gaitstats.errors import GaitDataError
 
 __all__ = [
     "GAIT_METRICS",
     "GaitMetric",
+    "analysed_cycles",
+    "curve_signals",
     "gait_cycle_metrics",
     "load_healthy_reference",
     "normalize_to_healthy",
     "select_cycles",
     "summarize_trial_metrics",
 ]
-
-_G = 9.80665  # standard gravity, m/s^2: converts body mass to body weight
 
 
 @dataclass(frozen=True)
@@ -175,7 +176,7 @@ def gait_cycle_metrics(cycles: pd.DataFrame, cycle_table: pd.DataFrame, *, mass_
                 row[m.name] = value / mass_kg
             else:
                 row[m.name] = value
-                row[m.name.replace("_N", "_BW")] = value / (mass_kg * _G)
+                row[m.name.replace("_N", "_BW")] = value / body_weight_N(mass_kg)
         rows.append(row)
     if not rows:
         raise GaitDataError(f"{source}: no complete gait cycles.")
@@ -254,16 +255,24 @@ def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, spee
     Parameters
     ----------
     summary : DataFrame
-        Output of :func:`summarize_trial_metrics` (``metric, mean, sd, n_cycles``).
+        Rows with ``metric``, ``mean`` and ``sd`` (e.g. :func:`summarize_trial_metrics`,
+        or several trials' summaries stacked).
     reference : DataFrame
-        Healthy table (``metric, speed_group, mean``).
+        Healthy table (``metric, speed_group, mean``; :func:`load_healthy_reference`).
     speed_group : str
         Which reference group to use.
 
     Returns
     -------
     DataFrame
-        ``metric, mean_norm, sd_norm, healthy_mean`` for the metrics the reference holds.
+        Same index as ``summary``: ``healthy_mean``, ``mean_norm = mean / healthy_mean``
+        and ``sd_norm = sd / |healthy_mean|``; NaN in all three for a metric the
+        reference does not hold (such as ``stance_pct``).
+
+    Raises
+    ------
+    GaitDataError
+        If the reference has no row for ``speed_group``, or a reference mean used is 0.
     """
     ref = reference[reference["speed_group"] == speed_group].set_index("metric")["mean"]
     if ref.empty:
@@ -271,12 +280,80 @@ def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, spee
             f"healthy reference: no rows for speed group {speed_group!r}; "
             f"found {sorted(reference['speed_group'].unique())}."
         )
-    rows = []
-    for _, r in summary.iterrows():
-        if r["metric"] in ref.index:
-            healthy = float(ref[r["metric"]])
-            if healthy == 0:
-                raise GaitDataError(f"healthy reference: {r['metric']} is 0 for {speed_group!r}; cannot normalise.")
-            rows.append({"metric": r["metric"], "mean_norm": r["mean"] / healthy,
-                         "sd_norm": r["sd"] / abs(healthy), "healthy_mean": healthy})
-    return pd.DataFrame(rows, columns=["metric", "mean_norm", "sd_norm", "healthy_mean"])
+    zero = sorted(set(summary["metric"]) & set(ref.index[ref == 0]))
+    if zero:
+        raise GaitDataError(f"healthy reference: {zero} is 0 for {speed_group!r}; cannot normalise.")
+    out = pd.DataFrame(index=summary.index, columns=["mean_norm", "sd_norm", "healthy_mean"], dtype=float)
+    hit = summary["metric"].isin(ref.index)
+    healthy = summary.loc[hit, "metric"].map(ref)
+    out.loc[hit, "healthy_mean"] = healthy
+    out.loc[hit, "mean_norm"] = summary.loc[hit, "mean"] / healthy
+    out.loc[hit, "sd_norm"] = summary.loc[hit, "sd"] / healthy.abs()
+    return out
+
+
+def analysed_cycles(cycle_table: pd.DataFrame, *, first: int = 0, count: int | None = None,
+                    source: str = "trial") -> pd.DataFrame:
+    """The cycles a study analyses: ``count`` consecutive usable cycles from index ``first``.
+
+    A cycle is usable when the cycle stage did not flag it as a duration outlier and
+    its toe-off (``stance_pct``) is known; see :func:`select_cycles` for the rest.
+
+    Parameters
+    ----------
+    cycle_table : DataFrame
+        One row per cycle (:func:`gaitstats.signals.cycles.cycle_table`): ``cycle``,
+        ``outlier``, ``stance_pct`` ...
+    first, count : int
+        As in config ``studies.<study>.cycles`` (``count`` None: every usable cycle).
+    source : str
+        Trial named in error messages.
+
+    Returns
+    -------
+    DataFrame
+        The chosen rows of ``cycle_table``, in cycle order.
+    """
+    usable = cycle_table[~cycle_table["outlier"].astype(bool) & cycle_table["stance_pct"].notna()]
+    excluded = sorted(set(cycle_table["cycle"]) - set(usable["cycle"]))
+    return select_cycles(cycle_table, first=first, count=count, exclude=excluded, source=source)
+
+
+#: Angle and velocity columns of a cycle table and the degree columns of the curves.
+_DEGREE_CURVES = {
+    "ankle_angle_rad": "ankle_angle_deg",
+    "ankle_velocity_rad_s": "ankle_velocity_deg_per_s",
+    "knee_angle_rad": "knee_angle_deg",
+    "knee_velocity_rad_s": "knee_velocity_deg_per_s",
+}
+
+
+def curve_signals(cycles: pd.DataFrame, *, mass_kg: float) -> dict[str, np.ndarray]:
+    """The signals whose mean and SD curves a study reports, in the units of the thesis figures.
+
+    Parameters
+    ----------
+    cycles : DataFrame
+        Long cycle table (SI): ``cycle, cycle_pct`` and signal columns.
+    mass_kg : float
+        Body mass, kg (``subject.yaml``).
+
+    Returns
+    -------
+    dict of str to ndarray, each shape (n_rows,)
+        Angles and velocities in ``_deg`` / ``_deg_per_s``; every ``_moment_Nm`` and
+        ``_power_W`` column as is and per kg (``_Nm_per_kg``, ``_W_per_kg``);
+        ``grf_vertical_N`` as is and in body weights (``grf_vertical_BW``).
+    """
+    signals = {}
+    for col in cycles.columns:
+        values = cycles[col].to_numpy()
+        if col in _DEGREE_CURVES:
+            signals[_DEGREE_CURVES[col]] = np.rad2deg(values)
+        elif col.endswith(("_moment_Nm", "_power_W")):
+            signals[col] = values
+            signals[col.replace("_Nm", "_Nm_per_kg").replace("_W", "_W_per_kg")] = values / mass_kg
+        elif col == "grf_vertical_N":
+            signals[col] = values
+            signals["grf_vertical_BW"] = values / body_weight_N(mass_kg)
+    return signals

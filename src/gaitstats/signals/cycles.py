@@ -18,12 +18,15 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
+from gaitstats.signals.filtering import filter_kind
 
 __all__ = [
     "CYCLE_TABLE_COLUMNS",
     "MAD_TO_SD",
     "cycle_mean_sd",
+    "cycle_signal_columns",
     "cycle_table",
+    "label_samples_by_cycle",
     "normalize_to_cycles",
     "robust_z",
 ]
@@ -265,3 +268,51 @@ def cycle_mean_sd(long_table: pd.DataFrame, columns: Sequence[str], *,
         out[f"{column}_mean"] = grouped[column].mean()
         out[f"{column}_sd"] = grouped[column].std(ddof=1)
     return out.reset_index()
+
+
+def cycle_signal_columns(columns: Sequence[str]) -> list[str]:
+    """Return the columns that are resampled per cycle: joint angles, velocities, moments, powers.
+
+    Controller parameters, phase, state and sensor columns stay on the time axis.
+
+    Examples
+    --------
+    >>> cycle_signal_columns(["time_s", "ankle_angle_rad", "ankle_stiffness_Nm_per_rad", "ankle_power_W"])
+    ['ankle_angle_rad', 'ankle_power_W']
+    """
+    return [c for c in columns if c != "time_s" and filter_kind(c) in ("kinematics", "kinetics")
+            or c.endswith("_power_W")]
+
+
+def label_samples_by_cycle(time_s, cycles: pd.DataFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Which chosen cycle, and which half of the chosen cycles, each sample belongs to.
+
+    Parameters
+    ----------
+    time_s : array_like, shape (n,)
+        Time of each sample, s.
+    cycles : DataFrame
+        The chosen cycles in order (``cycle``, ``start_s``, ``end_s``); the first
+        ``len(cycles) // 2`` form half ``"A"``, the next as many half ``"B"`` and an odd
+        last cycle neither (the two trajectories of the Lyapunov estimate, thesis §3.3.4).
+
+    Returns
+    -------
+    inside : ndarray of bool, shape (n,)
+        The sample lies in a chosen cycle (``start_s <= t < end_s``).
+    cycle_of : ndarray of int, shape (n,)
+        Its cycle number, -1 outside.
+    half_of : ndarray of object, shape (n,)
+        ``"A"``, ``"B"`` or ``""``.
+    """
+    time = np.asarray(time_s, dtype=float)
+    inside = np.zeros(time.size, dtype=bool)
+    half_of = np.full(time.size, "", dtype=object)
+    cycle_of = np.full(time.size, -1)
+    n_half = len(cycles) // 2
+    for i, row in enumerate(cycles.itertuples()):
+        mask = (time >= row.start_s) & (time < row.end_s)
+        inside |= mask
+        cycle_of[mask] = row.cycle
+        half_of[mask] = "A" if i < n_half else ("B" if i < 2 * n_half else "")
+    return inside, cycle_of, half_of

@@ -39,20 +39,23 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from gaitstats.conventions import STANDARD_GRAVITY_M_S2
+from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.signals.alignment import ClockAlignment, estimate_clock_offset
 from gaitstats.signals.contacts import detect_contacts
-from gaitstats.errors import GaitDataError, GaitDataWarning
 
 __all__ = [
     "EVENT_COLUMNS",
     "BeltIdentification",
     "belt_events",
     "contact_intervals",
+    "belt_matching_file_events",
     "controller_events",
+    "controller_toe_offs",
     "estimate_body_weight_N",
     "identify_prosthetic_belt",
-    "label_feet",
-    "treadmill_events",
+    "phase_reset_times_s",
+    "belt_heel_strikes_s",
     "STANDARD_GRAVITY_M_S2",
 ]
 
@@ -61,8 +64,6 @@ EVENT_COLUMNS = ("belt", "kind", "time_s", "sample")
 #: A contact cut by the end of the recording is kept (for its heel strike) when it lasts
 #: at least this long, s, even if shorter than ``min_contact_s``.
 _MIN_EDGE_CONTACT_S = 0.05
-#: Standard gravity, m/s^2.
-STANDARD_GRAVITY_M_S2 = 9.80665
 
 
 def _empty_events() -> pd.DataFrame:
@@ -264,30 +265,37 @@ def estimate_body_weight_N(time_s, vertical_forces_N) -> float:
     return float(np.mean(total))
 
 
-def treadmill_events(grf, *, body_weight_N: float, **options) -> pd.DataFrame:
-    """Return the events of every belt of a :class:`~gaitstats.io.treadmill.TreadmillGRF`.
+def belt_heel_strikes_s(grf, *, body_weight_N: float, cutoff_hz: float, order: int, **options) -> dict:
+    """Heel strikes detected on every belt (or plate) of a GRF recording.
+
+    Each belt's vertical force is low-pass filtered with a zero-lag Butterworth
+    (config ``filter.grf``) and passed to :func:`belt_events`.
 
     Parameters
     ----------
     grf : TreadmillGRF
-        Belts with ``vertical_N`` on a common ``time_s``.
+        Belts with ``vertical_N`` on a common ``time_s``, sampled at ``rate_hz_measured``.
     body_weight_N : float
         Body weight, N.
+    cutoff_hz, order : float, int
+        Low-pass cut-off, Hz, and filter order.
     **options
         Passed to :func:`belt_events` (thresholds, minimum durations).
 
     Returns
     -------
-    pandas.DataFrame
-        Event table of all belts, sorted by time.
+    dict of str to numpy.ndarray
+        Heel-strike times of each belt, s, on the GRF clock.
     """
-    tables = [belt_events(grf.time_s, belt.vertical_N, body_weight_N=body_weight_N,
-                          belt=belt.name, **options) for belt in grf.belts]
-    tables = [t for t in tables if len(t)]
-    if not tables:
-        return _empty_events()
-    return pd.concat(tables, ignore_index=True).sort_values(
-        ["time_s", "belt"], kind="stable").reset_index(drop=True)
+    from gaitstats.signals.filtering import butterworth_lowpass
+
+    strikes = {}
+    for belt in grf.belts:
+        fz_N = butterworth_lowpass(belt.vertical_N, sampling_rate_hz=grf.rate_hz_measured,
+                                   cutoff_hz=cutoff_hz, order=order)
+        table = belt_events(grf.time_s, fz_N, body_weight_N=body_weight_N, belt=belt.name, **options)
+        strikes[belt.name] = table.loc[table["kind"] == "heel_strike", "time_s"].to_numpy()
+    return strikes
 
 
 @dataclass(frozen=True)
@@ -396,32 +404,95 @@ def _shift_alignment(fit: ClockAlignment, time_offset_s: float) -> ClockAlignmen
     )
 
 
-def label_feet(events: pd.DataFrame, *, prosthetic_belt: str,
-               device_side: str | None = None) -> pd.DataFrame:
-    """Add ``foot`` (``prosthetic`` / ``intact``) and ``side`` columns to an event table.
+def phase_reset_times_s(time_s, phase) -> np.ndarray:
+    """Return the instants the controller's gait phase resets: its heel-strike detections.
 
     Parameters
     ----------
-    events : pandas.DataFrame
-        Event table with a ``belt`` column (two belts).
-    prosthetic_belt : str
-        Belt under the prosthetic foot (:func:`identify_prosthetic_belt`).
-    device_side : {"left", "right"} or None, optional
-        ``device_side`` from ``subject.yaml``; gives ``side`` (None leaves it empty).
+    time_s : array_like, shape (n,)
+        Controller clock, s.
+    phase : array_like, shape (n,)
+        Gait phase of the controller log, 0-1 over a stride.
+
+    Returns
+    -------
+    ndarray, shape (n_resets,)
+        Controller-clock time of the first sample after each drop of the phase by more
+        than half a stride, s.
+
+    Examples
+    --------
+    >>> phase_reset_times_s([0.0, 0.1, 0.2, 0.3, 0.4], [0.8, 0.9, 0.0, 0.1, 0.2]).tolist()
+    [0.2]
+    """
+    phase = np.asarray(phase, dtype=float)
+    resets = np.flatnonzero(np.diff(phase) < -0.5) + 1
+    return np.asarray(time_s, dtype=float)[resets]
+
+
+def controller_toe_offs(time_s, state) -> pd.DataFrame:
+    """Return toe-offs from the controller state: the first sample of each swing (state 0).
+
+    Used when a trial has no force data (thesis §3.2: the finite-state machine enters
+    swing at toe-off).
+
+    Parameters
+    ----------
+    time_s : array_like, shape (n,)
+        Controller clock, s.
+    state : array_like, shape (n,)
+        Controller state per sample; 0 is swing.
 
     Returns
     -------
     pandas.DataFrame
-        A copy with ``foot`` and ``side``; controller rows are ``prosthetic``.
+        Event table (``belt == "controller"``, ``kind == "toe_off"``); a log that starts
+        in swing has no toe-off at its first sample.
     """
-    if device_side not in (None, "left", "right"):
-        raise GaitDataError(f"device_side must be 'left', 'right' or null; got {device_side!r}.")
-    out = events.copy()
-    prosthetic = (out["belt"] == prosthetic_belt) | (out["belt"] == "controller")
-    out["foot"] = np.where(prosthetic, "prosthetic", "intact")
-    if device_side is None:
-        out["side"] = None
-    else:
-        other = "left" if device_side == "right" else "right"
-        out["side"] = np.where(prosthetic, device_side, other)
-    return out
+    time_s = np.asarray(time_s, dtype=float)
+    state = np.asarray(state)
+    swing_starts = np.flatnonzero((state[1:] == 0) & (state[:-1] != 0)) + 1
+    return pd.DataFrame({"belt": "controller", "kind": "toe_off", "time_s": time_s[swing_starts],
+                         "sample": swing_starts})
+
+
+def belt_matching_file_events(file_strikes_s, belt_strikes_s: Mapping[str, np.ndarray], *,
+                              match_tolerance_s: float = 0.05, min_matched: int = 2) -> str | None:
+    """Return the belt (or plate) whose load onsets match a foot's heel strikes from the file.
+
+    Parameters
+    ----------
+    file_strikes_s : array_like
+        Heel strikes of one foot from the capture file's events (Nexus ``Foot Strike``), s.
+    belt_strikes_s : mapping of str to array_like
+        Belt name -> heel strikes detected from that belt's load, s, same clock.
+    match_tolerance_s : float, optional
+        A file event matches a belt when a load onset lies this close, s
+        (config ``alignment.file_events.match_tolerance_s``).
+    min_matched : int, optional
+        Fewest matches the winning belt needs (``alignment.file_events.min_matched``).
+
+    Returns
+    -------
+    str or None
+        The belt with the most matches, or None when the file has fewer than
+        ``min_matched`` events or no belt reaches ``min_matched`` matches.
+
+    Examples
+    --------
+    >>> belt_matching_file_events([1.0, 2.0, 3.0], {"belt1": [0.5, 1.5], "belt2": [1.01, 2.02, 2.99]})
+    'belt2'
+    """
+    strikes = np.sort(np.asarray(file_strikes_s, dtype=float))
+    if strikes.size < min_matched:
+        return None
+    scores = {}
+    for belt, onsets in belt_strikes_s.items():
+        onsets = np.asarray(onsets, dtype=float)
+        if onsets.size == 0:
+            continue
+        nearest = np.min(np.abs(strikes[:, None] - onsets[None, :]), axis=1)
+        scores[belt] = int(np.sum(nearest < match_tolerance_s))
+    if not scores or max(scores.values()) < min_matched:
+        return None
+    return max(scores, key=scores.get)

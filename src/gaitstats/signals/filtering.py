@@ -16,7 +16,34 @@ from scipy import interpolate, signal
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io._table import nan_runs
 
-__all__ = ["butterworth_lowpass", "fill_short_gaps", "sosfiltfilt_padlen"]
+__all__ = ["FILTER_KINDS", "butterworth_lowpass", "fill_short_gaps", "filter_kind", "sosfiltfilt_padlen"]
+
+#: The signal kinds with a cut-off of their own (config ``filter.<kind>``).
+FILTER_KINDS = ("kinematics", "kinetics", "grf", "brace_force")
+
+
+def filter_kind(column: str) -> str | None:
+    """Return which cut-off of config ``filter`` a signal column gets, or None for none.
+
+    Joint angles and velocities are ``kinematics``, joint moments ``kinetics``, per-foot
+    forces (``prosthetic_*_N``, ``intact_*_N``) ``grf`` and strap forces ``brace_force``
+    (thesis ch. 4: 20 Hz; ch. 5: 10 Hz).  Controller parameters (stiffness, damping,
+    reference angle), phase, state and sensor columns are exact values: not filtered.
+
+    Examples
+    --------
+    >>> [filter_kind(c) for c in ("ankle_angle_rad", "knee_moment_Nm", "ankle_ref_angle_rad", "phase")]
+    ['kinematics', 'kinetics', None, None]
+    """
+    if column.endswith(("_angle_rad", "_velocity_rad_s")) and "ref_angle" not in column:
+        return "kinematics"
+    if column.endswith("_moment_Nm"):
+        return "kinetics"
+    if column.endswith("_N") and column.startswith(("prosthetic_", "intact_")):
+        return "grf"
+    if column.startswith("strap_"):
+        return "brace_force"
+    return None
 
 
 def sosfiltfilt_padlen(sos: np.ndarray) -> int:

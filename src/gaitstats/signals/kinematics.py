@@ -29,10 +29,17 @@ from __future__ import annotations
 from typing import Mapping
 
 import numpy as np
+import pandas as pd
 
 from gaitstats.errors import GaitDataError
 
-__all__ = ["ANKLE_MARKERS", "ankle_angle_from_c3d", "sagittal_ankle_angle_rad", "sagittal_basis"]
+__all__ = [
+    "ANKLE_MARKERS",
+    "ankle_angle_from_c3d",
+    "sagittal_ankle_angle_rad",
+    "sagittal_basis",
+    "sagittal_model_outputs",
+]
 
 #: Marker names (without the side prefix) of the sagittal ankle angle.
 ANKLE_MARKERS = ("KNE", "ANK", "HEE", "TOE")
@@ -162,3 +169,54 @@ def ankle_angle_from_c3d(c3d, side: str) -> tuple[np.ndarray, np.ndarray]:
     angle = sagittal_ankle_angle_rad(c3d.markers, side=side, walking_axis=c3d.walking_direction,
                                      vertical_axis=up, source=source)
     return np.asarray(c3d.point_time_s, dtype=float), angle
+
+
+#: Plug-in Gait output label (after the side letter) of each joint.
+_MODEL_JOINTS = (("ankle", "Ankle"), ("knee", "Knee"))
+
+
+def sagittal_model_outputs(c3d, side: str) -> pd.DataFrame:
+    """Sagittal angles, velocities and moments of one leg from a C3D file's model outputs.
+
+    Parameters
+    ----------
+    c3d : gaitstats.io.c3d.C3DTrial
+        Uses ``model_outputs`` (``<S>AnkleAngles``, ``<S>KneeAngles``, ``<S>AnkleMoment``,
+        ``<S>KneeMoment``; first component = sagittal) and ``point_time_s``.
+    side : {"left", "right"}
+        Which leg (``S`` = ``L`` or ``R``).
+
+    Returns
+    -------
+    DataFrame
+        ``time_s`` and, per joint whose angles are present, ``<joint>_angle_rad``,
+        ``<joint>_velocity_rad_s`` (central differences of the angle) and, when present,
+        ``<joint>_moment_Nm``.
+
+    Raises
+    ------
+    GaitDataError
+        If ``side`` is not left or right, or the file has no ankle angles for that side.
+    """
+    if side not in ("left", "right"):
+        raise GaitDataError(f"{c3d.path}: the side of the model outputs must be 'left' or 'right'; found {side!r}.")
+    prefix = "R" if side == "right" else "L"
+    outputs = c3d.model_outputs
+    time = c3d.point_time_s
+    columns = {"time_s": time}
+    for joint, label in _MODEL_JOINTS:
+        angle = outputs.get("angles", {}).get(f"{prefix}{label}Angles")
+        moment = outputs.get("moments", {}).get(f"{prefix}{label}Moment")
+        if angle is None:
+            continue
+        theta = np.asarray(angle, dtype=float)[:, 0]
+        columns[f"{joint}_angle_rad"] = theta
+        columns[f"{joint}_velocity_rad_s"] = np.gradient(theta, time)
+        if moment is not None:
+            columns[f"{joint}_moment_Nm"] = np.asarray(moment, dtype=float)[:, 0]
+    if "ankle_angle_rad" not in columns:
+        raise GaitDataError(
+            f"{c3d.path}: no {prefix}AnkleAngles model output (POINT:ANGLES) for the {side} side; "
+            f"found angles {sorted(outputs.get('angles', {}))}."
+        )
+    return pd.DataFrame(columns)

@@ -45,7 +45,7 @@ RESULTS = "results"
 
 def lyapunov_wanted(trial: Trial, config: Mapping) -> bool:
     """Whether a trial's study asks for the toe-off Lyapunov exponent (gait trials only)."""
-    return bool(config["studies"][trial.study].get("lyapunov")) and trial_kind(trial) == "gait"
+    return bool(config["studies"][trial.study]["lyapunov"]) and trial_kind(trial) == "gait"
 
 
 def trial_outputs(trial: Trial, config: Mapping) -> dict[str, str]:
@@ -94,7 +94,7 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
     out: dict[str, Any] = {"ingest_report": report, "ingest_signals": signals, "ingest_grf": grf,
                            "filtered_signals": filtered, "filtered_grf": filtered_grf}
     if trial_kind(trial) == "brace":
-        out["metrics"] = P.compute_trial_metrics(subject, trial, config, signals=filtered)
+        out["metrics"] = P.compute_trial_metrics(subject, trial, config, signals=signals, report=report)
         return out
     events = P.detect_trial_events(filtered, filtered_grf, report, config)
     cycles, table = P.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
@@ -168,9 +168,9 @@ def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str,
     out = {"metrics": f"{RESULTS}/metrics/{study}.csv"}
     if any(trial_kind(t) == "gait" for t in trials):
         out["curves"] = f"{RESULTS}/curves/{study}.csv"
-        if cfg.get("lyapunov"):
+        if cfg["lyapunov"]:
             out.update(lyapunov=f"{RESULTS}/lyapunov/{study}.csv", portrait=f"{RESULTS}/portrait/{study}.csv")
-    for metric in cfg.get("stats_metrics", []):
+    for metric in cfg["stats_metrics"]:
         stem = f"{RESULTS}/stats/{study}/{metric}"
         out.update({f"stats.{metric}.json": f"{stem}.json", f"stats.{metric}.anova": f"{stem}.csv",
                     f"stats.{metric}.posthoc": f"{stem}.posthoc.csv", f"stats.{metric}.shapiro": f"{stem}.shapiro.csv"})
@@ -202,10 +202,10 @@ def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial
     gait = [(s, t, p) for s, t, p in trials if "cycles" in p]
     if gait:
         out["curves"] = P.collect_curves([(s, t, p["cycles"], p["cycle_table"]) for s, t, p in gait], study, config)
-        if config["studies"][study].get("lyapunov"):
+        if config["studies"][study]["lyapunov"]:
             out["lyapunov"] = P.collect_lyapunov([p["lyapunov"] for _, _, p in gait])
             out["portrait"] = pd.concat([p["portrait"] for _, _, p in gait], ignore_index=True)
-    for metric in config["studies"][study].get("stats_metrics", []):
+    for metric in config["studies"][study]["stats_metrics"]:
         report = P.compute_study_stats(out["metrics"], study, metric, config)
         tables = stats.summary_tables(report)
         out[f"stats.{metric}.json"] = stats.summary_dict(report)

@@ -88,45 +88,41 @@ def methods_text(config: Mapping) -> str:
     """Describe the processing in the words of the settings in ``config``."""
     from gaitstats.stats import methods_paragraph
 
-    f = config.get("filter", {})
-    ev = config.get("events", {})
-    cyc = config.get("cycles", {})
-    ly = config.get("lyapunov", {})
+    f, ev, cyc, ly = config["filter"], config["events"], config["cycles"], config["lyapunov"]
 
-    def lp(kind, default):
-        spec = f.get(kind, {})
-        return f"{spec.get('cutoff_hz', default):g} Hz (order {spec.get('order', 2)})"
+    def lp(kind):
+        return f"{f[kind]['cutoff_hz']:g} Hz (order {f[kind]['order']})"
 
     studies = []
-    for name, s in config.get("studies", {}).items():
-        c = s.get("cycles") or {}
-        count = c.get("count")
-        which = f"{count} consecutive usable cycles from cycle {c.get('first', 0)}" if count else "all usable cycles"
+    for s in config["studies"].values():
+        c = s["cycles"]
+        count = c["count"]
+        which = f"{count} consecutive usable cycles from cycle {c['first']}" if count else "all usable cycles"
         studies.append(f"{s['title']}: {which}")
     return "\n\n".join([
         "Signals were low-pass filtered with zero-lag Butterworth filters (second-order sections applied "
         "forwards and backwards, so the phase lag cancels, the effective order doubles and the gain at the "
-        f"stated cut-off is 0.5): joint angles and velocities at {lp('kinematics', 20)}, joint moments at "
-        f"{lp('kinetics', 20)}, ground reaction forces at {lp('grf', 20)} and brace strap forces at "
-        f"{lp('brace_force', 10)}. Joint power was computed as moment times angular velocity, positive when "
+        f"stated cut-off is 0.5): joint angles and velocities at {lp('kinematics')}, joint moments at "
+        f"{lp('kinetics')}, ground reaction forces at {lp('grf')} and brace strap forces at "
+        f"{lp('brace_force')}. Joint power was computed as moment times angular velocity, positive when "
         "the joint generates energy.",
         "Heel strike was taken at the onset of load on the belt under the foot (or from the prosthesis heel "
         "sensor when no force data were recorded) and toe-off when that belt's vertical force fell below "
-        f"{100 * ev.get('toe_off_fraction_of_body_weight', 0.1):g} % of body weight, ignoring contacts shorter "
-        f"than {ev.get('min_contact_s', 0.2):g} s and swings shorter than {ev.get('min_swing_s', 0.1):g} s. "
+        f"{100 * ev['toe_off_fraction_of_body_weight']:g} % of body weight, ignoring contacts shorter "
+        f"than {ev['min_contact_s']:g} s and swings shorter than {ev['min_swing_s']:g} s. "
         "The controller log was put on the motion-capture clock with its recorded sync pulse when there was "
         "one, otherwise by matching its heel-strike detections to the load onsets of the belts; the belt whose "
         "onsets matched was taken as the prosthetic side.",
         f"Gait cycles ran from heel strike to the next heel strike of the prosthetic foot and were resampled "
-        f"to {cyc.get('n_points', 101)} points (0-100 %) by linear interpolation; a cycle whose duration lay "
-        f"more than {cyc.get('outlier_max_robust_z', 3.5):g} robust standard deviations from the median was "
+        f"to {cyc['n_points']} points (0-100 %) by linear interpolation; a cycle whose duration lay "
+        f"more than {cyc['outlier_max_robust_z']:g} robust standard deviations from the median was "
         "flagged and not analysed. " + "; ".join(studies) + ".",
         "The rate of convergence to the limit cycle was estimated from the toe-off states (ankle angle and "
         "angular velocity) of the analysed cycles: the first and second halves were treated as two "
         "trajectories, each axis was "
         + ("scaled by the standard deviation of its continuous signal over the analysed cycles"
-           if ly.get("scale", "sd") == "sd" else "left in rad and rad/s")
+           if ly["scale"] == "sd" else "left in rad and rad/s")
         + ", and the exponent is the least-squares slope of the log distance between paired toe-off points "
         "against cycle number (per gait cycle), with its standard error and 95 % confidence interval.",
-        methods_paragraph(config.get("stats", {})),
+        methods_paragraph(config["stats"]),
     ])
