@@ -248,9 +248,8 @@ def test_nan_runs():
     assert nan_runs(np.array([np.nan, 1.0, np.nan, np.nan])) == [(0, 1), (2, 2)]
 
 
-def test_reads_100k_rows_quickly(tmp_path):
-    import time
-
+def test_reads_100k_rows(tmp_path):
+    """A long log (500 s) reads whole; its speed is measured in benchmarks/bench_readers.py."""
     t = np.arange(100_000) / 200.0
     phase = t % 1.0
     block = np.column_stack([t, phase, np.zeros_like(t), (phase < 0.3)] +
@@ -259,10 +258,9 @@ def test_reads_100k_rows_quickly(tmp_path):
     with gzip.open(path, "wt") as handle:
         handle.write(",".join(_columns()) + "\n")
         np.savetxt(handle, block, delimiter=",", fmt="%.6g")
-    start = time.perf_counter()
     log = read_controller_log(path)
     assert len(log.data) == 100_000
-    assert time.perf_counter() - start < 2.0  # pandas C parser: ~0.2 s here
+    np.testing.assert_allclose(log.time_s[-1], 99_999 / 200.0, rtol=1e-6)
 
 
 def test_unknown_column_is_refused(tmp_path):

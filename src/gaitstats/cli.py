@@ -25,14 +25,7 @@ _COMMANDS = (
 
 
 def _load_commands():
-    modules = []
-    for name in _COMMANDS:
-        try:
-            modules.append(importlib.import_module(f"gaitstats.commands.{name}"))
-        except ModuleNotFoundError as exc:  # a sub-command not written yet
-            if exc.name != f"gaitstats.commands.{name}":
-                raise
-    return modules
+    return [importlib.import_module(f"gaitstats.commands.{name}") for name in _COMMANDS]
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -163,31 +163,26 @@ def simulate_dataset(out_dir: Path, truth_dir: Path, *, seed: int = 20240601, pr
         write_yaml(out_dir / sid / "subject.yaml", manifest,
                    header=f"Simulated by gaitstats {__version__} (gaitstats simulate --preset {preset} --seed {seed}).")
     written = {sid: [t["id"] for t in trials] for sid, (_, trials) in by_subject.items()}
-    try:
-        from gaitstats.simulate import brace
-    except ImportError:
-        brace = None
-    if brace is not None:
-        n_brace = 10 if preset == "demo" else 2
-        for sid in brace.write_brace_study(out_dir, truth_dir, seed=seed, n_participants=n_brace):
-            written.setdefault(sid, [])
-    _write_readme(out_dir, seed=seed, preset=preset, written=written, brace=brace is not None)
+    from gaitstats.simulate import brace
+
+    n_brace = 10 if preset == "demo" else 2
+    for sid in brace.write_brace_study(out_dir, truth_dir, seed=seed, n_participants=n_brace):
+        written.setdefault(sid, [])
+    _write_readme(out_dir, seed=seed, preset=preset, written=written)
     return written
 
 
-def _write_readme(out_dir: Path, *, seed: int, preset: str, written: dict, brace: bool) -> None:
-    subjects = "\n".join(f"| `{sid}` | {', '.join(f'`{t}`' for t in trials) or '(brace trials)'} |"
-                         for sid, trials in written.items())
-    text = f"""# Simulated gait data (not measured)
+#: raw/README.md as the simulator writes it; ``{subjects}`` is the table of subjects and trials.
+_README_TEMPLATE = """# Simulated gait data (not measured)
 
 **Everything in this folder is simulated.** No person was measured. The files were made by
 
     gaitstats simulate --out <this folder> --truth-out <truth folder> --seed {seed} --preset {preset}
 
-with gaitstats {__version__}. Running the same command with the same version and seed gives
+with gaitstats {version}. Running the same command with the same version and seed gives
 byte-identical files; that is how to regenerate them. They follow `docs/raw-data.md`
 (format `gaitstats-raw/1`) and imitate the gait studies of the dissertation (AMPRO II
-reference-angle sets, continuous vs discrete control, sloped walking{', knee braces' if brace else ''}).
+reference-angle sets, continuous vs discrete control, sloped walking, knee braces).
 
 | subject | trials |
 |---|---|
@@ -253,4 +248,12 @@ Not in this folder (the workflow must not see it): one JSON per trial at
 Brace trials (`BR*`) have their own keys; their times (`phases_s`, `duration_s`) are on
 the strap-force logger's `time_s`.
 """
+
+
+def _write_readme(out_dir: Path, *, seed: int, preset: str, written: dict) -> None:
+    """Write ``README.md`` of a simulated raw folder: what was simulated, how, and where the truth is."""
+    subjects = "\n".join(f"| `{sid}` | {', '.join(f'`{t}`' for t in trials) or '(brace trials)'} |"
+                         for sid, trials in written.items())
+    text = _README_TEMPLATE.format(seed=seed, preset=preset, version=__version__,
+                                   subjects=subjects)
     (out_dir / "README.md").write_text(text, encoding="utf-8", newline="\n")
