@@ -1,7 +1,8 @@
 #!/bin/sh
 # gaitstats set-up and everyday commands; see README.md.
 #   ./dev.sh run     create .venv from environment.lock (once) and run the whole pipeline
-#   ./dev.sh test    create .venv from environment.lock (once) and run the test suite
+#   ./dev.sh test    create .venv from environment.lock (once) and run the whole test suite (as CI)
+#   ./dev.sh test-fast   the suite without the workflow and SLURM tests (~1 min), for development
 #   ./dev.sh lock    regenerate environment.lock from pyproject.toml (needs PyPI)
 #   ./dev.sh env     only create / update .venv
 set -eu
@@ -38,6 +39,9 @@ case "$cmd" in
     test)
         make_env
         exec "$VENV/bin/python" -m pytest "$@" ;;
+    test-fast)
+        make_env
+        exec "$VENV/bin/python" -m pytest -m "not slow and not slurm" "$@" ;;
     lock)
         [ -x "$VENV/bin/pip-compile" ] || { make_env; "$VENV/bin/python" -m pip install --quiet pip-tools; }
         exec "$VENV/bin/pip-compile" --quiet --generate-hashes --allow-unsafe --extra test --extra slurm --strip-extras \

@@ -329,7 +329,7 @@ def benchmark_directive(work: Path) -> dict:
             header, values = tsv.read_text().splitlines()[:2]
             rows.append(dict(zip(header.split("\t"), values.split("\t"))))
 
-        def numbers(key):
+        def numbers(key, rows=rows):
             return [float(r[key]) for r in rows if r.get(key, "NA") not in ("NA", "-", "")]
         wall, cpu, rss = numbers("s"), numbers("cpu_time"), numbers("max_rss")
         out[folder.name] = {"jobs": len(rows), "total_s": round(sum(wall), 2), "mean_s": round(statistics.fmean(wall), 2),

@@ -231,7 +231,7 @@ def test_treadmill_c3d_events_agree_with_nexus():
     # on cross-over steps the belt stays loaded by the other foot for 0.1-0.35 s longer.
     assert agreement["belt1", "toe_off"][0] >= 5   # of 11
     assert agreement["belt2", "toe_off"][0] >= 8   # of 10
-    for n, differences, _ in agreement.values():
+    for _n, differences, _ in agreement.values():
         close = np.abs(differences) <= two_frames
         assert np.median(np.abs(differences[close])) <= 0.008  # typically 5-8 ms
 

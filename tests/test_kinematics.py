@@ -1,7 +1,5 @@
 """Tests for gaitstats.signals.kinematics: the sagittal ankle angle from markers."""
 
-import json
-
 import numpy as np
 import pytest
 from conftest import simulated_c3d_trials

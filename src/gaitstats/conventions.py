@@ -55,7 +55,7 @@ STANDARD_GRAVITY_M_S2 = 9.80665
 def body_weight_N(mass_kg: float) -> float:
     """Return the weight of a body of ``mass_kg`` kilograms at standard gravity, N.
 
-    >>> body_weight_N(70.0)
+    >>> round(body_weight_N(70.0), 4)
     686.4655
     """
     return mass_kg * STANDARD_GRAVITY_M_S2

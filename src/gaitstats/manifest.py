@@ -282,7 +282,6 @@ def inspect_table(path: Path) -> dict:
     GaitDataError
         If the file cannot be parsed, has no ``time_s`` column or matches no kind.
     """
-    import numpy as np
     import pandas as pd
 
     path = Path(path)

@@ -236,7 +236,7 @@ def build(data: pd.DataFrame):
     n_all = sorted({int(v) for v in bars_all["n"]})
     with figure_style():
         fig, axes = new_figure(1, 3, width_in=6.5, height_in=2.8)
-        for ax, (metric, (panel, title, ylabel)) in zip(axes[0, :], _PANELS.items()):
+        for ax, (metric, (_panel, title, ylabel)) in zip(axes[0, :], _PANELS.items()):
             bars = bars_all[bars_all["metric"] == metric].sort_values("x")
             x, mean, sd = (bars[c].to_numpy(dtype=float) for c in ("x", "mean", "sd"))
             colors = [COLORS[braces.index(b) % len(COLORS)] for b in bars["brace"]]

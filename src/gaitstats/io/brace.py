@@ -18,7 +18,6 @@ a saturated one (at its maximum for ``saturation_min_s`` or longer).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 

@@ -211,7 +211,7 @@ def normalize_to_cycles(time_s, signals: Mapping[str, np.ndarray], heel_strikes_
     columns = {name: np.interp(grid, time_s, values) for name, values in arrays.items()}
     # a cycle with a NaN sample anywhere inside it is incomplete
     complete = np.ones(kept.size, dtype=bool)
-    for name, values in arrays.items():
+    for values in arrays.values():
         missing = np.cumsum(np.concatenate(([0], np.isnan(values).astype(np.int64))))
         first = np.searchsorted(time_s, starts[inside], side="right") - 1
         last = np.searchsorted(time_s, ends[inside], side="left") + 1

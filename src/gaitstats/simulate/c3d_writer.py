@@ -151,7 +151,7 @@ def write_c3d(
     c3d["data"]["points"] = points
     c3d.add_parameter("POINT", "UNITS", ["mm"])
     if model_outputs:
-        for kind, unit in (("ANGLES", "deg"), ("MOMENTS", "Nmm"), ("POWERS", "W")):
+        for kind in ("ANGLES", "MOMENTS", "POWERS"):
             c3d.add_parameter("POINT", kind, groups[kind])
         c3d.add_parameter("POINT", "ANGLE_UNITS", ["deg"])
         c3d.add_parameter("POINT", "MOMENT_UNITS", ["Nmm"])

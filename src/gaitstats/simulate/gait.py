@@ -627,7 +627,6 @@ def _capture(spec, rng, feet, side_p, belt_of, data_start, data_end, first_frame
         for b in (1, 2):
             F, cop = recorded[b][2], recorded[b][3]
             # lab frame of the C3D: walking towards -y, left = +x, z up
-            F_lab = np.column_stack([F[:, 1], -F[:, 0], F[:, 2]])
             F_lab_rec = np.column_stack([recorded[b][0][:, 1], -recorded[b][0][:, 0], recorded[b][0][:, 2]])
             cop_lab = np.column_stack([cop[:, 1] * 1000.0, -cop[:, 0] * 1000.0, np.zeros(n_an)])
             cop_lab[F[:, 2] <= 0, 0] = 250.0 if b == 1 else -250.0
@@ -643,7 +642,6 @@ def _capture(spec, rng, feet, side_p, belt_of, data_start, data_end, first_frame
             extra["Voltage.Sync"] = (sync, "V")
         markers = _markers(spec, t_pt, ankle, knee, hip, other, side_p)
         events = []
-        truth_events = {}
         for foot, side in (("prosthetic", side_p), ("other", side_o)):
             ctx = side.capitalize()
             for hs_t, to_t, _, _ in feet[foot]:
@@ -716,7 +714,7 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
         "POWERS": {f"{pre}AnklePower": vec(ankle_p, True), f"{pre}KneePower": vec(knee_p, True)},
     }
     cycles = []
-    for hs, to, contact, _ in events:
+    for hs, to, _contact, _ in events:
         nxt = [e[0] for e in events if e[0] > hs]
         if not nxt:
             continue
