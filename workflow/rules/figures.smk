@@ -1,6 +1,6 @@
 # The thesis figures, one job per study (and one for the figures drawn from the published
 # coefficients); each figure still has its own module, PDF, 200-dpi PNG (in the report) and
-# data CSV. gaitstats.figures.catalog lists them; README.md maps them to the thesis numbers.
+# data CSV. gaitstats.figures.catalog lists them; docs/figures.md maps them to the thesis numbers.
 
 
 for _set in FIGURE_SETS:
