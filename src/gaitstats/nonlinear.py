@@ -516,10 +516,43 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
     >>> round(result.exponent_per_cycle, 12)
     -0.1
     """
-    from scipy import stats
-
     if (axis_sd is None) == (not raw_units):
         raise TypeError("give exactly one of axis_sd=(sd_angle, sd_velocity) and raw_units=True")
+    data = _paired_toe_off_points(points)
+    half = data.shape[0] // 2
+    if axis_sd is not None:
+        sd = np.asarray(axis_sd, dtype=float)
+        if sd.shape != (2,) or not np.all(np.isfinite(sd) & (sd > 0)):
+            raise GaitDataError(
+                f"axis_sd must be two positive standard deviations (angle, velocity), got {axis_sd!r}."
+            )
+        data = data / sd
+    separation = np.linalg.norm(data[:half] - data[half:], axis=1)
+    first, last = _toe_off_fit_window(fit_window, half)
+    fitted = separation[first:last + 1]
+    zero = np.flatnonzero(fitted == 0.0)
+    if zero.size:
+        raise GaitDataError(
+            f"toe-off pair {first + zero[0]} has zero separation (d = 0), so ln d is undefined; "
+            "the two halves repeat the same point (duplicated cycles?)."
+        )
+    slope, intercept, se, t_crit, r_squared = _log_line_fit(np.arange(first, last + 1, dtype=float), np.log(fitted))
+    return ToeOffLyapunov(
+        exponent_per_cycle=slope,
+        standard_error=se,
+        ci95_per_cycle=(slope - t_crit * se, slope + t_crit * se),
+        intercept=intercept,
+        r_squared=r_squared,
+        multiplier_per_cycle=math.exp(slope),
+        separations=tuple(float(v) for v in separation),
+        n_pairs=last - first + 1,
+        fit_window=(first, last),
+        scaled=axis_sd is not None,
+    )
+
+
+def _paired_toe_off_points(points) -> np.ndarray:
+    """The toe-off points as an even number of finite (angle, velocity) rows; an odd last one is dropped."""
     data = np.asarray(points, dtype=float)
     if data.ndim != 2 or data.shape[1] != 2:
         raise GaitDataError(
@@ -536,43 +569,36 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
         warnings.warn(
             f"toe-off points: odd count ({n_points}); dropped the last point (cycle {n_points - 1}, "
             f"0-based) so both halves hold {n_points // 2} cycles.",
-            GaitDataWarning, stacklevel=2,
+            GaitDataWarning, stacklevel=3,
         )
         data = data[:-1]
-    half = data.shape[0] // 2
-    if half < MIN_TOE_OFF_PAIRS:
+    if data.shape[0] // 2 < MIN_TOE_OFF_PAIRS:
         raise GaitDataError(
-            f"toe-off points: {n_points} point(s) give {half} pair(s); need at least "
+            f"toe-off points: {n_points} point(s) give {data.shape[0] // 2} pair(s); need at least "
             f"{MIN_TOE_OFF_PAIRS} (at least {2 * MIN_TOE_OFF_PAIRS} cycles)."
         )
-    if axis_sd is not None:
-        sd = np.asarray(axis_sd, dtype=float)
-        if sd.shape != (2,) or not np.all(np.isfinite(sd) & (sd > 0)):
-            raise GaitDataError(
-                f"axis_sd must be two positive standard deviations (angle, velocity), got {axis_sd!r}."
-            )
-        data = data / sd
-    separation = np.linalg.norm(data[:half] - data[half:], axis=1)
+    return data
 
-    first, last = (0, half - 1) if fit_window is None else fit_window
+
+def _toe_off_fit_window(fit_window, n_pairs: int) -> tuple[int, int]:
+    """First and last pair of the fit (default: all), checked against the ``n_pairs`` pairs."""
+    first, last = (0, n_pairs - 1) if fit_window is None else fit_window
     first = _count(first, "fit window start", minimum=0)
     last = _count(last, "fit window end", minimum=0)
-    if last >= half or first > last:
-        raise GaitDataError(f"fit window {first}:{last} is outside the pairs 0:{half - 1}.")
+    if last >= n_pairs or first > last:
+        raise GaitDataError(f"fit window {first}:{last} is outside the pairs 0:{n_pairs - 1}.")
     n_fit = last - first + 1
     if n_fit < MIN_TOE_OFF_PAIRS:
         raise GaitDataError(
             f"fit window {first}:{last} holds {n_fit} pair(s); need at least {MIN_TOE_OFF_PAIRS}."
         )
-    fitted = separation[first:last + 1]
-    zero = np.flatnonzero(fitted == 0.0)
-    if zero.size:
-        raise GaitDataError(
-            f"toe-off pair {first + zero[0]} has zero separation (d = 0), so ln d is undefined; "
-            "the two halves repeat the same point (duplicated cycles?)."
-        )
-    k = np.arange(first, last + 1, dtype=float)
-    log_d = np.log(fitted)
+    return first, last
+
+
+def _log_line_fit(k, log_d):
+    """Least-squares line ln d = intercept + slope k: slope, intercept, SE of the slope, t(0.975, n-2), R²."""
+    from scipy import stats
+
     k_c = k - k.mean()
     sxx = float(np.dot(k_c, k_c))
     slope = float(np.dot(k_c, log_d - log_d.mean()) / sxx)
@@ -580,21 +606,10 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
     residual = log_d - (intercept + slope * k)
     ssr = float(np.dot(residual, residual))
     sst = float(np.dot(log_d - log_d.mean(), log_d - log_d.mean()))
-    dof = n_fit - 2
+    dof = k.size - 2
     se = math.sqrt(ssr / dof / sxx)
     t_crit = float(stats.t.ppf(0.975, dof))
-    return ToeOffLyapunov(
-        exponent_per_cycle=slope,
-        standard_error=se,
-        ci95_per_cycle=(slope - t_crit * se, slope + t_crit * se),
-        intercept=intercept,
-        r_squared=1.0 if ssr == 0.0 else 1.0 - ssr / sst,
-        multiplier_per_cycle=math.exp(slope),
-        separations=tuple(float(v) for v in separation),
-        n_pairs=n_fit,
-        fit_window=(first, last),
-        scaled=axis_sd is not None,
-    )
+    return slope, intercept, se, t_crit, 1.0 if ssr == 0.0 else 1.0 - ssr / sst
 
 
 def nolds_lyap_r(x, *, emb_dim, lag, min_tsep, trajectory_len) -> float:

@@ -200,30 +200,9 @@ def estimate_clock_offset(
             f"C3D events, need at least {min_matched} of each. Give "
             "measurements.time_offset_s or a sync_channel in subject.yaml."
         )
-    differences = np.sort(np.subtract.outer(controller, c3d).ravel())
-    if max_offset_s is not None:
-        differences = differences[np.abs(differences) <= max_offset_s]
-    if differences.size == 0:
-        raise GaitDataError(f"{source}: no pair of events lies within max_offset_s = "
-                            f"{max_offset_s:g} s; widen it or check the clocks.")
     width = 2.0 * match_tolerance_s
-    votes = np.searchsorted(differences, differences + width, side="right") - np.arange(
-        differences.size)
-    # every distinct peak of the vote with at least half the best count is a candidate
-    # (a controller log longer than the C3D matches equally many events at offsets
-    # shifted by whole strides; the residuals decide between them)
-    enough = max(min_matched, 0.5 * votes.max())
-    suppressed = np.zeros(differences.size, dtype=bool)
-    candidates = []
-    for k in np.argsort(-votes, kind="stable"):
-        if votes[k] < enough or len(candidates) == _MAX_CANDIDATES:
-            break
-        if suppressed[k]:
-            continue
-        centre = float(np.median(differences[k: k + votes[k]]))
-        candidates.append(centre)
-        low, high = np.searchsorted(differences, [centre - width, centre + width])
-        suppressed[low:high] = True
+    candidates = _candidate_offsets(controller, c3d, max_offset_s=max_offset_s, width_s=width,
+                                    min_matched=min_matched, source=source)
     results = []
     for start in candidates:
         offset, i, j = _refine(controller, c3d, start, match_tolerance_s)
@@ -231,18 +210,8 @@ def estimate_clock_offset(
             continue
         residual = controller[i] - c3d[j] - offset
         results.append((offset, i, j, float(np.sqrt(np.mean(residual ** 2)))))
-    most = max((r[1].size for r in results), default=0)
-    if most < min_matched:
-        raise GaitDataError(
-            f"{source}: cannot align the clocks: at best {most} of {controller.size} controller "
-            f"events match one of {c3d.size} C3D events within ±{match_tolerance_s:g} s "
-            f"(need {min_matched}). Check that both hold the same events (heel strikes of the "
-            "prosthetic foot), or give measurements.time_offset_s or a sync_channel."
-        )
-    eligible = sorted((r for r in results if r[1].size >= 0.9 * most), key=lambda r: r[3])
-    # distinct competitors only (refinement can bring two candidates to the same offset)
-    best = eligible[0]
-    rivals = [r for r in eligible[1:] if abs(r[0] - best[0]) > width]
+    best, rivals = _best_offset(results, width_s=width, min_matched=min_matched, n_controller=controller.size,
+                                n_c3d=c3d.size, match_tolerance_s=match_tolerance_s, source=source)
     offset, i, j, rms = best
     residual = controller[i] - c3d[j] - offset
     if rms > max_residual_rms_s:
@@ -271,6 +240,54 @@ def estimate_clock_offset(
         matched=matched, runner_up_offset_s=float(runner_offset),
         runner_up_rms_s=float(runner_rms),
     )
+
+
+def _candidate_offsets(controller, c3d, *, max_offset_s, width_s, min_matched, source) -> list[float]:
+    """Offsets at the distinct peaks of the vote over all pairwise event differences, s.
+
+    Every peak with at least half the best count is a candidate: a controller log longer
+    than the C3D matches equally many events at offsets shifted by whole strides, and the
+    residuals decide between them.
+    """
+    differences = np.sort(np.subtract.outer(controller, c3d).ravel())
+    if max_offset_s is not None:
+        differences = differences[np.abs(differences) <= max_offset_s]
+    if differences.size == 0:
+        raise GaitDataError(f"{source}: no pair of events lies within max_offset_s = "
+                            f"{max_offset_s:g} s; widen it or check the clocks.")
+    votes = np.searchsorted(differences, differences + width_s, side="right") - np.arange(differences.size)
+    enough = max(min_matched, 0.5 * votes.max())
+    suppressed = np.zeros(differences.size, dtype=bool)
+    candidates = []
+    for k in np.argsort(-votes, kind="stable"):
+        if votes[k] < enough or len(candidates) == _MAX_CANDIDATES:
+            break
+        if suppressed[k]:
+            continue
+        centre = float(np.median(differences[k: k + votes[k]]))
+        candidates.append(centre)
+        low, high = np.searchsorted(differences, [centre - width_s, centre + width_s])
+        suppressed[low:high] = True
+    return candidates
+
+
+def _best_offset(results, *, width_s, min_matched, n_controller, n_c3d, match_tolerance_s, source):
+    """The refined candidate with the smallest residual RMS among those matching ≥ 90 % of the most events.
+
+    Returns the best ``(offset, i, j, rms)`` and its distinct rivals (refinement can bring two
+    candidates to the same offset), best first.
+    """
+    most = max((r[1].size for r in results), default=0)
+    if most < min_matched:
+        raise GaitDataError(
+            f"{source}: cannot align the clocks: at best {most} of {n_controller} controller "
+            f"events match one of {n_c3d} C3D events within ±{match_tolerance_s:g} s "
+            f"(need {min_matched}). Check that both hold the same events (heel strikes of the "
+            "prosthetic foot), or give measurements.time_offset_s or a sync_channel."
+        )
+    eligible = sorted((r for r in results if r[1].size >= 0.9 * most), key=lambda r: r[3])
+    best = eligible[0]
+    return best, [r for r in eligible[1:] if abs(r[0] - best[0]) > width_s]
 
 
 def sync_rising_edges(time_s, sync, *, threshold=None, interpolate: bool = True):
@@ -427,6 +444,79 @@ def _affine_fit(x, y, fit_scale):
     return bias, scale, y - bias - scale * x
 
 
+def _offset_grid(tc, tp, *, initial_offset_s, search_s, step_s, source):
+    """The candidate offsets (±search_s around the initial one) and their step, s."""
+    if not search_s > 0:
+        raise GaitDataError(f"{source}: search_s must be positive; got {search_s}.")
+    if step_s is None:
+        step_s = 0.25 * min(float(np.median(np.diff(tc))), float(np.median(np.diff(tp))))
+    if not step_s > 0 or search_s / step_s < 2:
+        raise GaitDataError(f"{source}: step_s = {step_s} s leaves fewer than 5 offsets in the "
+                            f"±{search_s} s window; use a smaller step.")
+    half = int(np.ceil(search_s / step_s - 1e-9))
+    return float(initial_offset_s) + step_s * np.arange(-half, half + 1), step_s
+
+
+def _shifted_samples(tc, xc, tp, yp, grid, *, min_samples, method, window, source):
+    """The controller signal at every capture sample for every offset, shape (n_offsets, n), and the capture samples.
+
+    Only capture samples that are finite in both signals and inside the log at every offset are kept.
+    """
+    inside = np.isfinite(yp) & (tp + grid[0] >= tc[0]) & (tp + grid[-1] <= tc[-1])
+    t_used = tp[inside]
+    X = np.interp(t_used[None, :] + grid[:, None], tc, xc)   # NaN in the controller signal spreads
+    finite = np.isfinite(X).all(axis=0)
+    X, y, t_used = X[:, finite], yp[inside][finite], t_used[finite]
+    if y.size < min_samples:
+        raise GaitDataError(
+            f"{source}: cannot refine the clock offset by the {method}: only {int(y.size)} capture samples are "
+            f"finite in both signals and inside the controller log at every offset of {window} "
+            f"(need {min_samples}; {int(np.isfinite(yp).sum())} of {yp.size} capture samples are finite). "
+            "Check the markers and that the log covers the capture."
+        )
+    return X, y, t_used
+
+
+def _mean_square_misfit(X, y0, *, fit_scale):
+    """Mean-square residual at each offset: of the best affine fit (``fit_scale``) or of the mean-removed difference."""
+    n = y0.size
+    var_y = float(y0 @ y0) / n
+    Xc = X - X.mean(axis=1, keepdims=True)
+    if fit_scale:
+        sxx = np.einsum("ij,ij->i", Xc, Xc) / n
+        sxy = Xc @ y0 / n
+        cost = np.where(sxx > 0, var_y - sxy ** 2 / np.where(sxx > 0, sxx, 1.0), var_y)
+    else:
+        diff = y0[None, :] - Xc
+        cost = np.einsum("ij,ij->i", diff, diff) / n
+    return np.maximum(cost, 0.0)
+
+
+def _cost_minimum_s(cost, grid, step_s, *, initial_offset_s, search_s, min_contrast, method, window, source):
+    """The offset of the cost minimum, refined by a parabola through it and its neighbours, s.
+
+    Refused when the minimum lies at the window edge or the cost does not rise ``min_contrast``-fold towards it.
+    """
+    k = int(np.argmin(cost))
+    if k in (0, grid.size - 1):
+        raise GaitDataError(
+            f"{source}: no clear minimum of the {method} fit inside {window} (±{search_s * 1e3:g} ms around "
+            f"the initial offset {initial_offset_s:.4f} s): the best fit is at the edge, {grid[k]:.4f} s. "
+            "The initial offset is more than search_s off, or the signals are not the same motion."
+        )
+    edge = min(cost[0], cost[-1])
+    if edge < min_contrast * cost[k]:
+        raise GaitDataError(
+            f"{source}: no clear minimum of the {method} fit inside {window}: the residual RMS is "
+            f"{np.sqrt(cost[k]):.3g} at best and {np.sqrt(edge):.3g} at the window edge (the mean square must "
+            f"rise {min_contrast:g}-fold). The signals are too noisy or do not match."
+        )
+    below, centre, above = cost[k - 1], cost[k], cost[k + 1]
+    curvature = below - 2.0 * centre + above
+    delta = 0.5 * (below - above) / curvature if curvature > 0 else 0.0
+    return float(grid[k] + np.clip(delta, -0.5, 0.5) * step_s)
+
+
 def refine_offset_by_signal(
     controller_time_s,
     controller_signal,
@@ -500,61 +590,20 @@ def refine_offset_by_signal(
     """
     tc, xc = _series(controller_time_s, controller_signal, "controller", source)
     tp, yp = _series(capture_time_s, capture_signal, "capture", source)
-    if not search_s > 0:
-        raise GaitDataError(f"{source}: search_s must be positive; got {search_s}.")
-    if step_s is None:
-        step_s = 0.25 * min(float(np.median(np.diff(tc))), float(np.median(np.diff(tp))))
-    if not step_s > 0 or search_s / step_s < 2:
-        raise GaitDataError(f"{source}: step_s = {step_s} s leaves fewer than 5 offsets in the "
-                            f"±{search_s} s window; use a smaller step.")
-    half = int(np.ceil(search_s / step_s - 1e-9))
-    grid = float(initial_offset_s) + step_s * np.arange(-half, half + 1)
+    grid, step_s = _offset_grid(tc, tp, initial_offset_s=initial_offset_s, search_s=search_s, step_s=step_s,
+                                source=source)
     window = f"{grid[0]:.4f} .. {grid[-1]:.4f} s"
-    inside = np.isfinite(yp) & (tp + grid[0] >= tc[0]) & (tp + grid[-1] <= tc[-1])
-    t_used = tp[inside]
-    X = np.interp(t_used[None, :] + grid[:, None], tc, xc)   # NaN in the controller signal spreads
-    finite = np.isfinite(X).all(axis=0)
-    X, y, t_used = X[:, finite], yp[inside][finite], t_used[finite]
+    X, y, t_used = _shifted_samples(tc, xc, tp, yp, grid, min_samples=min_samples, method=method, window=window,
+                                    source=source)
     n = int(y.size)
-    if n < min_samples:
-        raise GaitDataError(
-            f"{source}: cannot refine the clock offset by the {method}: only {n} capture samples are "
-            f"finite in both signals and inside the controller log at every offset of {window} "
-            f"(need {min_samples}; {int(np.isfinite(yp).sum())} of {yp.size} capture samples are finite). "
-            "Check the markers and that the log covers the capture."
-        )
     y0 = y - y.mean()
     var_y = float(y0 @ y0) / n
     if not var_y > 0:
         raise GaitDataError(f"{source}: the capture {method} is constant; nothing to match.")
-    Xc = X - X.mean(axis=1, keepdims=True)
-    if fit_scale:
-        sxx = np.einsum("ij,ij->i", Xc, Xc) / n
-        sxy = Xc @ y0 / n
-        cost = np.where(sxx > 0, var_y - sxy ** 2 / np.where(sxx > 0, sxx, 1.0), var_y)
-    else:
-        diff = y0[None, :] - Xc
-        cost = np.einsum("ij,ij->i", diff, diff) / n
-    cost = np.maximum(cost, 0.0)
+    cost = _mean_square_misfit(X, y0, fit_scale=fit_scale)
     table = pd.DataFrame({"offset_s": grid, "residual_rms": np.sqrt(cost)})
-    k = int(np.argmin(cost))
-    if k in (0, grid.size - 1):
-        raise GaitDataError(
-            f"{source}: no clear minimum of the {method} fit inside {window} (±{search_s * 1e3:g} ms around "
-            f"the initial offset {initial_offset_s:.4f} s): the best fit is at the edge, {grid[k]:.4f} s. "
-            "The initial offset is more than search_s off, or the signals are not the same motion."
-        )
-    edge = min(cost[0], cost[-1])
-    if edge < min_contrast * cost[k]:
-        raise GaitDataError(
-            f"{source}: no clear minimum of the {method} fit inside {window}: the residual RMS is "
-            f"{np.sqrt(cost[k]):.3g} at best and {np.sqrt(edge):.3g} at the window edge (the mean square must "
-            f"rise {min_contrast:g}-fold). The signals are too noisy or do not match."
-        )
-    below, centre, above = cost[k - 1], cost[k], cost[k + 1]
-    curvature = below - 2.0 * centre + above
-    delta = 0.5 * (below - above) / curvature if curvature > 0 else 0.0
-    offset = float(grid[k] + np.clip(delta, -0.5, 0.5) * step_s)
+    offset = _cost_minimum_s(cost, grid, step_s, initial_offset_s=initial_offset_s, search_s=search_s,
+                             min_contrast=min_contrast, method=method, window=window, source=source)
     x = np.interp(t_used + offset, tc, xc)
     bias, scale, residual = _affine_fit(x, y, fit_scale)
     rms = float(np.sqrt(np.mean(residual ** 2)))
