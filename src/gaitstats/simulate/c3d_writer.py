@@ -49,6 +49,17 @@ PLATE_CORNERS_MM = np.array(
 PLATE_ORIGINS_MM = np.array([[250.0, 0.0, 0.001], [-250.0, 0.0, 0.001]])
 # Plate frame -> lab frame for these corners: x and z flipped (checked against ezc3d).
 _PLATE_TO_LAB = np.diag([-1.0, 1.0, -1.0])
+#: Model-output kinds of POINT (Plug-in Gait groups), in the order they are stored.
+_MODEL_KINDS = ("ANGLES", "MOMENTS", "POWERS")
+#: Analog channels of one type-2 plate, in FORCE_PLATFORM:CHANNEL order: (label prefix, unit).
+_PLATE_CHANNELS = (("Force.Fx", "N"), ("Force.Fy", "N"), ("Force.Fz", "N"),
+                   ("Moment.Mx", "Nmm"), ("Moment.My", "Nmm"), ("Moment.Mz", "Nmm"))
+#: FORCE_PLATFORM:TYPE of every plate (type 2: six channels Fx..Mz, as Vicon Nexus writes treadmills).
+_PLATE_TYPE = 2
+#: FORCE_PLATFORM:ZERO, first and last frame of the baseline, as Nexus writes it (frames).
+_PLATE_ZERO_FRAMES = (1, 0)
+#: EVENT:ICON_IDS of Nexus: 1 for a foot strike, 2 for a foot off.
+_ICON_FOOT_STRIKE, _ICON_FOOT_OFF = 1, 2
 
 
 def plate_analog_channels(force_lab_N, cop_lab_mm, free_moment_Nmm, *, plate_index):
@@ -134,39 +145,75 @@ def write_c3d(
     c3d["header"]["points"]["first_frame"] = int(first_frame - 1)
     c3d["parameters"]["POINT"]["RATE"]["value"] = np.array([float(point_rate_hz)])
     c3d["parameters"]["ANALOG"]["RATE"]["value"] = np.array([float(analog_rate_hz)])
+    _set_points(c3d, markers_mm, model_outputs, n_frames=n_frames)
+    _set_analogs(c3d, plate_channels, extra_analogs)
+    _set_force_platforms(c3d, n_plates=len(plate_channels))
+    _set_events(c3d, events, subject=subject)
+    _set_trial(c3d, point_rate_hz=point_rate_hz, first_frame=first_frame, n_frames=n_frames, subject=subject)
 
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    c3d.write(str(path))
+    if ratio * n_frames != c3d["data"]["analogs"].shape[2]:  # pragma: no cover
+        raise RuntimeError(f"{path}: analog frames are not {ratio} x point frames")
+
+
+def _set_points(c3d, markers_mm: dict, model_outputs: dict | None, *, n_frames: int) -> None:
+    """Store markers and model outputs as POINT data, with their labels and units.
+
+    Parameters
+    ----------
+    c3d : ezc3d.c3d
+        File being built; changed in place.
+    markers_mm : dict of str to ndarray, shape (n_frames, 3)
+        Marker trajectories, mm.
+    model_outputs : dict or None
+        ``{kind: {label: ndarray (n_frames, 3)}}`` for the kinds of :data:`_MODEL_KINDS`.
+    n_frames : int
+        Number of stored point frames.
+    """
     point_labels = list(markers_mm)
-    point_data = [markers_mm[k] for k in point_labels]
+    point_data = [markers_mm[label] for label in point_labels]
     groups = {}
-    for kind in ("ANGLES", "MOMENTS", "POWERS"):
+    for kind in _MODEL_KINDS:
         labels = list((model_outputs or {}).get(kind, {}))
         groups[kind] = labels
         point_labels += labels
-        point_data += [model_outputs[kind][k] for k in labels]
+        point_data += [model_outputs[kind][label] for label in labels]
     points = np.ones((4, len(point_labels), n_frames))
-    for i, values in enumerate(point_data):
-        points[:3, i, :] = np.asarray(values, dtype=float).T
+    for index, values in enumerate(point_data):
+        points[:3, index, :] = np.asarray(values, dtype=float).T
     c3d["parameters"]["POINT"]["LABELS"]["value"] = point_labels
     c3d["parameters"]["POINT"]["DESCRIPTIONS"]["value"] = [""] * len(point_labels)
     c3d["data"]["points"] = points
     c3d.add_parameter("POINT", "UNITS", ["mm"])
     if model_outputs:
-        for kind in ("ANGLES", "MOMENTS", "POWERS"):
+        for kind in _MODEL_KINDS:
             c3d.add_parameter("POINT", kind, groups[kind])
         c3d.add_parameter("POINT", "ANGLE_UNITS", ["deg"])
         c3d.add_parameter("POINT", "MOMENT_UNITS", ["Nmm"])
         c3d.add_parameter("POINT", "POWER_UNITS", ["W"])
         c3d.add_parameter("POINT", "FORCE_UNITS", ["N"])
 
+
+def _set_analogs(c3d, plate_channels: list, extra_analogs: dict) -> None:
+    """Store the plate channels, then the extra channels, as ANALOG data with labels and units.
+
+    Parameters
+    ----------
+    c3d : ezc3d.c3d
+        File being built; changed in place.
+    plate_channels : list of ndarray, each shape (6, n_analog)
+        Per plate, Fx, Fy, Fz (N) and Mx, My, Mz (N*mm).
+    extra_analogs : dict of str to (ndarray (n_analog,), str)
+        Further channels: label to (values, unit).
+    """
     analog_labels, analog_units, analog_rows = [], [], []
-    for n, channels in enumerate(plate_channels, start=1):
-        for j, (name, unit) in enumerate(
-            (("Force.Fx", "N"), ("Force.Fy", "N"), ("Force.Fz", "N"),
-             ("Moment.Mx", "Nmm"), ("Moment.My", "Nmm"), ("Moment.Mz", "Nmm"))
-        ):
-            analog_labels.append(f"{name}{n}")
+    for plate_number, channels in enumerate(plate_channels, start=1):
+        for row, (name, unit) in enumerate(_PLATE_CHANNELS):
+            analog_labels.append(f"{name}{plate_number}")
             analog_units.append(unit)
-            analog_rows.append(channels[j])
+            analog_rows.append(channels[row])
     for label, (values, unit) in extra_analogs.items():
         analog_labels.append(label)
         analog_units.append(unit)
@@ -178,25 +225,66 @@ def write_c3d(
     c3d.add_parameter("ANALOG", "GEN_SCALE", np.array([1.0]))
     c3d["data"]["analogs"] = np.asarray(analog_rows, dtype=float)[np.newaxis, :, :]
 
-    n_plates = len(plate_channels)
+
+def _set_force_platforms(c3d, *, n_plates: int) -> None:
+    """Write the FORCE_PLATFORM group: type-2 plates on the first analog channels, corners, origins.
+
+    Parameters
+    ----------
+    c3d : ezc3d.c3d
+        File being built; changed in place.
+    n_plates : int
+        Number of plates (at most 2, the rows of :data:`PLATE_CORNERS_MM`).
+    """
+    n_channels = len(_PLATE_CHANNELS)
     _int_parameter(c3d, "FORCE_PLATFORM", "USED", [n_plates])
-    _int_parameter(c3d, "FORCE_PLATFORM", "TYPE", [2] * n_plates)
-    _int_parameter(c3d, "FORCE_PLATFORM", "ZERO", [1, 0])
-    _int_parameter(c3d, "FORCE_PLATFORM", "CHANNEL", np.arange(1, 6 * n_plates + 1).reshape(n_plates, 6).T)
+    _int_parameter(c3d, "FORCE_PLATFORM", "TYPE", [_PLATE_TYPE] * n_plates)
+    _int_parameter(c3d, "FORCE_PLATFORM", "ZERO", list(_PLATE_ZERO_FRAMES))
+    channel_numbers = np.arange(1, n_channels * n_plates + 1).reshape(n_plates, n_channels).T
+    _int_parameter(c3d, "FORCE_PLATFORM", "CHANNEL", channel_numbers)
     c3d.add_parameter("FORCE_PLATFORM", "CORNERS", PLATE_CORNERS_MM[:n_plates].transpose(2, 1, 0).copy())
     c3d.add_parameter("FORCE_PLATFORM", "ORIGIN", PLATE_ORIGINS_MM[:n_plates].T.copy())
 
-    events = sorted(events, key=lambda e: (e[2], e[0], e[1]))
-    times = np.array([[0.0] * len(events), [float(e[2]) for e in events]])
+
+def _set_events(c3d, events: list, *, subject: str) -> None:
+    """Write the EVENT group, events sorted by time (then context, label).
+
+    Parameters
+    ----------
+    c3d : ezc3d.c3d
+        File being built; changed in place.
+    events : list of tuple (str, str, float)
+        (context, label, time in s from the capture start).
+    subject : str
+        Subject name of every event.
+    """
+    events = sorted(events, key=lambda event: (event[2], event[0], event[1]))
+    times = np.array([[0.0] * len(events), [float(event[2]) for event in events]])
     _int_parameter(c3d, "EVENT", "USED", [len(events)])
     c3d.add_parameter("EVENT", "TIMES", times)
-    c3d.add_parameter("EVENT", "CONTEXTS", [e[0] for e in events])
-    c3d.add_parameter("EVENT", "LABELS", [e[1] for e in events])
+    c3d.add_parameter("EVENT", "CONTEXTS", [event[0] for event in events])
+    c3d.add_parameter("EVENT", "LABELS", [event[1] for event in events])
     c3d.add_parameter("EVENT", "DESCRIPTIONS", [""] * len(events))
     c3d.add_parameter("EVENT", "SUBJECTS", [subject] * len(events))
-    _int_parameter(c3d, "EVENT", "ICON_IDS", [1 if e[1] == "Foot Strike" else 2 for e in events])
+    icons = [_ICON_FOOT_STRIKE if event[1] == "Foot Strike" else _ICON_FOOT_OFF for event in events]
+    _int_parameter(c3d, "EVENT", "ICON_IDS", icons)
     _int_parameter(c3d, "EVENT", "GENERIC_FLAGS", [0] * len(events))
 
+
+def _set_trial(c3d, *, point_rate_hz: float, first_frame: int, n_frames: int, subject: str) -> None:
+    """Write the TRIAL, SUBJECTS and MANUFACTURER groups.
+
+    Parameters
+    ----------
+    c3d : ezc3d.c3d
+        File being built; changed in place.
+    point_rate_hz : float
+        Camera rate, Hz.
+    first_frame, n_frames : int
+        1-based first stored frame of the capture and number of stored frames.
+    subject : str
+        Subject name for SUBJECTS:NAMES.
+    """
     _int_parameter(c3d, "TRIAL", "ACTUAL_START_FIELD", [first_frame, 0])
     _int_parameter(c3d, "TRIAL", "ACTUAL_END_FIELD", [first_frame + n_frames - 1, 0])
     c3d.add_parameter("TRIAL", "CAMERA_RATE", np.array([float(point_rate_hz)]))
@@ -204,9 +292,3 @@ def write_c3d(
     c3d.add_parameter("SUBJECTS", "USES_PREFIXES", np.array([0.0]))
     c3d.add_parameter("MANUFACTURER", "COMPANY", ["gaitstats"])
     c3d.add_parameter("MANUFACTURER", "SOFTWARE", ["gaitstats simulate (simulated data)"])
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    c3d.write(str(path))
-    if ratio * n_frames != c3d["data"]["analogs"].shape[2]:  # pragma: no cover
-        raise RuntimeError(f"{path}: analog frames are not {ratio} x point frames")
