@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.figures import brace_forces_and_migration as fig58
-from gaitstats.figures.render import render_figure
+from gaitstats.workflow.figures import render_figure
 from gaitstats.io.brace import read_brace_force
 from gaitstats.config import load_config
 from gaitstats.manifest import load_subject

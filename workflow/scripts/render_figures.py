@@ -1,7 +1,7 @@
-"""Draw the figures of one job (gaitstats.figures.catalog, gaitstats.figures.render)."""
+"""Draw the figures of one job (gaitstats.figures.catalog, gaitstats.workflow.figures)."""
 
 from gaitstats.figures import catalog
-from gaitstats.figures.render import render_figure
+from gaitstats.workflow.figures import render_figure
 from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):

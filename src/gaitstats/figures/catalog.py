@@ -3,7 +3,7 @@
 One place for what used to be spread over the rules: ``workflow/rules/figures.smk`` makes one
 job per study (and one for the figures drawn from published coefficients) from this list, and
 ``workflow/scripts/render_figures.py`` draws each figure of its job with
-:func:`gaitstats.figures.render.render_figure`.  Each figure keeps its own module, PDF,
+:func:`gaitstats.workflow.figures.render_figure`.  Each figure keeps its own module, PDF,
 200-dpi PNG and data CSV.
 """
 

@@ -1,6 +1,6 @@
 """Render one figure module to PDF, PNG and the CSV of the data behind it.
 
-Used by ``workflow/scripts/render_figure.py``; kept here so the script holds no logic.
+Used by ``workflow/scripts/render_figures.py``; kept here so the script holds no logic.
 """
 
 from __future__ import annotations
