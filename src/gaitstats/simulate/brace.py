@@ -46,6 +46,7 @@ import gzip
 import io
 import json
 import math
+from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
@@ -85,8 +86,36 @@ _NOISE_BASE_N = 0.15
 _NOISE_PER_N = 0.01
 _DRIFT_SD_N = 0.4
 
-_QUIET_START_S, _QUIET_GAP_S, _QUIET_END_S = 5.0, 4.0, 3.0
+_QUIET_START_S, _QUIET_GAP_S, _QUIET_END_S = 5.0, 4.0, 3.0  # rest before, between and after the parts
 _ROW_FORMAT = "%.4f,%.2f,%.2f\n"  # time to 0.1 ms, forces to 0.01 N
+
+# Fit forces (assumptions): constrained braces share a base fit force per strap, drawn uniformly (N);
+# Control, fitted to comfort, reads this factor of it (§5.4.1: lower, >= 10.5 N).
+_FIT_TOP_RANGE_N = (18.0, 38.0)
+_FIT_BOTTOM_RANGE_N = (15.0, 32.0)
+_CONTROL_FIT_FACTOR_RANGE = (0.7, 0.9)
+_FIT_SPREAD_N = 0.5  # constrained braces within +-0.5 N of the base: within 1 N of each other (§5.4.1)
+_FORCE_NORM_MIN = 0.15  # smallest normalised peak force F* drawn
+_MIGRATION_NORM_MIN = -0.8  # smallest normalised migration M drawn (no brace below 20 % of Control)
+
+# Leg raises (assumptions): period of one raise drawn per trial, each raise varies around it.
+_LEG_RAISE_PERIOD_RANGE_S = (2.4, 3.2)
+_LEG_RAISE_PERIOD_CV = 0.05  # relative SD of one raise's duration
+_LEG_RAISE_PAUSE_RANGE_S = (0.6, 1.0)  # rest between raises, uniform
+_LEG_RAISE_SHORTFALL_RANGE = (0.03, 0.12)  # a raise reaches 1 - this fraction of the largest load
+
+# Walking (assumptions): stride length 0.75 body heights, 2 % stride-time variation.
+_STRIDE_LENGTH_PER_HEIGHT = 0.75
+_STRIDE_TIME_CV = 0.02
+_WALK_RAMP_S = 2.0  # raised-cosine ramp of the walking load at the start and end of the bout
+_WALK_LOAD_FRACTION_RANGE = (0.45, 0.65)  # walking load as a fraction of the largest leg-raise load
+_STRIDE_GAIN_SD = 0.05  # stride-to-stride relative SD of the walking load ...
+_STRIDE_GAIN_RANGE = (0.85, 1.15)  # ... clipped to this range
+# Stride loading shape (stride fractions): loading response of half height, then swing flexion.
+_LOADING_RESPONSE_PHASE, _LOADING_RESPONSE_WIDTH, _LOADING_RESPONSE_HEIGHT = 0.12, 0.05, 0.5
+_SWING_FLEXION_WIDTH = 0.07
+# Stride phase of the swing-flexion peak per strap (the bottom strap peaks slightly later).
+_SWING_PEAK_PHASE = {"top": 0.72, "bottom": 0.75}
 
 # SeedSequence spawn-key streams under (participant number, stream, ...).
 _STREAM_PARTICIPANT, _STREAM_EFFECTS, _STREAM_TRIAL = 0, 1, 2
@@ -184,8 +213,8 @@ def _brace_effects(number: int, *, seed: int) -> dict:
     """Draw one participant's fit forces, normalised peak forces and migrations per brace."""
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(number, _STREAM_EFFECTS)))
     # Fit forces of the constrained braces, N; Control, fitted to comfort, reads lower (§5.4.1): >= 10.5 N.
-    base_top, base_bottom = float(rng.uniform(18.0, 38.0)), float(rng.uniform(15.0, 32.0))
-    control_factor = float(rng.uniform(0.7, 0.9))
+    base_top, base_bottom = float(rng.uniform(*_FIT_TOP_RANGE_N)), float(rng.uniform(*_FIT_BOTTOM_RANGE_N))
+    control_factor = float(rng.uniform(*_CONTROL_FIT_FACTOR_RANGE))
     force_factor = float(np.exp(rng.normal(0.0, _FORCE_SUBJECT_SD)))
     migration_shift = float(rng.normal(0.0, _MIGRATION_SUBJECT_SD))
     m_control = round(float(rng.uniform(*_CONTROL_MIGRATION_MM)), 1)
@@ -194,23 +223,26 @@ def _brace_effects(number: int, *, seed: int) -> dict:
         if brace == "Control":
             f0 = (base_top * control_factor, base_bottom * control_factor)
         else:  # constrained braces fitted within +-1 N of each other (§5.4.1): +-0.5 N about a common value
-            f0 = (base_top + rng.uniform(-0.5, 0.5), base_bottom + rng.uniform(-0.5, 0.5))
+            f0 = (base_top + rng.uniform(-_FIT_SPREAD_N, _FIT_SPREAD_N),
+                  base_bottom + rng.uniform(-_FIT_SPREAD_N, _FIT_SPREAD_N))
         norm = tuple(
-            max(0.15, force_factor * mean + float(rng.normal(0.0, _FORCE_NORM_SD))) for mean in _FORCE_NORM_MEAN[brace]
+            max(_FORCE_NORM_MIN, force_factor * mean + float(rng.normal(0.0, _FORCE_NORM_SD)))
+            for mean in _FORCE_NORM_MEAN[brace]
         )
         if brace == "Control":
-            m = m_control
+            migration_mm = m_control
         else:
-            m_norm = max(
-                -0.8, _MIGRATION_NORM_MEAN[brace] + migration_shift + float(rng.normal(0.0, _MIGRATION_NORM_SD))
+            migration_norm = max(
+                _MIGRATION_NORM_MIN,
+                _MIGRATION_NORM_MEAN[brace] + migration_shift + float(rng.normal(0.0, _MIGRATION_NORM_SD)),
             )
-            m = round(m_control * (1.0 + m_norm), 1)
+            migration_mm = round(m_control * (1.0 + migration_norm), 1)
         out[brace] = {
             "f0_top_N": round(float(f0[0]), 1),
             "f0_bottom_N": round(float(f0[1]), 1),
             "force_top_norm_target": float(norm[0]),
             "force_bottom_norm_target": float(norm[1]),
-            "migration_mm": float(m),
+            "migration_mm": float(migration_mm),
         }
     return out
 
@@ -228,84 +260,201 @@ def _stride_shape(phase: np.ndarray, *, peak_phase: float) -> np.ndarray:
     """Stride loading, max 1: a loading-response bump and a larger swing-flexion bump."""
 
     def bump(center, width):
-        d = (phase - center + 0.5) % 1.0 - 0.5  # periodic distance
-        return np.exp(-0.5 * (d / width) ** 2)
+        distance = (phase - center + 0.5) % 1.0 - 0.5  # periodic distance
+        return np.exp(-0.5 * (distance / width) ** 2)
 
-    return 0.5 * bump(0.12, 0.05) + bump(peak_phase, 0.07)
+    loading_response = _LOADING_RESPONSE_HEIGHT * bump(_LOADING_RESPONSE_PHASE, _LOADING_RESPONSE_WIDTH)
+    return loading_response + bump(peak_phase, _SWING_FLEXION_WIDTH)
+
+
+@dataclass(frozen=True)
+class _Timeline:
+    """When things happen in one brace trial: samples, leg raises, strides (all s on the logger clock)."""
+
+    time_s: np.ndarray
+    raise_starts_s: list
+    raise_durations_s: list
+    stride_times_s: np.ndarray
+    walk_envelope: np.ndarray  # 0 -> 1 -> 0 walking-load envelope per sample
+    walk_start_s: float
+    walk_end_s: float
+    raise_period_s: float
+    stride_s: float
+    phases_s: dict
+
+
+def _leg_raise_block(rng: np.random.Generator, *, start_s: float, period_s: float) -> tuple[list, list, float]:
+    """Draw :data:`N_LEG_RAISES` leg raises from ``start_s``.
+
+    Returns
+    -------
+    starts_s, durations_s : list of float
+        Start and duration of each raise, s.
+    end_s : float
+        End of the block (after the pause that follows the last raise), s.
+    """
+    starts, durations = [], []
+    t = start_s
+    for _ in range(N_LEG_RAISES):
+        duration = period_s * float(1.0 + rng.normal(0.0, _LEG_RAISE_PERIOD_CV))
+        starts.append(t)
+        durations.append(duration)
+        t += duration + float(rng.uniform(*_LEG_RAISE_PAUSE_RANGE_S))
+    return starts, durations, t
+
+
+def _timeline(participant: dict, *, rng: np.random.Generator, walking_s: float) -> _Timeline:
+    """Draw the timeline of one trial: leg raises, ``walking_s`` of walking, leg raises.
+
+    Parameters
+    ----------
+    participant : dict
+        A participant of :func:`study_participants` (``height_m`` sets the stride time).
+    rng : numpy.random.Generator
+        The trial's random stream (leg-raise period and durations, stride times).
+    walking_s : float
+        Duration of the walking bout, s.
+
+    Returns
+    -------
+    _Timeline
+    """
+    raise_period_s = float(rng.uniform(*_LEG_RAISE_PERIOD_RANGE_S))
+    before_starts, before_durations, before_end = _leg_raise_block(rng, start_s=_QUIET_START_S, period_s=raise_period_s)
+    walk_start = before_end + _QUIET_GAP_S
+    walk_end = walk_start + walking_s
+    after_start = walk_end + _QUIET_GAP_S
+    after_starts, after_durations, after_end = _leg_raise_block(rng, start_s=after_start, period_s=raise_period_s)
+    duration_s = after_end + _QUIET_END_S
+    n_samples = int(math.floor(duration_s * RATE_HZ)) + 1
+    time_s = np.arange(n_samples) / RATE_HZ
+
+    stride_s = _STRIDE_LENGTH_PER_HEIGHT * participant["height_m"] / WALKING_SPEED_M_S
+    stride_times = [walk_start]
+    while stride_times[-1] < walk_end:
+        stride_times.append(stride_times[-1] + stride_s * float(1.0 + rng.normal(0.0, _STRIDE_TIME_CV)))
+    ramp = np.clip(np.minimum(time_s - walk_start, walk_end - time_s) / _WALK_RAMP_S, 0.0, 1.0)
+    return _Timeline(
+        time_s=time_s,
+        raise_starts_s=before_starts + after_starts,
+        raise_durations_s=before_durations + after_durations,
+        stride_times_s=np.asarray(stride_times),
+        walk_envelope=0.5 * (1.0 - np.cos(np.pi * ramp)),
+        walk_start_s=walk_start,
+        walk_end_s=walk_end,
+        raise_period_s=raise_period_s,
+        stride_s=stride_s,
+        phases_s={
+            "leg_raises_before": [_QUIET_START_S, before_end],
+            "walking": [walk_start, walk_end],
+            "leg_raises_after": [after_start, after_end],
+        },
+    )
+
+
+def _leg_raise_load(rng: np.random.Generator, timeline: _Timeline, *, amplitude_N: float) -> np.ndarray:
+    """Strap load of the leg raises, N per sample; one raise (drawn) reaches ``amplitude_N``."""
+    time_s = timeline.time_s
+    n_samples = len(time_s)
+    n_raises = len(timeline.raise_starts_s)
+    fractions = 1.0 - rng.uniform(*_LEG_RAISE_SHORTFALL_RANGE, size=n_raises)
+    fractions[int(rng.integers(n_raises))] = 1.0  # one raise reaches the full load
+    load = np.zeros(n_samples)
+    for start, duration, fraction in zip(timeline.raise_starts_s, timeline.raise_durations_s, fractions):
+        window = slice(int(start * RATE_HZ), min(n_samples, int((start + duration) * RATE_HZ) + 2))
+        load[window] += amplitude_N * fraction * _raised_cosine((time_s[window] - start) / duration)
+    return load
+
+
+def _walking_load(
+    rng: np.random.Generator, timeline: _Timeline, *, amplitude_N: float, peak_phase: float
+) -> tuple[np.ndarray, float]:
+    """Strap load of the strides, N per sample, and the drawn walking-load fraction of ``amplitude_N``."""
+    time_s, stride_times = timeline.time_s, timeline.stride_times_s
+    walk_fraction = float(rng.uniform(*_WALK_LOAD_FRACTION_RANGE))
+    stride = np.clip(np.searchsorted(stride_times, time_s, side="right") - 1, 0, len(stride_times) - 2)
+    phase = (time_s - stride_times[stride]) / (stride_times[stride + 1] - stride_times[stride])
+    stride_gain = np.clip(1.0 + rng.normal(0.0, _STRIDE_GAIN_SD, size=len(stride_times)), *_STRIDE_GAIN_RANGE)[stride]
+    walking = (time_s >= timeline.walk_start_s) & (time_s <= timeline.walk_end_s)
+    envelope = np.where(walking, amplitude_N * walk_fraction * stride_gain * timeline.walk_envelope, 0.0)
+    return envelope * _stride_shape(phase, peak_phase=peak_phase), walk_fraction
+
+
+def _strap_force(
+    rng: np.random.Generator, timeline: _Timeline, *, f0_N: float, norm_target: float, peak_phase: float
+) -> dict:
+    """Noiseless and noisy force of one strap, N per sample, with its drawn drift and walking fraction.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The trial's random stream.
+    timeline : _Timeline
+        From :func:`_timeline`.
+    f0_N : float
+        Fit force of the strap, N.
+    norm_target : float
+        Normalised peak force F* = (peak - f0) / f0 the largest leg raise reaches (before noise and drift).
+    peak_phase : float
+        Stride phase of the swing-flexion load, stride fraction.
+
+    Returns
+    -------
+    dict
+        ``clean`` and ``noisy`` (ndarray, N), ``drift_N`` (linear drift over the trial, N) and
+        ``walk_fraction``.
+    """
+    time_s = timeline.time_s
+    amplitude = norm_target * f0_N  # the largest leg-raise load, N
+    load = _leg_raise_load(rng, timeline, amplitude_N=amplitude)
+    stride_load, walk_fraction = _walking_load(rng, timeline, amplitude_N=amplitude, peak_phase=peak_phase)
+    load += stride_load
+    drift_N = float(rng.normal(0.0, _DRIFT_SD_N))
+    clean = f0_N + load + drift_N * time_s / time_s[-1]
+    noise = rng.normal(0.0, 1.0, size=len(time_s)) * (_NOISE_BASE_N + _NOISE_PER_N * clean)
+    noisy = np.maximum(clean + noise, 0.0)
+    return {"clean": clean, "noisy": noisy, "drift_N": drift_N, "walk_fraction": walk_fraction}
 
 
 def _trial_signals(participant: dict, effects: dict, *, rng: np.random.Generator, walking_s: float) -> dict:
-    """Return the noiseless and noisy strap forces of one trial, and its timeline."""
-    raise_period_s = float(rng.uniform(2.4, 3.2))
+    """Return the noiseless and noisy strap forces of one trial, and its timeline.
 
-    def raise_block(t_start):
-        starts, durations = [], []
-        t = t_start
-        for _ in range(N_LEG_RAISES):
-            d = raise_period_s * float(1.0 + rng.normal(0.0, 0.05))
-            starts.append(t)
-            durations.append(d)
-            t += d + float(rng.uniform(0.6, 1.0))
-        return starts, durations, t
+    Parameters
+    ----------
+    participant : dict
+        A participant of :func:`study_participants`.
+    effects : dict
+        One brace of :func:`_brace_effects`: ``f0_*_N`` and ``force_*_norm_target``.
+    rng : numpy.random.Generator
+        The trial's random stream; draws in the order timeline, top strap, bottom strap.
+    walking_s : float
+        Duration of the walking bout, s.
 
-    r1_start = _QUIET_START_S
-    s1, d1, t = raise_block(r1_start)
-    r1_end = t
-    walk_start = t + _QUIET_GAP_S
-    walk_end = walk_start + walking_s
-    s2, d2, t = raise_block(walk_end + _QUIET_GAP_S)
-    r2_start, r2_end = walk_end + _QUIET_GAP_S, t
-    duration_s = t + _QUIET_END_S
-    n = int(math.floor(duration_s * RATE_HZ)) + 1
-    time_s = np.arange(n) / RATE_HZ
-    raise_starts, raise_durations = s1 + s2, d1 + d2
-
-    stride_s = 0.75 * participant["height_m"] / WALKING_SPEED_M_S
-    stride_times = [walk_start]
-    while stride_times[-1] < walk_end:
-        stride_times.append(stride_times[-1] + stride_s * float(1.0 + rng.normal(0.0, 0.02)))
-    stride_times = np.asarray(stride_times)
-    envelope = np.clip(np.minimum(time_s - walk_start, walk_end - time_s) / 2.0, 0.0, 1.0)
-    envelope = 0.5 * (1.0 - np.cos(np.pi * envelope))  # 2 s ramps at the start and end of walking
-
-    signals = {}
-    for sensor, f0_key, norm_key, peak_phase in (
-        ("top", "f0_top_N", "force_top_norm_target", 0.72),
-        ("bottom", "f0_bottom_N", "force_bottom_norm_target", 0.75),
-    ):
-        f0 = effects[f0_key]
-        amplitude = effects[norm_key] * f0  # the largest leg-raise load, N
-        fractions = 1.0 - rng.uniform(0.03, 0.12, size=len(raise_starts))
-        fractions[int(rng.integers(len(raise_starts)))] = 1.0  # one raise reaches the full load
-        load = np.zeros(n)
-        for start, dur, frac in zip(raise_starts, raise_durations, fractions):
-            window = slice(int(start * RATE_HZ), min(n, int((start + dur) * RATE_HZ) + 2))
-            load[window] += amplitude * frac * _raised_cosine((time_s[window] - start) / dur)
-        walk_fraction = float(rng.uniform(0.45, 0.65))
-        k = np.clip(np.searchsorted(stride_times, time_s, side="right") - 1, 0, len(stride_times) - 2)
-        phase = (time_s - stride_times[k]) / (stride_times[k + 1] - stride_times[k])
-        stride_gain = np.clip(1.0 + rng.normal(0.0, 0.05, size=len(stride_times)), 0.85, 1.15)[k]
-        walking = (time_s >= walk_start) & (time_s <= walk_end)
-        load += np.where(walking, amplitude * walk_fraction * stride_gain * envelope, 0.0) * _stride_shape(
-            phase, peak_phase=peak_phase
+    Returns
+    -------
+    dict
+        ``time_s``, ``signals`` (per strap, :func:`_strap_force`), ``duration_s``, ``raise_period_s``,
+        ``stride_s``, ``n_strides`` and ``phases_s`` (start and end of each part, s).
+    """
+    timeline = _timeline(participant, rng=rng, walking_s=walking_s)
+    signals = {
+        sensor: _strap_force(
+            rng,
+            timeline,
+            f0_N=effects[f"f0_{sensor}_N"],
+            norm_target=effects[f"force_{sensor}_norm_target"],
+            peak_phase=_SWING_PEAK_PHASE[sensor],
         )
-        drift_N = float(rng.normal(0.0, _DRIFT_SD_N))
-        clean = f0 + load + drift_N * time_s / time_s[-1]
-        noise = rng.normal(0.0, 1.0, size=n) * (_NOISE_BASE_N + _NOISE_PER_N * clean)
-        noisy = np.maximum(clean + noise, 0.0)
-        signals[sensor] = {"clean": clean, "noisy": noisy, "drift_N": drift_N, "walk_fraction": walk_fraction}
+        for sensor in ("top", "bottom")
+    }
     return {
-        "time_s": time_s,
+        "time_s": timeline.time_s,
         "signals": signals,
-        "duration_s": float(time_s[-1]),
-        "raise_period_s": raise_period_s,
-        "stride_s": stride_s,
-        "n_strides": int(len(stride_times) - 1),
-        "phases_s": {
-            "leg_raises_before": [r1_start, r1_end],
-            "walking": [walk_start, walk_end],
-            "leg_raises_after": [r2_start, r2_end],
-        },
+        "duration_s": float(timeline.time_s[-1]),
+        "raise_period_s": timeline.raise_period_s,
+        "stride_s": timeline.stride_s,
+        "n_strides": int(len(timeline.stride_times_s) - 1),
+        "phases_s": timeline.phases_s,
     }
 
 
