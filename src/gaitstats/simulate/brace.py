@@ -88,6 +88,8 @@ _DRIFT_SD_N = 0.4
 
 _QUIET_START_S, _QUIET_GAP_S, _QUIET_END_S = 5.0, 4.0, 3.0  # rest before, between and after the parts
 _ROW_FORMAT = "%.4f,%.2f,%.2f\n"  # time to 0.1 ms, forces to 0.01 N
+_QUANTIZATION_N = 0.01  # force resolution of _ROW_FORMAT
+_CSV_HEADER = "time_s,strap_top_N,strap_bottom_N\n"
 
 # Fit forces (assumptions): constrained braces share a base fit force per strap, drawn uniformly (N);
 # Control, fitted to comfort, reads this factor of it (§5.4.1: lower, >= 10.5 N).
@@ -549,9 +551,26 @@ def write_brace_study(
 
 
 def _write_participant(participant: dict, *, out_dir: Path, truth_dir: Path, seed: int, walking_s: float) -> str:
+    """Write one participant's four brace trials, their truth JSON files and ``subject.yaml``.
+
+    Parameters
+    ----------
+    participant : dict
+        A participant of :func:`study_participants`.
+    out_dir, truth_dir : Path
+        Raw-data folder and truth folder (see :func:`write_brace_study`).
+    seed : int
+        Entropy of the SeedSequence of every trial.
+    walking_s : float
+        Duration of the walking bout, s.
+
+    Returns
+    -------
+    str
+        The subject id.
+    """
     number, subject = participant["participant"], participant["subject"]
     effects = _brace_effects(number, seed=seed)
-    m_control = effects["Control"]["migration_mm"]
     folder = out_dir / subject
     trials = []
     for index, brace in enumerate(BRACES):
@@ -559,78 +578,167 @@ def _write_participant(participant: dict, *, out_dir: Path, truth_dir: Path, see
         spawn_key = (number, _STREAM_TRIAL, index)
         rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=spawn_key))
         sim = _trial_signals(participant, effects[brace], rng=rng, walking_s=walking_s)
-        sig = sim["signals"]
-        samples = np.column_stack([sim["time_s"], sig["top"]["noisy"], sig["bottom"]["noisy"]])
-        body = (_ROW_FORMAT * len(samples)) % tuple(samples.ravel().tolist())
-        csv_text = "time_s,strap_top_N,strap_bottom_N\n" + body
-        # The values exactly as a reader parses them back from the text.
-        as_written = np.asarray(body.replace("\n", ",").split(",")[:-1], dtype=float).reshape(-1, 3)
         rel = f"brace/{trial}.csv.gz"
-        _write_if_changed(folder / rel, _gzip_bytes(csv_text.encode("ascii")))
-
-        e = effects[brace]
-        truth = {
-            "subject": subject,
-            "trial": trial,
-            "brace": brace,
-            "simulated": True,
-            "seed": {"entropy": seed, "spawn_key": list(spawn_key)},
-            "rate_hz": RATE_HZ,
-            "walking_s": walking_s,
-            "walking_s_thesis": THESIS_WALKING_S,
-            "note": (
-                f"Walking bout shortened to {walking_s:g} s from the thesis' {THESIS_WALKING_S:g} s (7 min); "
-                "brace effect sizes are assumptions chosen for the direction of figure 5.8."
-            ),
-            "walking_speed_m_s": WALKING_SPEED_M_S,
-            "n_leg_raises_before": N_LEG_RAISES,
-            "n_leg_raises_after": N_LEG_RAISES,
-            "n_samples": int(sim["time_s"].size),
-            "duration_s": sim["duration_s"],
-            "phases_s": sim["phases_s"],
-            "stride_s": sim["stride_s"],
-            "n_strides": sim["n_strides"],
-            "leg_raise_period_s": sim["raise_period_s"],
-            "filter": dict(_FILTER),
-        }
-        for sensor in ("top", "bottom"):
-            f0 = e[f"f0_{sensor}_N"]
-            written = as_written[:, 1 if sensor == "top" else 2]
-            peak_filtered = peak_strap_force(written, sampling_rate_hz=RATE_HZ, **_FILTER)
-            peak_clean = float(np.max(sig[sensor]["clean"]))
-            truth[f"f0_{sensor}_N"] = f0
-            truth[f"peak_{sensor}_N_noiseless"] = peak_clean
-            truth[f"peak_{sensor}_N_filtered"] = peak_filtered
-            truth[f"force_{sensor}_norm_target"] = e[f"force_{sensor}_norm_target"]
-            truth[f"force_{sensor}_norm_noiseless"] = (peak_clean - f0) / f0
-            truth[f"force_{sensor}_norm_filtered"] = (peak_filtered - f0) / f0
-            truth[f"drift_{sensor}_N"] = sig[sensor]["drift_N"]
-            truth[f"walking_load_fraction_{sensor}"] = sig[sensor]["walk_fraction"]
-        truth["migration_mm"] = e["migration_mm"]
-        truth["migration_control_mm"] = m_control
-        truth["migration_norm_expected"] = None if brace == "Control" else (e["migration_mm"] - m_control) / m_control
-        truth["noise_sd_N"] = {"base_N": _NOISE_BASE_N, "per_N_of_force": _NOISE_PER_N}
-        truth["quantization_N"] = 0.01
+        as_written = _write_strap_csv(folder / rel, sim)
+        truth = _trial_truth(
+            subject, brace, sim=sim, effects=effects, as_written=as_written, seed=seed, spawn_key=spawn_key,
+            walking_s=walking_s,
+        )
         truth_text = json.dumps(_round(truth, 9), indent=2, sort_keys=False) + "\n"
         _write_if_changed(truth_dir / subject / f"{trial}.json", truth_text.encode("utf-8"))
+        trials.append(_manifest_trial(brace, rel=rel, effects=effects[brace], walking_s=walking_s))
+    text = yaml.safe_dump(
+        _participant_manifest(participant, trials),
+        sort_keys=False, default_flow_style=False, allow_unicode=True, width=100,
+    )
+    _write_if_changed(folder / "subject.yaml", text.encode("utf-8"))
+    return subject
 
-        trials.append(
-            {
-                "id": trial,
-                "study": "brace",
-                "conditions": {"brace": brace},
-                "files": {"brace_force": rel},
-                "measurements": {
-                    "brace_f0_top_N": e["f0_top_N"],
-                    "brace_f0_bottom_N": e["f0_bottom_N"],
-                    "migration_mm": e["migration_mm"],
-                },
-                "notes": f"simulated; walking bout {walking_s:g} s instead of 7 min",
-            }
-        )
-    manifest = {
+
+def _write_strap_csv(path: Path, sim: dict) -> np.ndarray:
+    """Write the noisy strap forces of one trial as ``.csv.gz``; return the values as written.
+
+    Parameters
+    ----------
+    path : Path
+        Output file.
+    sim : dict
+        From :func:`_trial_signals`.
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        ``time_s``, top and bottom strap force (N), exactly as a reader parses them back from the text.
+    """
+    signals = sim["signals"]
+    samples = np.column_stack([sim["time_s"], signals["top"]["noisy"], signals["bottom"]["noisy"]])
+    body = (_ROW_FORMAT * len(samples)) % tuple(samples.ravel().tolist())
+    _write_if_changed(path, _gzip_bytes((_CSV_HEADER + body).encode("ascii")))
+    return np.asarray(body.replace("\n", ",").split(",")[:-1], dtype=float).reshape(-1, 3)
+
+
+def _trial_truth(
+    subject: str, brace: str, *, sim: dict, effects: dict, as_written: np.ndarray, seed: int, spawn_key: tuple,
+    walking_s: float,
+) -> dict:
+    """Return the truth of one brace trial (keys as listed in :func:`write_brace_study`'s Notes).
+
+    Parameters
+    ----------
+    subject, brace : str
+        Subject id and brace name.
+    sim : dict
+        From :func:`_trial_signals`.
+    effects : dict
+        Every brace of the participant (:func:`_brace_effects`); Control gives the reference migration.
+    as_written : ndarray, shape (n, 3)
+        From :func:`_write_strap_csv`.
+    seed : int
+        SeedSequence entropy.
+    spawn_key : tuple of int
+        SeedSequence spawn key of the trial.
+    walking_s : float
+        Duration of the walking bout, s.
+
+    Returns
+    -------
+    dict
+        JSON-ready truth, keys in the order they are written.
+    """
+    brace_effects, m_control = effects[brace], effects["Control"]["migration_mm"]
+    truth = {
+        "subject": subject,
+        "trial": _trial_id(brace),
+        "brace": brace,
+        "simulated": True,
+        "seed": {"entropy": seed, "spawn_key": list(spawn_key)},
+        "rate_hz": RATE_HZ,
+        "walking_s": walking_s,
+        "walking_s_thesis": THESIS_WALKING_S,
+        "note": (
+            f"Walking bout shortened to {walking_s:g} s from the thesis' {THESIS_WALKING_S:g} s (7 min); "
+            "brace effect sizes are assumptions chosen for the direction of figure 5.8."
+        ),
+        "walking_speed_m_s": WALKING_SPEED_M_S,
+        "n_leg_raises_before": N_LEG_RAISES,
+        "n_leg_raises_after": N_LEG_RAISES,
+        "n_samples": int(sim["time_s"].size),
+        "duration_s": sim["duration_s"],
+        "phases_s": sim["phases_s"],
+        "stride_s": sim["stride_s"],
+        "n_strides": sim["n_strides"],
+        "leg_raise_period_s": sim["raise_period_s"],
+        "filter": dict(_FILTER),
+    }
+    for column, sensor in ((1, "top"), (2, "bottom")):
+        truth.update(_strap_truth(sensor, brace_effects, signal=sim["signals"][sensor], written=as_written[:, column]))
+    truth["migration_mm"] = brace_effects["migration_mm"]
+    truth["migration_control_mm"] = m_control
+    truth["migration_norm_expected"] = (
+        None if brace == "Control" else (brace_effects["migration_mm"] - m_control) / m_control
+    )
+    truth["noise_sd_N"] = {"base_N": _NOISE_BASE_N, "per_N_of_force": _NOISE_PER_N}
+    truth["quantization_N"] = _QUANTIZATION_N
+    return truth
+
+
+def _strap_truth(sensor: str, effects: dict, *, signal: dict, written: np.ndarray) -> dict:
+    """Truth keys of one strap: fit force, noiseless and filtered peaks and their normalised values.
+
+    Parameters
+    ----------
+    sensor : {'top', 'bottom'}
+        The strap.
+    effects : dict
+        The brace's entry of :func:`_brace_effects`.
+    signal : dict
+        The strap's entry of :func:`_trial_signals`' ``signals``.
+    written : ndarray, shape (n,)
+        The strap force as written to the file, N.
+
+    Returns
+    -------
+    dict
+        ``f0_<sensor>_N``, ``peak_<sensor>_N_noiseless`` / ``_filtered``, ``force_<sensor>_norm_*``,
+        ``drift_<sensor>_N`` and ``walking_load_fraction_<sensor>``.
+    """
+    f0 = effects[f"f0_{sensor}_N"]
+    peak_filtered = peak_strap_force(written, sampling_rate_hz=RATE_HZ, **_FILTER)
+    peak_clean = float(np.max(signal["clean"]))
+    return {
+        f"f0_{sensor}_N": f0,
+        f"peak_{sensor}_N_noiseless": peak_clean,
+        f"peak_{sensor}_N_filtered": peak_filtered,
+        f"force_{sensor}_norm_target": effects[f"force_{sensor}_norm_target"],
+        f"force_{sensor}_norm_noiseless": (peak_clean - f0) / f0,
+        f"force_{sensor}_norm_filtered": (peak_filtered - f0) / f0,
+        f"drift_{sensor}_N": signal["drift_N"],
+        f"walking_load_fraction_{sensor}": signal["walk_fraction"],
+    }
+
+
+def _manifest_trial(brace: str, *, rel: str, effects: dict, walking_s: float) -> dict:
+    """Return the ``subject.yaml`` entry of one brace trial (its file and the measured fit and migration)."""
+    return {
+        "id": _trial_id(brace),
+        "study": "brace",
+        "conditions": {"brace": brace},
+        "files": {"brace_force": rel},
+        "measurements": {
+            "brace_f0_top_N": effects["f0_top_N"],
+            "brace_f0_bottom_N": effects["f0_bottom_N"],
+            "migration_mm": effects["migration_mm"],
+        },
+        "notes": f"simulated; walking bout {walking_s:g} s instead of 7 min",
+    }
+
+
+def _participant_manifest(participant: dict, trials: list) -> dict:
+    """Return the ``subject.yaml`` content of one brace participant with its ``trials`` entries."""
+    number = participant["participant"]
+    return {
         "format": "gaitstats-raw/1",
-        "id": subject,
+        "id": participant["subject"],
         "simulated": True,
         "sex": participant["sex"],
         "age_years": participant["age_years"],
@@ -646,6 +754,3 @@ def _write_participant(participant: dict, *, out_dir: Path, truth_dir: Path, see
         ),
         "trials": trials,
     }
-    text = yaml.safe_dump(manifest, sort_keys=False, default_flow_style=False, allow_unicode=True, width=100)
-    _write_if_changed(folder / "subject.yaml", text.encode("utf-8"))
-    return subject
