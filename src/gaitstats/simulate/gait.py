@@ -62,6 +62,50 @@ POINT_RATE_HZ = 100.0
 HEEL_STRIKE_LATENCY_S = 0.010
 TOE_OFF_FRACTION_BW = 0.10
 
+# Body and timing (assumptions of the simulator, not thesis results).
+_LEG_LENGTH_PER_HEIGHT = 0.53  # leg (hip height) / body height, for the dimensionless speed and the markers
+_HEEL_OFF_FRACTION = 0.40  # heel off of the prosthetic foot on level ground, stride fraction ...
+_HEEL_OFF_PER_SLOPE_DEG = 0.004  # ... earlier by this per degree of slope, stride fraction / deg ...
+_HEEL_OFF_DELAY = 0.02  # ... and later by this (the heel sensor releases late), stride fraction
+_PRE_CYCLES = 6  # cycles simulated before the analysed ones (lead-in of capture and log)
+_POST_CYCLES = 4  # cycles simulated after the analysed ones
+_STRIDE_TIME_AR1 = 0.6  # lag-1 autocorrelation of the stride-time deviations
+_STRIDE_TIME_CV = 0.012  # stride-time coefficient of variation
+_FIRST_FRAME_RANGE = (20, 90)  # C3D header first frame, drawn from [20, 90), frames
+_CAPTURE_MARGIN_RANGE_S = (0.3, 0.6)  # capture start before the first / end after the last analysed strike, s
+_TOE_OFF_JITTER_SD = 0.004  # cycle-to-cycle SD of a toe-off, stride fraction
+_OTHER_STRIKE_FRACTION = 0.5 + 0.012  # the other foot strikes half a stride later plus 1.2 % asymmetry
+_OTHER_STRIKE_JITTER_SD = 0.004  # cycle-to-cycle SD of that delay, stride fraction
+
+# Toe-off dynamics (thesis section 3.3.4): the two halves start this far from the limit state.
+_PERTURBATION_ANGLE_RANGE_RAD = (0.03, 0.05)
+_PERTURBATION_VELOCITY_RANGE_RAD_S = (0.2, 0.4)
+_TOE_OFF_STATE_NOISE_SD = (0.0008, 0.006)  # per-cycle noise of the toe-off state: rad, rad/s
+
+# Smooth per-cycle variability of the joint curves (amplitude of the noise terms), deg.
+_ANKLE_NOISE_DEG = 0.5
+_KNEE_NOISE_DEG = 0.8
+_HIP_NOISE_DEG = 0.5
+
+# Ground reaction force: stance-force scale of the prosthetic foot per scheme (the other foot's in
+# _OTHER_FOOT_FORCE_SCALE), and its cycle-to-cycle relative SD.
+_PROSTHETIC_FORCE_SCALE = {"continuous": 0.97, "discrete": 0.90}
+_PROSTHETIC_FORCE_SCALE_DEFAULT = 0.93
+_OTHER_FOOT_FORCE_SCALE = 1.02
+_FORCE_SCALE_SD = 0.02
+#: Belt under each foot (belt 1 = left, as in the Nexus treadmill file).
+_BELT_OF_SIDE = {"left": 1, "right": 2}
+
+# Controller-log clock (assumptions): log start before the capture and end after it, s.
+_LOG_OFFSET_RANGE_S = (2.0, 6.0)  # controller-log time minus capture time, when there is a capture
+_LOG_LEAD_RANGE_S = (1.5, 3.0)  # log-only trials: log starts this long before the first analysed strike
+_LOG_TAIL_RANGE_S = (0.5, 1.5)  # the log ends this long after the capture (or the last analysed strike)
+_TIME_EPS_S = 1e-9  # tolerance of sample-time comparisons, s
+# Decimals of the logged columns (as gaitstats.simulate._LOG_FORMATS writes them).
+_PHASE_DECIMALS = 6
+_ANGLE_DECIMALS, _VELOCITY_DECIMALS = 6, 5
+_STIFFNESS_DECIMALS, _DAMPING_DECIMALS, _REF_ANGLE_DECIMALS = 4, 5, 6
+
 
 @dataclass(frozen=True)
 class Subject:
@@ -310,6 +354,60 @@ def _crossing(u, f, level):
     return u[i] + (level - f[i]) / (f[i + 1] - f[i]) * (u[i + 1] - u[i])
 
 
+@dataclass(frozen=True)
+class _Timing:
+    """Stride timing of every simulated cycle: ``_PRE_CYCLES`` lead-in, the analysed ones, ``_POST_CYCLES``.
+
+    Times are on the capture clock, s; fractions are of the prosthetic stride.
+    """
+
+    n_cycles: int  # analysed cycles
+    stride_mean_s: float
+    stride_s: np.ndarray  # (n_all,) stride time of each cycle
+    heel_strike_s: np.ndarray  # (n_all + 1,) prosthetic heel strikes, the last one ends the last cycle
+    cycle: np.ndarray  # (n_all,) cycle numbers; 0 .. n_cycles - 1 are analysed
+    toe_off_fraction: np.ndarray  # (n_all,) prosthetic toe-off, stride fraction
+    other_heel_strike_s: np.ndarray  # (n_all,) heel strikes of the other foot
+    other_toe_off_fraction: np.ndarray  # (n_all,) toe-off of the other foot, fraction of the prosthetic stride
+    first_frame: int
+    data_start_s: float
+    data_end_s: float
+
+    @property
+    def n_all(self) -> int:
+        """Number of simulated cycles."""
+        return len(self.stride_s)
+
+    @property
+    def analysed(self) -> range:
+        """Indices of the analysed cycles in the per-cycle arrays."""
+        return range(_PRE_CYCLES, _PRE_CYCLES + self.n_cycles)
+
+
+@dataclass(frozen=True)
+class _ToeOffDynamics:
+    """Toe-off ankle state (angle rad, velocity rad/s) per cycle: limit + exp(rate j) p_half + noise."""
+
+    limit_angle_rad: float
+    limit_velocity_rad_s: float
+    perturbation_a: np.ndarray  # (2,) start of half A
+    perturbation_b: np.ndarray  # (2,) start of half B
+    noise_sd: np.ndarray  # (2,)
+    deviation: np.ndarray  # (n_all, 2) toe-off state minus limit state
+
+
+@dataclass(frozen=True)
+class _Joints:
+    """Joint trajectories of both legs and the prosthetic curves the controller tracks."""
+
+    ankle: _Trajectory
+    knee: _Trajectory
+    hip: _Trajectory
+    other: dict  # 'ankle', 'knee', 'hip' -> _Trajectory of the other leg
+    ankle_curve: _Curve
+    knee_curve: _Curve
+
+
 def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTrial:
     """Simulate one trial.
 
@@ -324,213 +422,444 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
     -------
     SimulatedTrial
         Controller log, treadmill and/or C3D arrays (as ``spec.files`` asks) and the truth.
-    """
-    subj = spec.subject
-    mass, bw = subj.mass_kg, subj.mass_kg * G_M_S2
-    leg_m = 0.53 * subj.height_m
-    tmpl = _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * leg_m))
-    pct = tmpl["pct"]
-    s_to_p, s_to_i = _toe_off_fraction(tmpl["foot_off"], spec)
-    s_ho = 0.40 - 0.004 * spec.slope_deg + 0.02
 
+    Notes
+    -----
+    The stages draw from ``rng`` in this order: timing, toe-off dynamics, joint noise, foot
+    contacts, controller-log clock, capture noise.
+    """
+    subject = spec.subject
+    mass, body_weight = subject.mass_kg, subject.mass_kg * G_M_S2
+    leg_m = _LEG_LENGTH_PER_HEIGHT * subject.height_m
+    tmpl = _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * leg_m))
+    toe_off_p, toe_off_o = _toe_off_fraction(tmpl["foot_off"], spec)
+    heel_off = _HEEL_OFF_FRACTION - _HEEL_OFF_PER_SLOPE_DEG * spec.slope_deg + _HEEL_OFF_DELAY
     has_capture = ("c3d" in spec.files) or ("treadmill" in spec.files)
     has_log = "controller_log" in spec.files
-    n = spec.n_cycles
-    T0 = _stride_time_s(spec.speed_m_s, subj)
 
-    # ---- timing: cycles -m .. n + m - 1 around the analysed cycles 0 .. n-1
-    pre = 6
-    post = 4
-    n_all = pre + n + post
-    e = np.zeros(n_all)
-    z = rng.normal(0.0, 1.0, n_all)
+    timing = _timing(spec, rng, toe_off_p=toe_off_p, toe_off_o=toe_off_o)
+    joints, dynamics = _joint_trajectories(spec, rng, tmpl, timing, toe_off_p=toe_off_p, toe_off_o=toe_off_o)
+    feet = _foot_contacts(spec, rng, tmpl, timing)
+    side_p = subject.device_side or "right"
+    side_o = "left" if side_p == "right" else "right"
+    truth = _trial_header_truth(spec, timing, has_capture=has_capture, side_p=side_p)
+
+    offset, log_span = _log_clock(rng, spec, timing, has_log=has_log, has_capture=has_capture)
+    result_log = None
+    if has_log:
+        result_log, ankle_columns = _controller_log(spec, timing, joints, log_span=log_span, heel_off=heel_off)
+        truth["controller"] = _controller_truth(
+            timing, ankle_columns, mass=mass, offset=offset, log_span=log_span, has_capture=has_capture
+        )
+    window = (timing.data_start_s, timing.data_end_s) if has_capture else (
+        log_span if log_span else (timing.heel_strike_s[0], timing.heel_strike_s[-1]))
+    zero = window[0] if (has_log and not has_capture) else 0.0  # internal time of the log's time_s = 0
+    truth.update(_event_truth(timing, feet, {"prosthetic": side_p, "other": side_o}, window=window, zero=zero))
+    truth["lyapunov"] = _lyapunov_truth(spec, timing, dynamics)
+
+    out = SimulatedTrial(spec=spec, controller_log=result_log, truth=truth)
+    if has_capture:
+        out.treadmill, out.c3d = _capture(spec, rng, feet, side_p, _BELT_OF_SIDE, timing.data_start_s,
+                                          timing.data_end_s, timing.first_frame, joints.ankle, joints.knee,
+                                          joints.hip, joints.other, body_weight, mass, result_log, offset, log_span,
+                                          timing.stride_mean_s)
+        model_truth = out.c3d.pop("truth") if out.c3d is not None else None
+        if model_truth is not None:
+            truth["model_outputs"] = model_truth
+    return out
+
+
+def _timing(spec: TrialSpec, rng: np.random.Generator, *, toe_off_p: float, toe_off_o: float) -> _Timing:
+    """Draw stride times (AR(1)), the capture window and both feet's strikes and toe-offs.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial.
+    rng : numpy.random.Generator
+        The trial's random stream.
+    toe_off_p, toe_off_o : float
+        Nominal toe-off of the prosthetic and the other foot, stride fraction.
+
+    Returns
+    -------
+    _Timing
+    """
+    n_cycles = spec.n_cycles
+    stride_mean_s = _stride_time_s(spec.speed_m_s, spec.subject)
+    n_all = _PRE_CYCLES + n_cycles + _POST_CYCLES
+    deviation = np.zeros(n_all)
+    innovation = rng.normal(0.0, 1.0, n_all)
     for i in range(n_all):
-        e[i] = (0.6 * e[i - 1] if i else 0.0) + np.sqrt(1 - 0.36) * z[i]
-    T = T0 * (1.0 + 0.012 * e)
-    first_frame = int(rng.integers(20, 90)) if "c3d" in spec.files else 1
+        previous = _STRIDE_TIME_AR1 * deviation[i - 1] if i else 0.0
+        deviation[i] = previous + np.sqrt(1 - _STRIDE_TIME_AR1**2) * innovation[i]
+    stride_s = stride_mean_s * (1.0 + _STRIDE_TIME_CV * deviation)
+    first_frame = int(rng.integers(*_FIRST_FRAME_RANGE)) if "c3d" in spec.files else 1
     data_start = (first_frame - 1) / POINT_RATE_HZ
-    hs0 = data_start + float(rng.uniform(0.3, 0.6))
-    hs = np.concatenate([[0.0], np.cumsum(T)])
-    hs = hs - hs[pre] + hs0                       # heel strikes of the prosthetic foot, capture clock
-    cyc = np.arange(n_all) - pre                  # cycle numbers; 0 .. n-1 analysed
-    data_end = hs[pre + n] + float(rng.uniform(0.3, 0.6))
-    to_p = s_to_p + rng.normal(0.0, 0.004, n_all)
-    asym = 0.5 + 0.012
-    hs_other = hs[:-1] + (asym + rng.normal(0.0, 0.004, n_all)) * T
-    stance_other = s_to_i + rng.normal(0.0, 0.004, n_all)
+    first_strike = data_start + float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    heel_strike = np.concatenate([[0.0], np.cumsum(stride_s)])
+    heel_strike = heel_strike - heel_strike[_PRE_CYCLES] + first_strike
+    data_end = heel_strike[_PRE_CYCLES + n_cycles] + float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    toe_off = toe_off_p + rng.normal(0.0, _TOE_OFF_JITTER_SD, n_all)
+    other_delay = _OTHER_STRIKE_FRACTION + rng.normal(0.0, _OTHER_STRIKE_JITTER_SD, n_all)
+    other_strike = heel_strike[:-1] + other_delay * stride_s
+    other_toe_off = toe_off_o + rng.normal(0.0, _TOE_OFF_JITTER_SD, n_all)
+    return _Timing(
+        n_cycles=n_cycles, stride_mean_s=stride_mean_s, stride_s=stride_s, heel_strike_s=heel_strike,
+        cycle=np.arange(n_all) - _PRE_CYCLES, toe_off_fraction=toe_off, other_heel_strike_s=other_strike,
+        other_toe_off_fraction=other_toe_off, first_frame=first_frame, data_start_s=data_start, data_end_s=data_end,
+    )
 
-    # ---- prosthetic ankle: nominal curve, toe-off state targets
-    warp_a = (tmpl["foot_off"] - s_to_p) / np.sin(2 * np.pi * s_to_p)
-    ankle_curve = _Curve(_periodic_spline(pct, tmpl["ankle_angle_deg"]), warp_a, _ankle_effects_deg(spec, s_to_p))
-    knee_curve = _Curve(_periodic_spline(pct, tmpl["knee_angle_deg"]), warp_a, _knee_effects_deg(spec))
-    hip_curve = _Curve(_periodic_spline(pct, tmpl["hip_angle_deg"]), warp_a, [])
-    limit_angle = float(np.deg2rad(ankle_curve.value(np.array([s_to_p]))[0]))
-    limit_vel = float(np.deg2rad(ankle_curve.slope(np.array([s_to_p]))[0]) / T0)
-    lam = spec.lyapunov_rate_per_cycle
-    half = n // 2
+
+def _toe_off_dynamics(
+    spec: TrialSpec, rng: np.random.Generator, ankle_curve: _Curve, timing: _Timing, *, toe_off_p: float
+) -> _ToeOffDynamics:
+    """Draw the two halves' perturbations and the per-cycle toe-off state deviations (section 3.3.4).
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (``lyapunov_rate_per_cycle``, ``n_cycles``).
+    rng : numpy.random.Generator
+        The trial's random stream.
+    ankle_curve : _Curve
+        Nominal prosthetic ankle curve (its value and slope at ``toe_off_p`` are the limit state).
+    timing : _Timing
+        From :func:`_timing`.
+    toe_off_p : float
+        Nominal prosthetic toe-off, stride fraction.
+
+    Returns
+    -------
+    _ToeOffDynamics
+    """
+    limit_angle = float(np.deg2rad(ankle_curve.value(np.array([toe_off_p]))[0]))
+    limit_velocity = float(np.deg2rad(ankle_curve.slope(np.array([toe_off_p]))[0]) / timing.stride_mean_s)
+    rate = spec.lyapunov_rate_per_cycle
+    half = spec.n_cycles // 2
     # the two halves start on opposite sides of the limit cycle, far from it against the noise
     sign = rng.choice([-1.0, 1.0], size=2)
-    p_a = np.array([sign[0] * rng.uniform(0.03, 0.05), sign[1] * rng.uniform(0.2, 0.4)])
-    p_b = np.array([-sign[0] * rng.uniform(0.03, 0.05), -sign[1] * rng.uniform(0.2, 0.4)])
-    noise_sd = np.array([0.0008, 0.006])
-    dev = np.zeros((n_all, 2))
-    for i, k in enumerate(cyc):
-        j, p = (k, p_a) if k < half else (k - half, p_b)
-        dev[i] = np.exp(lam * j) * p + rng.normal(0.0, 1.0, 2) * noise_sd
-    base_a = np.deg2rad(ankle_curve.value(to_p))
-    base_v = np.deg2rad(ankle_curve.slope(to_p)) / T
-    bump_a = limit_angle + dev[:, 0] - base_a
-    bump_b = limit_vel + dev[:, 1] - base_v
-    var = _variability_scale(spec)
-    ankle = _Trajectory(ankle_curve, hs, to_p, [_cycle_noise(rng) for _ in range(n_all)], 0.5 * var, bump_a, bump_b)
-    knee = _Trajectory(knee_curve, hs, to_p, [_cycle_noise(rng) for _ in range(n_all)], 0.8 * var)
-    hip = _Trajectory(hip_curve, hs, to_p, [_cycle_noise(rng) for _ in range(n_all)], 0.5)
+    perturbation_a = np.array([sign[0] * rng.uniform(*_PERTURBATION_ANGLE_RANGE_RAD),
+                               sign[1] * rng.uniform(*_PERTURBATION_VELOCITY_RANGE_RAD_S)])
+    perturbation_b = np.array([-sign[0] * rng.uniform(*_PERTURBATION_ANGLE_RANGE_RAD),
+                               -sign[1] * rng.uniform(*_PERTURBATION_VELOCITY_RANGE_RAD_S)])
+    noise_sd = np.array(_TOE_OFF_STATE_NOISE_SD)
+    deviation = np.zeros((timing.n_all, 2))
+    for i, cycle in enumerate(timing.cycle):
+        index, start = (cycle, perturbation_a) if cycle < half else (cycle - half, perturbation_b)
+        deviation[i] = np.exp(rate * index) * start + rng.normal(0.0, 1.0, 2) * noise_sd
+    return _ToeOffDynamics(limit_angle_rad=limit_angle, limit_velocity_rad_s=limit_velocity,
+                           perturbation_a=perturbation_a, perturbation_b=perturbation_b, noise_sd=noise_sd,
+                           deviation=deviation)
+
+
+def _joint_trajectories(
+    spec: TrialSpec, rng: np.random.Generator, tmpl: dict, timing: _Timing, *, toe_off_p: float, toe_off_o: float
+) -> tuple[_Joints, _ToeOffDynamics]:
+    """Build both legs' joint trajectories: template curves, condition effects, noise, toe-off bump.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial.
+    rng : numpy.random.Generator
+        The trial's random stream (toe-off dynamics, then the per-cycle noise of each joint).
+    tmpl : dict
+        Template curves of :func:`_template_curves`.
+    timing : _Timing
+        From :func:`_timing`.
+    toe_off_p, toe_off_o : float
+        Nominal toe-off of the prosthetic and the other foot, stride fraction.
+
+    Returns
+    -------
+    _Joints, _ToeOffDynamics
+    """
+    pct = tmpl["pct"]
+    warp_p = (tmpl["foot_off"] - toe_off_p) / np.sin(2 * np.pi * toe_off_p)
+    ankle_curve = _Curve(_periodic_spline(pct, tmpl["ankle_angle_deg"]), warp_p, _ankle_effects_deg(spec, toe_off_p))
+    knee_curve = _Curve(_periodic_spline(pct, tmpl["knee_angle_deg"]), warp_p, _knee_effects_deg(spec))
+    hip_curve = _Curve(_periodic_spline(pct, tmpl["hip_angle_deg"]), warp_p, [])
+    dynamics = _toe_off_dynamics(spec, rng, ankle_curve, timing, toe_off_p=toe_off_p)
+    strikes, toe_off, n_all = timing.heel_strike_s, timing.toe_off_fraction, timing.n_all
+    base_angle = np.deg2rad(ankle_curve.value(toe_off))
+    base_velocity = np.deg2rad(ankle_curve.slope(toe_off)) / timing.stride_s
+    bump_angle = dynamics.limit_angle_rad + dynamics.deviation[:, 0] - base_angle
+    bump_velocity = dynamics.limit_velocity_rad_s + dynamics.deviation[:, 1] - base_velocity
+    scale = _variability_scale(spec)
+    ankle = _Trajectory(ankle_curve, strikes, toe_off, [_cycle_noise(rng) for _ in range(n_all)],
+                        _ANKLE_NOISE_DEG * scale, bump_angle, bump_velocity)
+    knee = _Trajectory(knee_curve, strikes, toe_off, [_cycle_noise(rng) for _ in range(n_all)], _KNEE_NOISE_DEG * scale)
+    hip = _Trajectory(hip_curve, strikes, toe_off, [_cycle_noise(rng) for _ in range(n_all)], _HIP_NOISE_DEG)
     # other (intact) leg: the template, half a cycle later, no condition effects
-    other_curve = _Curve(_periodic_spline(pct, tmpl["ankle_angle_deg"]), (tmpl["foot_off"] - s_to_i) / np.sin(2 * np.pi * s_to_i), [])
-    other_knee_curve = _Curve(_periodic_spline(pct, tmpl["knee_angle_deg"]), (tmpl["foot_off"] - s_to_i) / np.sin(2 * np.pi * s_to_i), [])
-    other_hip_curve = _Curve(_periodic_spline(pct, tmpl["hip_angle_deg"]), (tmpl["foot_off"] - s_to_i) / np.sin(2 * np.pi * s_to_i), [])
-    hs_o_ext = np.append(hs_other, hs_other[-1] + T[-1])
-    other = {
-        "ankle": _Trajectory(other_curve, hs_o_ext, stance_other, [_cycle_noise(rng) for _ in range(n_all)], 0.5),
-        "knee": _Trajectory(other_knee_curve, hs_o_ext, stance_other, [_cycle_noise(rng) for _ in range(n_all)], 0.8),
-        "hip": _Trajectory(other_hip_curve, hs_o_ext, stance_other, [_cycle_noise(rng) for _ in range(n_all)], 0.5),
-    }
+    warp_o = (tmpl["foot_off"] - toe_off_o) / np.sin(2 * np.pi * toe_off_o)
+    other_strikes = np.append(timing.other_heel_strike_s, timing.other_heel_strike_s[-1] + timing.stride_s[-1])
+    other = {}
+    for joint, amplitude_deg in (("ankle", _ANKLE_NOISE_DEG), ("knee", _KNEE_NOISE_DEG), ("hip", _HIP_NOISE_DEG)):
+        curve = _Curve(_periodic_spline(pct, tmpl[f"{joint}_angle_deg"]), warp_o, [])
+        other[joint] = _Trajectory(curve, other_strikes, timing.other_toe_off_fraction,
+                                   [_cycle_noise(rng) for _ in range(n_all)], amplitude_deg)
+    joints = _Joints(ankle=ankle, knee=knee, hip=hip, other=other, ankle_curve=ankle_curve, knee_curve=knee_curve)
+    return joints, dynamics
 
-    # ---- ground reaction forces per foot (noise free), analog clock
-    u, vert, ant = _stance_force_shape(tmpl["grf_vertical_BW"], tmpl["grf_anterior_BW"], pct, tmpl["foot_off"])
-    amp_p = {"continuous": 0.97, "discrete": 0.90}.get(spec.scheme, 0.93)
+
+def _foot_contacts(spec: TrialSpec, rng: np.random.Generator, tmpl: dict, timing: _Timing) -> dict:
+    """Draw each foot's force scale per cycle and find its contact time from the 10 % BW toe-off rule.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (``scheme`` sets the prosthetic force scale).
+    rng : numpy.random.Generator
+        The trial's random stream.
+    tmpl : dict
+        Template curves of :func:`_template_curves`.
+    timing : _Timing
+        From :func:`_timing`.
+
+    Returns
+    -------
+    dict
+        ``'prosthetic'`` and ``'other'``: per cycle (heel strike s, toe-off s, contact duration s, force scale).
+    """
+    u, vert, _ = _stance_force_shape(tmpl["grf_vertical_BW"], tmpl["grf_anterior_BW"], tmpl["pct"], tmpl["foot_off"])
+    scale_p = _PROSTHETIC_FORCE_SCALE.get(spec.scheme, _PROSTHETIC_FORCE_SCALE_DEFAULT)
+    stride = timing.stride_s
     feet = {}
-    for name, strikes, stance_frac, amp in (("prosthetic", hs[:-1], to_p, amp_p), ("other", hs_other, stance_other, 1.02)):
+    for name, strikes, stance_fraction, scale in (
+        ("prosthetic", timing.heel_strike_s[:-1], timing.toe_off_fraction, scale_p),
+        ("other", timing.other_heel_strike_s, timing.other_toe_off_fraction, _OTHER_FOOT_FORCE_SCALE),
+    ):
         events = []
-        for i in range(n_all):
-            a = amp * (1.0 + rng.normal(0.0, 0.02))
-            ustar = _crossing(u, a * vert, TOE_OFF_FRACTION_BW)
-            contact = stance_frac[i] * T[i] / ustar
-            events.append((strikes[i], strikes[i] + stance_frac[i] * T[i], contact, a))
+        for i in range(timing.n_all):
+            amplitude = scale * (1.0 + rng.normal(0.0, _FORCE_SCALE_SD))
+            toe_off_u = _crossing(u, amplitude * vert, TOE_OFF_FRACTION_BW)
+            contact = stance_fraction[i] * stride[i] / toe_off_u
+            events.append((strikes[i], strikes[i] + stance_fraction[i] * stride[i], contact, amplitude))
         feet[name] = events
+    return feet
 
-    side_p = subj.device_side or "right"
-    side_o = "left" if side_p == "right" else "right"
-    belt_of = {"left": 1, "right": 2}                   # belt 1 = left, as in the Nexus treadmill file
-    truth = {
-        "subject": subj.id,
+
+def _trial_header_truth(spec: TrialSpec, timing: _Timing, *, has_capture: bool, side_p: str) -> dict:
+    """Return the descriptive first keys of a trial's truth (subject, trial, clock, side, stride time)."""
+    return {
+        "subject": spec.subject.id,
         "trial": spec.trial_id,
         "study": spec.study,
         "scheme": spec.scheme,
         "conditions": dict(spec.conditions),
         "clock": "capture" if has_capture else "controller",
-        "n_cycles": n,
+        "n_cycles": spec.n_cycles,
         "prosthetic_side": side_p,
-        "prosthetic_belt": belt_of[side_p] if has_capture else None,
-        "stride_time_mean_s": T0,
+        "prosthetic_belt": _BELT_OF_SIDE[side_p] if has_capture else None,
+        "stride_time_mean_s": timing.stride_mean_s,
         "toe_off_rule": "vertical GRF of the foot below 10 % body weight (noise-free force)",
     }
 
-    # ---- controller log
-    offset = float(rng.uniform(2.0, 6.0)) if (has_log and has_capture) else 0.0
-    log_span = None
-    if has_log:
-        log_start = -offset if has_capture else hs[pre] - float(rng.uniform(1.5, 3.0))
-        log_end = (data_end if has_capture else hs[pre + n]) + float(rng.uniform(0.5, 1.5))
-        n_log = int(np.floor((log_end - log_start) * CONTROLLER_RATE_HZ))
-        t_ctrl = np.arange(n_log) / CONTROLLER_RATE_HZ
-        t_cap = t_ctrl + log_start
-        if not has_capture:
-            offset = 0.0
-        log_span = (log_start, log_end)
-        detect = np.ceil((hs + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ) / CONTROLLER_RATE_HZ + log_start
-        kd = np.clip(np.searchsorted(detect, t_cap + 1e-9, side="right") - 1, 0, len(detect) - 2)
-        est = np.where(kd > 0, detect[kd] - detect[np.maximum(kd - 1, 0)], T0)
-        phase = np.clip((t_cap - detect[kd]) / est, 0.0, 1.0)
-        phase = np.where(t_cap < detect[0], 1.0, phase)
-        phase = np.round(phase, 6)
-        k_phys, s_phys, T_phys = ankle.locate(t_cap)
-        heel = ((t_cap >= detect[kd]) & (t_cap < hs[kd] + s_ho * T[np.minimum(kd, n_all - 1)])).astype(int)
-        log = {"time_s": t_ctrl, "phase": phase}
-        columns = {}
-        ang = {"ankle": ankle.angle_velocity_rad(t_cap), "knee": knee.angle_velocity_rad(t_cap)}
-        for joint in spec.joints:
-            K, D, ref = _controller_parameters(spec, joint, phase, ankle_curve, knee_curve)
-            theta, omega = np.round(ang[joint][0], 6), np.round(ang[joint][1], 5)
-            K, D, ref = np.round(K, 4), np.round(D, 5), np.round(ref, 6)
-            tau = published.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=K, damping_Nms_per_rad=D,
-                                                 ref_angle_rad=ref)
-            columns[joint] = (theta, omega, tau, K, D, ref)
-        log["state"] = _controller_state(spec, phase)
-        log["heel_contact"] = heel
-        for joint, (theta, omega, tau, K, D, ref) in columns.items():
-            log[f"{joint}_angle_rad"] = theta
-            log[f"{joint}_velocity_rad_s"] = omega
-            log[f"{joint}_torque_Nm"] = tau
-            log[f"{joint}_stiffness_Nm_per_rad"] = K
-            log[f"{joint}_damping_Nms_per_rad"] = D
-            log[f"{joint}_ref_angle_rad"] = ref
-        result_log = log
-        # per-cycle truth from the generating law
-        theta, omega, tau = columns["ankle"][:3]
-        power_W_per_kg = joint_power_W(tau, omega) / mass
-        per_cycle = []
-        for i in range(pre, pre + n):
-            m = (t_cap >= hs[i]) & (t_cap < hs[i + 1])
-            st = m & (t_cap < hs[i] + to_p[i] * T[i])
-            per_cycle.append({
-                "cycle": int(cyc[i]),
-                "peak_ankle_power_W_per_kg": float(power_W_per_kg[m].max()) if m.any() else None,
-                "peak_dorsiflexion_deg": float(np.rad2deg(theta[st].max())) if st.any() else None,
-            })
-        truth["controller"] = {
-            "time_offset_s": offset if has_capture else None,
-            "time_offset_definition": "controller-log time minus capture (C3D / treadmill) time",
-            "log_start_capture_s": log_start if has_capture else None,
-            "heel_strike_latency_s": HEEL_STRIKE_LATENCY_S,
-            "heel_contact": "1 from the detected heel strike until heel off",
-            "per_cycle_from": "controller-log samples (200 Hz), power = torque x (-velocity) / mass",
-            "cycles": per_cycle,
-        }
-    else:
-        result_log = None
 
-    # ---- events: capture clock, or the log's clock (time_s) for controller-only trials
-    def _foot_events(foot):
-        return [(float(a), float(b)) for a, b, _, _ in feet[foot]]
+def _log_clock(
+    rng: np.random.Generator, spec: TrialSpec, timing: _Timing, *, has_log: bool, has_capture: bool
+) -> tuple[float, tuple | None]:
+    """Draw where the controller log starts and ends on the capture clock.
 
-    lo, hi = (data_start, data_end) if has_capture else (log_span if log_span else (hs[0], hs[-1]))
-    zero = lo if (has_log and not has_capture) else 0.0   # internal time of the log's time_s = 0
-    truth["window_s"] = [lo - zero, hi - zero]
-    ev = {}
-    for foot, side in (("prosthetic", side_p), ("other", side_o)):
-        strikes = [a - zero for a, _ in _foot_events(foot) if lo <= a <= hi]
-        offs = [b - zero for _, b in _foot_events(foot) if lo <= b <= hi]
-        ev[side] = {"heel_strike_s": strikes, "toe_off_s": offs}
-    truth["events"] = ev
-    truth["analysed_cycles"] = [
-        {"cycle": int(cyc[i]), "heel_strike_s": float(hs[i] - zero),
-         "toe_off_s": float(feet["prosthetic"][i][1] - zero),
-         "next_heel_strike_s": float(hs[i + 1] - zero), "half": "A" if cyc[i] < half else "B"}
-        for i in range(pre, pre + n)
-    ]
-    truth["lyapunov"] = {
-        "rate_per_cycle": lam,
-        "state": ["ankle_angle_rad", "ankle_velocity_rad_s"],
-        "at": "prosthetic toe-off (10 % BW crossing)",
-        "halves": {"A": [0, half - 1], "B": [half, n - 1]},
-        "limit_state": [limit_angle, limit_vel],
-        "perturbation_A": p_a.tolist(),
-        "perturbation_B": p_b.tolist(),
-        "noise_sd": noise_sd.tolist(),
-        "toe_off_states": [[float(limit_angle + dev[i, 0]), float(limit_vel + dev[i, 1])] for i in range(pre, pre + n)],
-        "model": "state_k = limit + exp(rate * j) * p_half + noise, j = index of the cycle within its half",
-        "rate_per_second": lam / T0,
+    Returns
+    -------
+    offset_s : float
+        Controller-log time minus capture time, s (0 without both a log and a capture).
+    log_span : tuple of float or None
+        (start, end) of the log on the capture clock, s; None without a log.
+    """
+    offset = float(rng.uniform(*_LOG_OFFSET_RANGE_S)) if (has_log and has_capture) else 0.0
+    if not has_log:
+        return offset, None
+    strikes = timing.heel_strike_s
+    log_start = -offset if has_capture else strikes[_PRE_CYCLES] - float(rng.uniform(*_LOG_LEAD_RANGE_S))
+    log_end = (timing.data_end_s if has_capture else strikes[_PRE_CYCLES + spec.n_cycles]) + float(
+        rng.uniform(*_LOG_TAIL_RANGE_S))
+    return offset, (log_start, log_end)
+
+
+def _controller_log(
+    spec: TrialSpec, timing: _Timing, joints: _Joints, *, log_span: tuple, heel_off: float
+) -> tuple[dict, tuple]:
+    """Sample the controller log (200 Hz): phase, state, heel sensor and the impedance law per joint.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (``joints``, ``scheme``).
+    timing : _Timing
+        From :func:`_timing`.
+    joints : _Joints
+        From :func:`_joint_trajectories`.
+    log_span : tuple of float
+        (start, end) of the log on the capture clock, s.
+    heel_off : float
+        Heel off of the prosthetic foot, stride fraction (the heel sensor reads 1 until then).
+
+    Returns
+    -------
+    log : dict of str to ndarray
+        The log's columns in file order.
+    ankle : tuple of ndarray
+        (capture time s, angle rad, velocity rad/s, torque N*m) of the ankle, for the truth.
+    """
+    log_start, log_end = log_span
+    n_log = int(np.floor((log_end - log_start) * CONTROLLER_RATE_HZ))
+    time_ctrl = np.arange(n_log) / CONTROLLER_RATE_HZ
+    time_cap = time_ctrl + log_start
+    phase, heel = _controller_phase(timing, time_cap, log_start=log_start, heel_off=heel_off)
+    log = {"time_s": time_ctrl, "phase": phase}
+    columns = {}
+    angles = {"ankle": joints.ankle.angle_velocity_rad(time_cap), "knee": joints.knee.angle_velocity_rad(time_cap)}
+    for joint in spec.joints:
+        stiffness, damping, ref = _controller_parameters(spec, joint, phase, joints.ankle_curve, joints.knee_curve)
+        theta = np.round(angles[joint][0], _ANGLE_DECIMALS)
+        omega = np.round(angles[joint][1], _VELOCITY_DECIMALS)
+        stiffness = np.round(stiffness, _STIFFNESS_DECIMALS)
+        damping = np.round(damping, _DAMPING_DECIMALS)
+        ref = np.round(ref, _REF_ANGLE_DECIMALS)
+        torque = published.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=stiffness,
+                                               damping_Nms_per_rad=damping, ref_angle_rad=ref)
+        columns[joint] = (theta, omega, torque, stiffness, damping, ref)
+    log["state"] = _controller_state(spec, phase)
+    log["heel_contact"] = heel
+    for joint, (theta, omega, torque, stiffness, damping, ref) in columns.items():
+        log[f"{joint}_angle_rad"] = theta
+        log[f"{joint}_velocity_rad_s"] = omega
+        log[f"{joint}_torque_Nm"] = torque
+        log[f"{joint}_stiffness_Nm_per_rad"] = stiffness
+        log[f"{joint}_damping_Nms_per_rad"] = damping
+        log[f"{joint}_ref_angle_rad"] = ref
+    return log, (time_cap, *columns["ankle"][:3])
+
+
+def _controller_phase(
+    timing: _Timing, time_cap: np.ndarray, *, log_start: float, heel_off: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return the logged phase and heel sensor at capture times ``time_cap`` (s).
+
+    The controller detects each heel strike at its first sample ``HEEL_STRIKE_LATENCY_S`` after it;
+    the phase grows from 0 with the previous detected stride as duration and saturates at 1
+    (section 3.2.2.2); the heel sensor reads 1 from the detection until heel off.
+    """
+    strikes, stride = timing.heel_strike_s, timing.stride_s
+    detect = np.ceil((strikes + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ) / CONTROLLER_RATE_HZ + log_start
+    detected = np.clip(np.searchsorted(detect, time_cap + _TIME_EPS_S, side="right") - 1, 0, len(detect) - 2)
+    estimate = np.where(detected > 0, detect[detected] - detect[np.maximum(detected - 1, 0)], timing.stride_mean_s)
+    phase = np.clip((time_cap - detect[detected]) / estimate, 0.0, 1.0)
+    phase = np.where(time_cap < detect[0], 1.0, phase)
+    phase = np.round(phase, _PHASE_DECIMALS)
+    heel_end = strikes[detected] + heel_off * stride[np.minimum(detected, timing.n_all - 1)]
+    heel = ((time_cap >= detect[detected]) & (time_cap < heel_end)).astype(int)
+    return phase, heel
+
+
+def _controller_truth(
+    timing: _Timing, ankle: tuple, *, mass: float, offset: float, log_span: tuple, has_capture: bool
+) -> dict:
+    """Return the truth of the controller log: clock offset and per-cycle peaks from the generating law.
+
+    Parameters
+    ----------
+    timing : _Timing
+        From :func:`_timing`.
+    ankle : tuple of ndarray
+        (capture time s, angle rad, velocity rad/s, torque N*m) of :func:`_controller_log`.
+    mass : float
+        Body mass, kg.
+    offset : float
+        Controller-log time minus capture time, s.
+    log_span : tuple of float
+        (start, end) of the log on the capture clock, s.
+    has_capture : bool
+        Whether the trial has a capture (else offset and log start are null).
+
+    Returns
+    -------
+    dict
+    """
+    time_cap, theta, omega, torque = ankle
+    strikes, stride, toe_off = timing.heel_strike_s, timing.stride_s, timing.toe_off_fraction
+    power_W_per_kg = joint_power_W(torque, omega) / mass
+    per_cycle = []
+    for i in timing.analysed:
+        in_cycle = (time_cap >= strikes[i]) & (time_cap < strikes[i + 1])
+        in_stance = in_cycle & (time_cap < strikes[i] + toe_off[i] * stride[i])
+        per_cycle.append({
+            "cycle": int(timing.cycle[i]),
+            "peak_ankle_power_W_per_kg": float(power_W_per_kg[in_cycle].max()) if in_cycle.any() else None,
+            "peak_dorsiflexion_deg": float(np.rad2deg(theta[in_stance].max())) if in_stance.any() else None,
+        })
+    return {
+        "time_offset_s": offset if has_capture else None,
+        "time_offset_definition": "controller-log time minus capture (C3D / treadmill) time",
+        "log_start_capture_s": log_span[0] if has_capture else None,
+        "heel_strike_latency_s": HEEL_STRIKE_LATENCY_S,
+        "heel_contact": "1 from the detected heel strike until heel off",
+        "per_cycle_from": "controller-log samples (200 Hz), power = torque x (-velocity) / mass",
+        "cycles": per_cycle,
     }
 
-    out = SimulatedTrial(spec=spec, controller_log=result_log, truth=truth)
-    if has_capture:
-        out.treadmill, out.c3d = _capture(spec, rng, feet, side_p, belt_of, data_start, data_end, first_frame,
-                                          ankle, knee, hip, other, bw, mass, result_log, offset, log_span, T0)
-        model_truth = out.c3d.pop("truth") if out.c3d is not None else None
-        if model_truth is not None:
-            truth["model_outputs"] = model_truth
-    return out
+
+def _event_truth(timing: _Timing, feet: dict, sides: dict, *, window: tuple, zero: float) -> dict:
+    """Return the truth's ``window_s``, ``events`` per side and ``analysed_cycles``.
+
+    Parameters
+    ----------
+    timing : _Timing
+        From :func:`_timing`.
+    feet : dict
+        From :func:`_foot_contacts`.
+    sides : dict
+        ``{'prosthetic': side, 'other': side}``.
+    window : tuple of float
+        (start, end) of the stored capture or log on the capture clock, s; events outside are left out.
+    zero : float
+        Capture time written as 0 (the log's first sample for controller-only trials), s.
+
+    Returns
+    -------
+    dict
+    """
+    low, high = window
+    half = timing.n_cycles // 2  # first cycle of half B
+    events = {}
+    for foot in ("prosthetic", "other"):
+        contacts = [(float(strike), float(off)) for strike, off, _, _ in feet[foot]]
+        events[sides[foot]] = {
+            "heel_strike_s": [strike - zero for strike, _ in contacts if low <= strike <= high],
+            "toe_off_s": [off - zero for _, off in contacts if low <= off <= high],
+        }
+    strikes = timing.heel_strike_s
+    analysed = [
+        {"cycle": int(timing.cycle[i]), "heel_strike_s": float(strikes[i] - zero),
+         "toe_off_s": float(feet["prosthetic"][i][1] - zero),
+         "next_heel_strike_s": float(strikes[i + 1] - zero), "half": "A" if timing.cycle[i] < half else "B"}
+        for i in timing.analysed
+    ]
+    return {"window_s": [low - zero, high - zero], "events": events, "analysed_cycles": analysed}
+
+
+def _lyapunov_truth(spec: TrialSpec, timing: _Timing, dynamics: _ToeOffDynamics) -> dict:
+    """Return the truth of the toe-off dynamics: rate, halves, limit state and every toe-off state."""
+    n_cycles, half = spec.n_cycles, spec.n_cycles // 2
+    rate = spec.lyapunov_rate_per_cycle
+    limit_angle, limit_velocity, deviation = dynamics.limit_angle_rad, dynamics.limit_velocity_rad_s, dynamics.deviation
+    return {
+        "rate_per_cycle": rate,
+        "state": ["ankle_angle_rad", "ankle_velocity_rad_s"],
+        "at": "prosthetic toe-off (10 % BW crossing)",
+        "halves": {"A": [0, half - 1], "B": [half, n_cycles - 1]},
+        "limit_state": [limit_angle, limit_velocity],
+        "perturbation_A": dynamics.perturbation_a.tolist(),
+        "perturbation_B": dynamics.perturbation_b.tolist(),
+        "noise_sd": dynamics.noise_sd.tolist(),
+        "toe_off_states": [[float(limit_angle + deviation[i, 0]), float(limit_velocity + deviation[i, 1])]
+                           for i in timing.analysed],
+        "model": "state_k = limit + exp(rate * j) * p_half + noise, j = index of the cycle within its half",
+        "rate_per_second": rate / timing.stride_mean_s,
+    }
 
 
 def _controller_parameters(spec, joint, phase, ankle_curve, knee_curve):
