@@ -106,6 +106,20 @@ _PHASE_DECIMALS = 6
 _ANGLE_DECIMALS, _VELOCITY_DECIMALS = 6, 5
 _STIFFNESS_DECIMALS, _DAMPING_DECIMALS, _REF_ANGLE_DECIMALS = 4, 5, 6
 
+# Capture (treadmill frame: x forward, y left, z up; assumptions of the simulator).
+_MM_PER_M = 1000.0
+_FOOT_LATERAL_M = {"left": 0.12, "right": -0.12}  # lateral position of each foot's CoP
+_BELT_CENTER_Y_M = 0.25  # belt 1 (left) centred at +0.25 m, belt 2 at -0.25 m; moments are about the centre
+_UNLOADED_COP_X_MM = 250.0  # C3D CoP of an unloaded plate: its centre, lab x (= treadmill y), mm
+_BELT_CROSSTALK = 0.002  # fraction of the other belt's force a belt records
+_FORCE_OFFSET_MAX_N = 6.0  # constant unloaded offset per channel, uniform in +-this, N
+_FORCE_NOISE_SD_N = (0.8, 0.8, 1.0)  # white noise of Fx, Fy, Fz, N
+_MOMENT_OFFSET_MAX_NM = 1.0  # constant offset per moment channel, uniform in +-this, N*m
+_MOMENT_NOISE_SD_NM = 0.3  # white noise of the moments, N*m
+_PHASE_RESET_DROP = 0.5  # a phase drop larger than this between log samples is a heel-strike detection
+_SYNC_PULSE_V, _SYNC_PULSE_S = 5.0, 0.05  # sync pulse height, V, and length, s
+_SYNC_NOISE_SD_V = 0.005  # white noise of the sync channel, V
+
 
 @dataclass(frozen=True)
 class Subject:
@@ -459,10 +473,8 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
 
     out = SimulatedTrial(spec=spec, controller_log=result_log, truth=truth)
     if has_capture:
-        out.treadmill, out.c3d = _capture(spec, rng, feet, side_p, _BELT_OF_SIDE, timing.data_start_s,
-                                          timing.data_end_s, timing.first_frame, joints.ankle, joints.knee,
-                                          joints.hip, joints.other, body_weight, mass, result_log, offset, log_span,
-                                          timing.stride_mean_s)
+        out.treadmill, out.c3d = _capture(spec, rng, timing, joints, feet, side_p=side_p, body_weight=body_weight,
+                                          mass=mass, log=result_log, log_span=log_span)
         model_truth = out.c3d.pop("truth") if out.c3d is not None else None
         if model_truth is not None:
             truth["model_outputs"] = model_truth
@@ -909,84 +921,207 @@ def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m):
     return F, cop
 
 
-def _capture(spec, rng, feet, side_p, belt_of, data_start, data_end, first_frame, ankle, knee, hip, other, bw,
-             mass, log, offset, log_span, T0):
-    subj = spec.subject
-    n_frames = int(np.floor((data_end - data_start) * POINT_RATE_HZ))
+@dataclass(frozen=True)
+class _BeltRecording:
+    """One belt's force plate: recorded (offset, cross-talk, noise) and true load, treadmill frame."""
+
+    force_N: np.ndarray  # (n, 3) recorded force
+    moment_Nm: np.ndarray  # (n, 3) recorded moment about the belt centre
+    true_force_N: np.ndarray  # (n, 3) noise-free force of the foot on this belt
+    cop_m: np.ndarray  # (n, 2) noise-free centre of pressure
+
+
+def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log, log_span):
+    """Simulate the capture: belt forces (treadmill CSV and/or C3D plates), markers, events, model outputs.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (``files`` says which of treadmill and C3D to make).
+    rng : numpy.random.Generator
+        The trial's random stream (belt offsets and noise, then the sync channel's noise).
+    timing : _Timing
+        From :func:`_timing` (capture window and first frame).
+    joints : _Joints
+        From :func:`_joint_trajectories`.
+    feet : dict
+        From :func:`_foot_contacts`.
+    side_p : {'left', 'right'}
+        Prosthetic side.
+    body_weight : float
+        N.
+    mass : float
+        kg.
+    log : dict or None
+        The controller log (its phase resets drive the sync pulses).
+    log_span : tuple of float or None
+        (start, end) of the log on the capture clock, s.
+
+    Returns
+    -------
+    treadmill : dict or None
+        Columns of the treadmill CSV.
+    c3d : dict or None
+        Keyword arguments of :func:`gaitstats.simulate.c3d_writer.write_c3d` plus ``truth``.
+    """
+    data_start = timing.data_start_s
+    n_frames = int(np.floor((timing.data_end_s - data_start) * POINT_RATE_HZ))
     ratio = int(ANALOG_RATE_HZ / POINT_RATE_HZ)
-    t_an = data_start + np.arange(n_frames * ratio) / ANALOG_RATE_HZ
-    t_pt = data_start + np.arange(n_frames) / POINT_RATE_HZ
-    u, vert, ant = _stance_force_shape(
-        _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * 0.53 * subj.height_m))["grf_vertical_BW"],
-        _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * 0.53 * subj.height_m))["grf_anterior_BW"],
-        template()["pct_gait_cycle"].unique().astype(float),
-        _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * 0.53 * subj.height_m))["foot_off"],
-    )
-    side_o = "left" if side_p == "right" else "right"
-    lateral = {"left": 0.12, "right": -0.12}
-    belt = {}
-    for foot, side in (("prosthetic", side_p), ("other", side_o)):
-        F, cop = _foot_forces(feet[foot], t_an, bw, u, vert, ant, spec.speed_m_s, lateral[side])
-        belt[belt_of[side]] = (F, cop)
-    n_an = len(t_an)
-    recorded = {}
-    for b in (1, 2):
-        F, cop = belt[b]
-        Fo = belt[3 - b][0]
-        y_center = 0.25 if b == 1 else -0.25
-        r = np.column_stack([cop[:, 0], cop[:, 1] - y_center, np.zeros(n_an)])
-        M = np.cross(r, F)
-        Frec = F + 0.002 * Fo + rng.uniform(-6.0, 6.0, 3) + rng.normal(0.0, [0.8, 0.8, 1.0], (n_an, 3))
-        Mrec = M + rng.uniform(-1.0, 1.0, 3) + rng.normal(0.0, 0.3, (n_an, 3))
-        recorded[b] = (Frec, Mrec, F, cop)
-    treadmill = None
-    if "treadmill" in spec.files:
-        treadmill = {"time_s": t_an - data_start}
-        for b in (1, 2):
-            Frec, Mrec = recorded[b][:2]
-            for j, ax in enumerate("xyz"):
-                treadmill[f"belt{b}_F{ax}_N"] = Frec[:, j]
-            for j, ax in enumerate("xyz"):
-                treadmill[f"belt{b}_M{ax}_Nm"] = Mrec[:, j]
+    time_analog = data_start + np.arange(n_frames * ratio) / ANALOG_RATE_HZ
+    time_point = data_start + np.arange(n_frames) / POINT_RATE_HZ
+    stance_shape = _capture_stance_shape(spec)
+    belts = _belt_recordings(spec, rng, feet, time_analog, side_p=side_p, body_weight=body_weight,
+                             stance_shape=stance_shape)
+    treadmill = _treadmill_table(belts, time_analog - data_start) if "treadmill" in spec.files else None
     c3d = None
     if "c3d" in spec.files:
-        from gaitstats.simulate.c3d_writer import plate_analog_channels
-
-        channels = []
-        for b in (1, 2):
-            F, cop = recorded[b][2], recorded[b][3]
-            # lab frame of the C3D: walking towards -y, left = +x, z up
-            F_lab_rec = np.column_stack([recorded[b][0][:, 1], -recorded[b][0][:, 0], recorded[b][0][:, 2]])
-            cop_lab = np.column_stack([cop[:, 1] * 1000.0, -cop[:, 0] * 1000.0, np.zeros(n_an)])
-            cop_lab[F[:, 2] <= 0, 0] = 250.0 if b == 1 else -250.0
-            ch = plate_analog_channels(F_lab_rec, cop_lab, np.zeros(n_an), plate_index=b - 1)
-            channels.append(ch)
         extra = {}
         if spec.sync_channel and log is not None:
-            detect_cap = log["time_s"][np.nonzero(np.diff(log["phase"]) < -0.5)[0] + 1] + log_span[0]
-            sync = np.zeros(n_an)
-            for d in detect_cap:
-                sync[(t_an >= d - 1e-9) & (t_an < d + 0.05 - 1e-9)] = 5.0
-            sync = sync + rng.normal(0.0, 0.005, n_an)
-            extra["Voltage.Sync"] = (sync, "V")
-        markers = _markers(spec, t_pt, ankle, knee, hip, other, side_p)
-        events = []
-        for foot, side in (("prosthetic", side_p), ("other", side_o)):
-            ctx = side.capitalize()
-            for hs_t, to_t, _, _ in feet[foot]:
-                for label, tt in (("Foot Strike", hs_t), ("Foot Off", to_t)):
-                    if data_start <= tt < data_start + n_frames / POINT_RATE_HZ:
-                        events.append((ctx, label, round(tt * POINT_RATE_HZ) / POINT_RATE_HZ))
-        model = None
-        model_truth = None
+            extra["Voltage.Sync"] = (_sync_channel(rng, log, time_analog, log_start=log_span[0]), "V")
+        model, model_truth = None, None
         if spec.scheme == "passive":
-            model, model_truth = _passive_model_outputs(spec, t_pt, ankle, knee, feet["prosthetic"], side_p, mass, bw,
-                                                        u, vert)
+            u, vert, _ = stance_shape
+            model, model_truth = _passive_model_outputs(spec, time_point, joints.ankle, joints.knee,
+                                                        feet["prosthetic"], side_p, mass, body_weight, u, vert)
         c3d = {
-            "first_frame": first_frame, "n_frames": n_frames, "markers_mm": markers, "model_outputs": model,
-            "plate_channels": channels, "extra_analogs": extra, "events": events, "truth": model_truth,
+            "first_frame": timing.first_frame, "n_frames": n_frames,
+            "markers_mm": _markers(spec, time_point, joints.ankle, joints.knee, joints.hip, joints.other, side_p),
+            "model_outputs": model, "plate_channels": [_plate_channels(belts[belt], belt) for belt in (1, 2)],
+            "extra_analogs": extra, "events": _c3d_events(feet, side_p, data_start=data_start, n_frames=n_frames),
+            "truth": model_truth,
         }
     return treadmill, c3d
+
+
+def _capture_stance_shape(spec: TrialSpec) -> tuple:
+    """Stance force shapes of the capture (:func:`_stance_force_shape` of the trial's template curves).
+
+    The dimensionless speed is computed as ``speed / sqrt(g * 0.53 * height)`` here and as
+    ``speed / sqrt(g * (0.53 * height))`` in :func:`simulate_trial`; both are kept as they are because the
+    two roundings can differ in the last bit, and the written files depend on them.
+    """
+    curves = _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * _LEG_LENGTH_PER_HEIGHT * spec.subject.height_m))
+    pct = template()["pct_gait_cycle"].unique().astype(float)
+    return _stance_force_shape(curves["grf_vertical_BW"], curves["grf_anterior_BW"], pct, curves["foot_off"])
+
+
+def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stance_shape) -> dict:
+    """Load each belt with its foot and record it with cross-talk, a constant offset and white noise.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (walking speed moves the CoP back along the belt).
+    rng : numpy.random.Generator
+        The trial's random stream; per belt: force offset, force noise, moment offset, moment noise.
+    feet : dict
+        From :func:`_foot_contacts`.
+    time_analog : ndarray, shape (n,)
+        Analog sample times, s.
+    side_p : {'left', 'right'}
+        Prosthetic side.
+    body_weight : float
+        N.
+    stance_shape : tuple of ndarray
+        (u, vertical BW, anterior BW) of :func:`_stance_force_shape`.
+
+    Returns
+    -------
+    dict of int to _BeltRecording
+        Belt 1 and 2.
+    """
+    u, vert, ant = stance_shape
+    side_o = "left" if side_p == "right" else "right"
+    true_load = {}
+    for foot, side in (("prosthetic", side_p), ("other", side_o)):
+        force, cop = _foot_forces(feet[foot], time_analog, body_weight, u, vert, ant, spec.speed_m_s,
+                                  _FOOT_LATERAL_M[side])
+        true_load[_BELT_OF_SIDE[side]] = (force, cop)
+    n_analog = len(time_analog)
+    recorded = {}
+    for belt in (1, 2):
+        force, cop = true_load[belt]
+        other_force = true_load[3 - belt][0]
+        belt_center_y = _BELT_CENTER_Y_M if belt == 1 else -_BELT_CENTER_Y_M
+        lever = np.column_stack([cop[:, 0], cop[:, 1] - belt_center_y, np.zeros(n_analog)])
+        moment = np.cross(lever, force)
+        force_rec = (force + _BELT_CROSSTALK * other_force
+                     + rng.uniform(-_FORCE_OFFSET_MAX_N, _FORCE_OFFSET_MAX_N, 3)
+                     + rng.normal(0.0, list(_FORCE_NOISE_SD_N), (n_analog, 3)))
+        moment_rec = (moment + rng.uniform(-_MOMENT_OFFSET_MAX_NM, _MOMENT_OFFSET_MAX_NM, 3)
+                      + rng.normal(0.0, _MOMENT_NOISE_SD_NM, (n_analog, 3)))
+        recorded[belt] = _BeltRecording(force_N=force_rec, moment_Nm=moment_rec, true_force_N=force, cop_m=cop)
+    return recorded
+
+
+def _treadmill_table(belts: dict, time_s: np.ndarray) -> dict:
+    """Columns of the treadmill CSV: ``time_s`` then per belt Fx, Fy, Fz (N) and Mx, My, Mz (N*m)."""
+    treadmill = {"time_s": time_s}
+    for belt in (1, 2):
+        recording = belts[belt]
+        for axis_index, axis in enumerate("xyz"):
+            treadmill[f"belt{belt}_F{axis}_N"] = recording.force_N[:, axis_index]
+        for axis_index, axis in enumerate("xyz"):
+            treadmill[f"belt{belt}_M{axis}_Nm"] = recording.moment_Nm[:, axis_index]
+    return treadmill
+
+
+def _plate_channels(recording: _BeltRecording, belt: int) -> np.ndarray:
+    """The six C3D analog channels of one belt (:func:`~gaitstats.simulate.c3d_writer.plate_analog_channels`).
+
+    The lab frame of the C3D walks towards -y with left = +x and z up; while the belt is unloaded the CoP
+    is put at the belt's centre.
+    """
+    from gaitstats.simulate.c3d_writer import plate_analog_channels
+
+    n_analog = len(recording.force_N)
+    cop = recording.cop_m
+    recorded = recording.force_N
+    force_lab = np.column_stack([recorded[:, 1], -recorded[:, 0], recorded[:, 2]])
+    cop_lab = np.column_stack([cop[:, 1] * _MM_PER_M, -cop[:, 0] * _MM_PER_M, np.zeros(n_analog)])
+    cop_lab[recording.true_force_N[:, 2] <= 0, 0] = _UNLOADED_COP_X_MM if belt == 1 else -_UNLOADED_COP_X_MM
+    return plate_analog_channels(force_lab, cop_lab, np.zeros(n_analog), plate_index=belt - 1)
+
+
+def _sync_channel(rng: np.random.Generator, log: dict, time_analog: np.ndarray, *, log_start: float) -> np.ndarray:
+    """Sync voltage, V per analog sample: a pulse at each controller phase reset, plus white noise.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The trial's random stream.
+    log : dict
+        The controller log (``time_s``, ``phase``).
+    time_analog : ndarray, shape (n,)
+        Analog sample times on the capture clock, s.
+    log_start : float
+        Capture time of the log's first sample, s.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+    """
+    resets = np.nonzero(np.diff(log["phase"]) < -_PHASE_RESET_DROP)[0] + 1
+    detect_cap = log["time_s"][resets] + log_start
+    sync = np.zeros(len(time_analog))
+    for detection in detect_cap:
+        pulse = (time_analog >= detection - _TIME_EPS_S) & (time_analog < detection + _SYNC_PULSE_S - _TIME_EPS_S)
+        sync[pulse] = _SYNC_PULSE_V
+    return sync + rng.normal(0.0, _SYNC_NOISE_SD_V, len(time_analog))
+
+
+def _c3d_events(feet: dict, side_p: str, *, data_start: float, n_frames: int) -> list:
+    """Nexus-style (context, label, time s) events inside the stored frames, rounded to a point frame."""
+    side_o = "left" if side_p == "right" else "right"
+    data_end = data_start + n_frames / POINT_RATE_HZ
+    events = []
+    for foot, side in (("prosthetic", side_p), ("other", side_o)):
+        context = side.capitalize()
+        for strike, off, _, _ in feet[foot]:
+            for label, time in (("Foot Strike", strike), ("Foot Off", off)):
+                if data_start <= time < data_end:
+                    events.append((context, label, round(time * POINT_RATE_HZ) / POINT_RATE_HZ))
+    return events
 
 
 def _markers(spec, t, ankle, knee, hip, other, side_p):
