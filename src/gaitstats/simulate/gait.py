@@ -62,6 +62,28 @@ POINT_RATE_HZ = 100.0
 HEEL_STRIKE_LATENCY_S = 0.010
 TOE_OFF_FRACTION_BW = 0.10
 
+# Gait-cycle shape (assumptions of the simulator).
+_STRIDE_TIME_BASE_S = 0.95  # nominal stride time = base + this / speed + per-height term, s
+_STRIDE_TIME_PER_INVERSE_SPEED_M = 0.35  # m (times 1/speed gives s)
+_STRIDE_TIME_PER_HEIGHT_S_PER_M = 0.1  # s per m of height above _REFERENCE_HEIGHT_M
+_REFERENCE_HEIGHT_M = 1.7
+_REFERENCE_SPEED_M_S = 0.62  # speed at which the speed effects on the ankle are zero
+_TOE_OFF_PER_SLOPE_DEG = 0.002  # toe-off later upslope, stride fraction / deg
+_PROSTHETIC_TOE_OFF_SHIFT = -0.035  # prosthetic toe-off against the template's foot off, stride fraction
+_OTHER_TOE_OFF_SHIFT = 0.01  # other foot's toe-off against the template's foot off, stride fraction
+_DISCRETE_VARIABILITY_SCALE = 2.5  # cycle-to-cycle variability of the discrete scheme against the others
+_NOISE_TERMS = 3  # harmonics of the smooth per-cycle noise
+_TOE_OFF_BUMP_WIDTH = 0.06  # SD of the Gaussian window that imposes the toe-off state, stride fraction
+# Stance force shapes (fractions of the contact time u): samples, end of the template stance used,
+# smooth taper to zero before lift-off and smooth rise after heel strike.
+_STANCE_SHAPE_POINTS = 2001
+_STANCE_SHAPE_END = 0.99  # fraction of the template's foot off the contact ends at
+_STANCE_TAPER = 0.07
+_STANCE_RISE = 0.025
+_LATERAL_FORCE_BW = 0.04  # peak medio-lateral force, body weights
+_COP_START_M = 0.20  # CoP at heel strike, m ahead of the belt centre ...
+_COP_TRAVEL_M = 0.18  # ... moving this far forward on the foot during stance (the belt carries it back)
+
 # Body and timing (assumptions of the simulator, not thesis results).
 _LEG_LENGTH_PER_HEIGHT = 0.53  # leg (hip height) / body height, for the dimensionless speed and the markers
 _HEEL_OFF_FRACTION = 0.40  # heel off of the prosthetic foot on level ground, stride fraction ...
@@ -238,18 +260,20 @@ class _Curve:
 
 
 def _stride_time_s(speed_m_s: float, subject: Subject) -> float:
-    return 0.95 + 0.35 / speed_m_s + 0.1 * (subject.height_m - 1.7)
+    """Nominal stride time, s, of ``subject`` walking at ``speed_m_s`` (m/s)."""
+    return (_STRIDE_TIME_BASE_S + _STRIDE_TIME_PER_INVERSE_SPEED_M / speed_m_s
+            + _STRIDE_TIME_PER_HEIGHT_S_PER_M * (subject.height_m - _REFERENCE_HEIGHT_M))
 
 
 def _toe_off_fraction(tmpl_foot_off: float, spec: TrialSpec) -> tuple[float, float]:
     """Nominal toe-off of the prosthetic and the other foot, as gait-cycle fractions."""
-    base = tmpl_foot_off + 0.002 * spec.slope_deg
-    return base - 0.035, base + 0.01
+    base = tmpl_foot_off + _TOE_OFF_PER_SLOPE_DEG * spec.slope_deg
+    return base + _PROSTHETIC_TOE_OFF_SHIFT, base + _OTHER_TOE_OFF_SHIFT
 
 
 def _ankle_effects_deg(spec: TrialSpec, s_to: float) -> list:
     """Condition effects on the prosthetic ankle angle: (center, width, amplitude deg)."""
-    psi, dv = spec.slope_deg, spec.speed_m_s - 0.62
+    psi, dv = spec.slope_deg, spec.speed_m_s - _REFERENCE_SPEED_M_S
     fx = [
         (0.0, 0.10, 0.45 * psi),              # ankle at heel strike follows the slope (2.2.1 iii, 4.5)
         (0.45, 0.10, 0.2 * psi + 8.0 * dv),  # more mid/terminal-stance dorsiflexion upslope and faster
@@ -282,10 +306,12 @@ def _knee_effects_deg(spec: TrialSpec) -> list:
 
 
 def _variability_scale(spec: TrialSpec) -> float:
-    return 2.5 if spec.scheme == "discrete" else 1.0   # section 3.3.4: larger SD with discrete
+    """Factor on the prosthetic joints' cycle-to-cycle variability (section 3.3.4: larger SD with discrete)."""
+    return _DISCRETE_VARIABILITY_SCALE if spec.scheme == "discrete" else 1.0
 
 
-def _cycle_noise(rng, n_terms=3):
+def _cycle_noise(rng, n_terms=_NOISE_TERMS):
+    """Coefficients (2, n_terms) of one cycle's smooth noise: cosine terms, then sine terms."""
     return rng.normal(0.0, 1.0, size=(2, n_terms))
 
 
@@ -312,51 +338,56 @@ class _Trajectory:
     """Angle of one joint over many cycles: per-cycle curve + noise + toe-off bump."""
 
     def __init__(self, curve, heel_strikes, toe_off_s, noise, noise_amp_deg, bump_a=None, bump_b=None,
-                 bump_width=0.06):
-        self.curve, self.hs = curve, heel_strikes
-        self.to, self.noise, self.amp = toe_off_s, noise, noise_amp_deg
-        self.a = np.zeros(len(heel_strikes) - 1) if bump_a is None else bump_a
-        self.b = np.zeros(len(heel_strikes) - 1) if bump_b is None else bump_b
+                 bump_width=_TOE_OFF_BUMP_WIDTH):
+        self.curve, self.heel_strikes = curve, heel_strikes
+        self.toe_off, self.noise, self.noise_amp_deg = toe_off_s, noise, noise_amp_deg
+        self.bump_angle = np.zeros(len(heel_strikes) - 1) if bump_a is None else bump_a
+        self.bump_velocity = np.zeros(len(heel_strikes) - 1) if bump_b is None else bump_b
         self.width = bump_width
 
     def locate(self, t):
-        k = np.clip(np.searchsorted(self.hs, t, side="right") - 1, 0, len(self.hs) - 2)
-        T = self.hs[k + 1] - self.hs[k]
-        return k, (t - self.hs[k]) / T, T
+        """Return cycle index, cycle fraction and stride time (s) of capture times ``t`` (s)."""
+        strikes = self.heel_strikes
+        cycle = np.clip(np.searchsorted(strikes, t, side="right") - 1, 0, len(strikes) - 2)
+        stride = strikes[cycle + 1] - strikes[cycle]
+        return cycle, (t - strikes[cycle]) / stride, stride
 
-    def _window(self, s, k):
-        z = (s - self.to[k]) / self.width
+    def _window(self, s, cycle):
+        z = (s - self.toe_off[cycle]) / self.width
         return np.exp(-0.5 * z**2), -z / self.width * np.exp(-0.5 * z**2)
 
     def angle_velocity_rad(self, t):
         """Return angle (rad) and angular velocity (rad/s) at capture times ``t``."""
         t = np.asarray(t, dtype=float)
-        k, s, T = self.locate(t)
-        w, dw = self._window(s, k)
-        val = self.curve.value(s)
-        der = self.curve.slope(s)
-        nv = np.empty_like(s)
-        nd = np.empty_like(s)
-        for kk in np.unique(k):
-            m = k == kk
-            nv[m] = _noise_value(self.noise[kk], s[m], self.amp)
-            nd[m] = _noise_slope(self.noise[kk], s[m], self.amp)
-        val_deg = val + nv * (1 - w)
-        der_deg = der + nd * (1 - w) - nv * dw
-        angle = np.deg2rad(val_deg) + self.a[k] * w + self.b[k] * (s - self.to[k]) * T * w
-        dangle_ds = np.deg2rad(der_deg) + self.a[k] * dw + self.b[k] * T * (w + (s - self.to[k]) * dw)
-        return angle, dangle_ds / T
+        cycle, s, stride = self.locate(t)
+        window, dwindow = self._window(s, cycle)
+        value = self.curve.value(s)
+        slope = self.curve.slope(s)
+        noise_value = np.empty_like(s)
+        noise_slope = np.empty_like(s)
+        for index in np.unique(cycle):
+            in_cycle = cycle == index
+            noise_value[in_cycle] = _noise_value(self.noise[index], s[in_cycle], self.noise_amp_deg)
+            noise_slope[in_cycle] = _noise_slope(self.noise[index], s[in_cycle], self.noise_amp_deg)
+        value_deg = value + noise_value * (1 - window)
+        slope_deg = slope + noise_slope * (1 - window) - noise_value * dwindow
+        bump_angle, bump_velocity = self.bump_angle[cycle], self.bump_velocity[cycle]
+        from_toe_off = s - self.toe_off[cycle]
+        angle = np.deg2rad(value_deg) + bump_angle * window + bump_velocity * from_toe_off * stride * window
+        dangle_ds = (np.deg2rad(slope_deg) + bump_angle * dwindow
+                     + bump_velocity * stride * (window + from_toe_off * dwindow))
+        return angle, dangle_ds / stride
 
 
 def _stance_force_shape(grf_BW, anterior_BW, pct, foot_off):
     """Return u grid, vertical (BW) and anterior (BW) stance shapes, zero at both ends."""
-    u = np.linspace(0.0, 1.0, 2001)
-    s = u * foot_off * 0.99
+    u = np.linspace(0.0, 1.0, _STANCE_SHAPE_POINTS)
+    s = u * foot_off * _STANCE_SHAPE_END
     vert = np.interp(s * 100.0, pct, grf_BW)
     ant = np.interp(s * 100.0, pct, anterior_BW)
-    taper = np.clip((1.0 - u) / 0.07, 0.0, 1.0)
+    taper = np.clip((1.0 - u) / _STANCE_TAPER, 0.0, 1.0)
     taper = 3 * taper**2 - 2 * taper**3
-    rise = np.clip(u / 0.025, 0.0, 1.0)
+    rise = np.clip(u / _STANCE_RISE, 0.0, 1.0)
     rise = 3 * rise**2 - 2 * rise**3
     return u, vert * taper * rise, ant * taper * rise
 
@@ -756,7 +787,8 @@ def _controller_phase(
     (section 3.2.2.2); the heel sensor reads 1 from the detection until heel off.
     """
     strikes, stride = timing.heel_strike_s, timing.stride_s
-    detect = np.ceil((strikes + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ) / CONTROLLER_RATE_HZ + log_start
+    first_sample = np.ceil((strikes + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ)
+    detect = first_sample / CONTROLLER_RATE_HZ + log_start
     detected = np.clip(np.searchsorted(detect, time_cap + _TIME_EPS_S, side="right") - 1, 0, len(detect) - 2)
     estimate = np.where(detected > 0, detect[detected] - detect[np.maximum(detected - 1, 0)], timing.stride_mean_s)
     phase = np.clip((time_cap - detect[detected]) / estimate, 0.0, 1.0)
@@ -906,19 +938,19 @@ def _controller_state(spec, phase):
 
 def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m):
     """Force (n, 3) in the treadmill frame and CoP (n, 2) of one foot, noise free."""
-    F = np.zeros((len(t), 3))
+    force = np.zeros((len(t), 3))
     cop = np.zeros((len(t), 2))
-    for hs, _, contact, amp in events:
-        m = (t >= hs) & (t < hs + contact)
-        if not m.any():
+    for strike, _, contact, scale in events:
+        in_contact = (t >= strike) & (t < strike + contact)
+        if not in_contact.any():
             continue
-        uu = (t[m] - hs) / contact
-        F[m, 2] = amp * np.interp(uu, u, vert) * bw
-        F[m, 0] = amp * np.interp(uu, u, ant) * bw
-        F[m, 1] = -np.sign(lateral_m) * 0.04 * bw * np.sin(np.pi * uu)
-        cop[m, 0] = 0.20 - speed * (t[m] - hs) + 0.18 * uu
-        cop[m, 1] = lateral_m
-    return F, cop
+        stance = (t[in_contact] - strike) / contact
+        force[in_contact, 2] = scale * np.interp(stance, u, vert) * bw
+        force[in_contact, 0] = scale * np.interp(stance, u, ant) * bw
+        force[in_contact, 1] = -np.sign(lateral_m) * _LATERAL_FORCE_BW * bw * np.sin(np.pi * stance)
+        cop[in_contact, 0] = _COP_START_M - speed * (t[in_contact] - strike) + _COP_TRAVEL_M * stance
+        cop[in_contact, 1] = lateral_m
+    return force, cop
 
 
 @dataclass(frozen=True)
