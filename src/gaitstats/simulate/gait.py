@@ -142,6 +142,26 @@ _PHASE_RESET_DROP = 0.5  # a phase drop larger than this between log samples is 
 _SYNC_PULSE_V, _SYNC_PULSE_S = 5.0, 0.05  # sync pulse height, V, and length, s
 _SYNC_NOISE_SD_V = 0.005  # white noise of the sync channel, V
 
+# Planar leg model of the markers (assumptions; segment lengths as fractions of body height).
+_THIGH_PER_HEIGHT = 0.245
+_SHANK_PER_HEIGHT = 0.246
+_HEEL_BEHIND_ANKLE_M = 0.05
+_TOE_AHEAD_OF_ANKLE_M = 0.15
+_ANKLE_ABOVE_SOLE_M = 0.06
+_KNEE_MARKER_LATERAL_M = 0.05  # knee marker lateral of the foot line
+_ANKLE_MARKER_LATERAL_M = 0.035  # ankle marker lateral of the foot line
+_MARKER_LIFT_MM = 60.0  # added to every marker height (the sole, 0.06 m below the ankle, on the floor)
+# Passive prosthesis model outputs (microprocessor-knee trials; the truth JSON repeats them in words).
+_PASSIVE_ANKLE_STIFFNESS_NM_PER_RAD_PER_KG = 5.5  # foot spring, per kg body mass and per BW of load
+_PASSIVE_ANKLE_NEUTRAL_DEG = -3.0  # angle at which the foot spring is relaxed
+_PASSIVE_ANKLE_MAX_LOAD_BW = 1.2  # load of the spring clipped at this vertical force
+_KNEE_STANCE_LOAD_BW = 0.05  # vertical force above which the knee damps as in stance
+_KNEE_STANCE_DAMPING_NMS_PER_RAD = 4.0
+_KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD = 0.3  # extra stance damping per degree downslope
+_KNEE_SWING_DAMPING_NMS_PER_RAD = 0.4
+_MIN_CYCLE_FRAMES = 10  # a cycle in the truth has at least this many point frames ...
+_MAX_CYCLE_START_GAP_S = 0.02  # ... and its first frame within this of the heel strike, s
+
 
 @dataclass(frozen=True)
 class Subject:
@@ -1157,70 +1177,125 @@ def _c3d_events(feet: dict, side_p: str, *, data_start: float, n_frames: int) ->
 
 
 def _markers(spec, t, ankle, knee, hip, other, side_p):
-    """Heel, toe, ankle and knee markers (mm) of both legs from a planar leg model."""
-    H = spec.subject.height_m
-    thigh, shank = 0.245 * H, 0.246 * H
-    hip_z = 0.53 * H
+    """Heel, toe, ankle and knee markers (mm) of both legs from a planar leg model.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (the subject's height scales the segments).
+    t : ndarray, shape (n,)
+        Point-frame times on the capture clock, s.
+    ankle, knee, hip : _Trajectory
+        Prosthetic-side joints.
+    other : dict of str to _Trajectory
+        The other leg's ``ankle``, ``knee``, ``hip``.
+    side_p : {'left', 'right'}
+        Prosthetic side.
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n, 3)
+        ``LKNE``, ``LANK``, ... in the C3D lab frame, mm, sorted by label.
+    """
+    height = spec.subject.height_m
+    thigh, shank = _THIGH_PER_HEIGHT * height, _SHANK_PER_HEIGHT * height
+    hip_z = _LEG_LENGTH_PER_HEIGHT * height
     out = {}
     side_o = "left" if side_p == "right" else "right"
     for side, joints in ((side_p, (ankle, knee, hip)), (side_o, (other["ankle"], other["knee"], other["hip"]))):
-        a = joints[0].angle_velocity_rad(t)[0]
-        k = joints[1].angle_velocity_rad(t)[0]
-        h = joints[2].angle_velocity_rad(t)[0]
-        thigh_ang = h                       # forward rotation from vertical
-        shank_ang = h - k
-        knee_p = np.column_stack([thigh * np.sin(thigh_ang), hip_z - thigh * np.cos(thigh_ang)])
-        ank_p = knee_p + np.column_stack([shank * np.sin(shank_ang), -shank * np.cos(shank_ang)])
-        foot_ang = shank_ang - a            # foot orientation: 0 = flat when shank vertical
-        heel_p = ank_p + np.column_stack([-0.05 * np.cos(foot_ang), -0.06 + 0.05 * np.sin(foot_ang)])
-        toe_p = ank_p + np.column_stack([0.15 * np.cos(foot_ang), -0.06 - 0.15 * np.sin(foot_ang)])
-        x_lat = 0.12 if side == "left" else -0.12
+        ankle_angle = joints[0].angle_velocity_rad(t)[0]
+        knee_angle = joints[1].angle_velocity_rad(t)[0]
+        hip_angle = joints[2].angle_velocity_rad(t)[0]
+        thigh_angle = hip_angle                       # forward rotation from vertical
+        shank_angle = hip_angle - knee_angle
+        knee_pos = np.column_stack([thigh * np.sin(thigh_angle), hip_z - thigh * np.cos(thigh_angle)])
+        ankle_pos = knee_pos + np.column_stack([shank * np.sin(shank_angle), -shank * np.cos(shank_angle)])
+        foot_angle = shank_angle - ankle_angle        # foot orientation: 0 = flat when shank vertical
+        heel_pos = ankle_pos + np.column_stack([-_HEEL_BEHIND_ANKLE_M * np.cos(foot_angle),
+                                                -_ANKLE_ABOVE_SOLE_M + _HEEL_BEHIND_ANKLE_M * np.sin(foot_angle)])
+        toe_pos = ankle_pos + np.column_stack([_TOE_AHEAD_OF_ANKLE_M * np.cos(foot_angle),
+                                               -_ANKLE_ABOVE_SOLE_M - _TOE_AHEAD_OF_ANKLE_M * np.sin(foot_angle)])
+        x_lat = _FOOT_LATERAL_M[side]
         prefix = "L" if side == "left" else "R"
-        for name, p, dx in (("KNE", knee_p, 0.05), ("ANK", ank_p, 0.035), ("HEE", heel_p, 0.0), ("TOE", toe_p, 0.0)):
-            lab = np.column_stack([np.full(len(t), (x_lat + np.sign(x_lat) * dx) * 1000.0), -p[:, 0] * 1000.0,
-                                   p[:, 1] * 1000.0 + 60.0])
+        for name, pos, dx in (("KNE", knee_pos, _KNEE_MARKER_LATERAL_M), ("ANK", ankle_pos, _ANKLE_MARKER_LATERAL_M),
+                              ("HEE", heel_pos, 0.0), ("TOE", toe_pos, 0.0)):
+            lab = np.column_stack([np.full(len(t), (x_lat + np.sign(x_lat) * dx) * _MM_PER_M),
+                                   -pos[:, 0] * _MM_PER_M, pos[:, 1] * _MM_PER_M + _MARKER_LIFT_MM])
             out[f"{prefix}{name}"] = np.round(lab, 3)
     return dict(sorted(out.items()))
 
 
 def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, vert):
-    """Plug-in Gait style angles, moments and powers of the passive prosthesis (sagittal)."""
-    a, da = ankle.angle_velocity_rad(t)
-    k, dk = knee.angle_velocity_rad(t)
+    """Plug-in Gait style angles, moments and powers of the passive prosthesis (sagittal).
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (downslope walking stiffens the knee damping).
+    t : ndarray, shape (n,)
+        Point-frame times on the capture clock, s.
+    ankle, knee : _Trajectory
+        Prosthetic ankle and knee.
+    events : list of tuple
+        The prosthetic foot's contacts of :func:`_foot_contacts`.
+    side_p : {'left', 'right'}
+        Prosthetic side (label prefix).
+    mass, bw : float
+        Body mass, kg, and weight, N.
+    u, vert : ndarray
+        Stance shape of :func:`_stance_force_shape` (contact fraction, vertical force BW).
+
+    Returns
+    -------
+    model : dict
+        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm, W.
+    truth : dict
+        Per complete cycle the heel strike (s), peak ankle power (W/kg) and peak dorsiflexion (deg).
+    """
+    ankle_angle, ankle_velocity = ankle.angle_velocity_rad(t)
+    knee_angle, knee_velocity = knee.angle_velocity_rad(t)
     load = np.zeros(len(t))
-    for hs, _, contact, amp in events:
-        m = (t >= hs) & (t < hs + contact)
-        load[m] = amp * np.interp((t[m] - hs) / contact, u, vert)
+    for strike, _, contact, scale in events:
+        in_contact = (t >= strike) & (t < strike + contact)
+        load[in_contact] = scale * np.interp((t[in_contact] - strike) / contact, u, vert)
     # passive foot: a spring about -3 deg, loaded in proportion to the vertical force
-    ankle_m = 5.5 * mass * (a - np.deg2rad(-3.0)) * np.clip(load, 0.0, 1.2)
+    ankle_moment = (_PASSIVE_ANKLE_STIFFNESS_NM_PER_RAD_PER_KG * mass
+                    * (ankle_angle - np.deg2rad(_PASSIVE_ANKLE_NEUTRAL_DEG))
+                    * np.clip(load, 0.0, _PASSIVE_ANKLE_MAX_LOAD_BW))
     # hydraulic microprocessor knee: damping resists flexion velocity, stiffer in stance
-    d_k = np.where(load > 0.05, 4.0 + 0.3 * max(-spec.slope_deg, 0.0), 0.4)
-    knee_m = d_k * dk
-    ankle_p = joint_power_W(ankle_m, da)
-    knee_p = joint_power_W(knee_m, dk)
-    pre = "R" if side_p == "right" else "L"
-    z = np.zeros(len(t))
+    knee_damping = np.where(
+        load > _KNEE_STANCE_LOAD_BW,
+        _KNEE_STANCE_DAMPING_NMS_PER_RAD + _KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD * max(-spec.slope_deg, 0.0),
+        _KNEE_SWING_DAMPING_NMS_PER_RAD,
+    )
+    knee_moment = knee_damping * knee_velocity
+    ankle_power = joint_power_W(ankle_moment, ankle_velocity)
+    knee_power = joint_power_W(knee_moment, knee_velocity)
+    prefix = "R" if side_p == "right" else "L"
+    zeros = np.zeros(len(t))
 
     def vec(x, total=False):
-        return np.round(np.column_stack([x, z, x if total else z]), 4)
+        return np.round(np.column_stack([x, zeros, x if total else zeros]), 4)
 
     model = {
-        "ANGLES": {f"{pre}AnkleAngles": vec(np.rad2deg(a)), f"{pre}KneeAngles": vec(np.rad2deg(k))},
-        "MOMENTS": {f"{pre}AnkleMoment": vec(ankle_m * 1000.0), f"{pre}KneeMoment": vec(knee_m * 1000.0)},
-        "POWERS": {f"{pre}AnklePower": vec(ankle_p, True), f"{pre}KneePower": vec(knee_p, True)},
+        "ANGLES": {f"{prefix}AnkleAngles": vec(np.rad2deg(ankle_angle)),
+                   f"{prefix}KneeAngles": vec(np.rad2deg(knee_angle))},
+        "MOMENTS": {f"{prefix}AnkleMoment": vec(ankle_moment * _MM_PER_M),
+                    f"{prefix}KneeMoment": vec(knee_moment * _MM_PER_M)},
+        "POWERS": {f"{prefix}AnklePower": vec(ankle_power, True), f"{prefix}KneePower": vec(knee_power, True)},
     }
     cycles = []
-    for hs, to, _contact, _ in events:
-        nxt = [e[0] for e in events if e[0] > hs]
-        if not nxt:
+    for strike, off, _contact, _ in events:
+        later = [event[0] for event in events if event[0] > strike]
+        if not later:
             continue
-        m = (t >= hs) & (t < nxt[0])
-        st = m & (t < to)
-        if m.sum() < 10 or t[m][0] - hs > 0.02 or nxt[0] > t[-1]:
+        in_cycle = (t >= strike) & (t < later[0])
+        in_stance = in_cycle & (t < off)
+        if in_cycle.sum() < _MIN_CYCLE_FRAMES or t[in_cycle][0] - strike > _MAX_CYCLE_START_GAP_S or later[0] > t[-1]:
             continue
-        cycles.append({"heel_strike_s": float(hs),
-                       "peak_ankle_power_W_per_kg": float(ankle_p[m].max() / mass),
-                       "peak_dorsiflexion_deg": float(np.rad2deg(a[st].max()))})
+        cycles.append({"heel_strike_s": float(strike),
+                       "peak_ankle_power_W_per_kg": float(ankle_power[in_cycle].max() / mass),
+                       "peak_dorsiflexion_deg": float(np.rad2deg(ankle_angle[in_stance].max()))})
     return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles,
                    "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
                    "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing"}
