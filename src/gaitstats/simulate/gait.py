@@ -220,20 +220,20 @@ def template() -> pd.DataFrame:
 
 
 def _template_curves(dimensionless_speed: float) -> dict:
-    t = template()
-    groups = t.groupby("speed_group", sort=False)
-    speeds = np.array([g["dimensionless_speed"].iloc[0] for _, g in groups])
+    """Template curves linearly interpolated between the two speed groups around ``dimensionless_speed``."""
+    groups = template().groupby("speed_group", sort=False)
+    speeds = np.array([group["dimensionless_speed"].iloc[0] for _, group in groups])
     order = np.argsort(speeds)
-    names = [list(groups.groups)[i] for i in order]
+    names = [list(groups.groups)[index] for index in order]
     speeds = speeds[order]
-    x = float(np.clip(dimensionless_speed, speeds[0], speeds[-1]))
-    i = int(np.clip(np.searchsorted(speeds, x) - 1, 0, len(speeds) - 2))
-    w = (x - speeds[i]) / (speeds[i + 1] - speeds[i])
-    a, b = groups.get_group(names[i]), groups.get_group(names[i + 1])
-    out = {"pct": a["pct_gait_cycle"].to_numpy(float)}
+    speed = float(np.clip(dimensionless_speed, speeds[0], speeds[-1]))
+    lower = int(np.clip(np.searchsorted(speeds, speed) - 1, 0, len(speeds) - 2))
+    weight = (speed - speeds[lower]) / (speeds[lower + 1] - speeds[lower])
+    slow, fast = groups.get_group(names[lower]), groups.get_group(names[lower + 1])
+    out = {"pct": slow["pct_gait_cycle"].to_numpy(float)}
     for col in ("ankle_angle_deg", "knee_angle_deg", "hip_angle_deg", "grf_vertical_BW", "grf_anterior_BW",
                 "foot_off_pct"):
-        out[col] = (1 - w) * a[col].to_numpy(float) + w * b[col].to_numpy(float)
+        out[col] = (1 - weight) * slow[col].to_numpy(float) + weight * fast[col].to_numpy(float)
     out["foot_off"] = float(out["foot_off_pct"][0]) / 100.0
     return out
 
@@ -259,24 +259,25 @@ class _Curve:
     """theta(s) and d theta / ds of a template curve plus a sum of bumps (deg)."""
 
     def __init__(self, spline, warp_a, bumps):
-        self.spline, self.a, self.bumps = spline, warp_a, list(bumps)
+        self.spline, self.warp_amplitude, self.bumps = spline, warp_a, list(bumps)
 
     def _warp(self, s):
-        return s + self.a * np.sin(2 * np.pi * s), 1.0 + 2 * np.pi * self.a * np.cos(2 * np.pi * s)
+        amplitude = self.warp_amplitude
+        return s + amplitude * np.sin(2 * np.pi * s), 1.0 + 2 * np.pi * amplitude * np.cos(2 * np.pi * s)
 
     def value(self, s):
-        w, _ = self._warp(np.mod(s, 1.0))
-        v = self.spline(np.mod(w, 1.0))
-        for c, width, amp in self.bumps:
-            v = v + amp * _bump(s, c, width)
-        return v
+        warped, _ = self._warp(np.mod(s, 1.0))
+        value = self.spline(np.mod(warped, 1.0))
+        for center, width, amplitude in self.bumps:
+            value = value + amplitude * _bump(s, center, width)
+        return value
 
     def slope(self, s):
-        w, dw = self._warp(np.mod(s, 1.0))
-        d = self.spline(np.mod(w, 1.0), 1) * dw
-        for c, width, amp in self.bumps:
-            d = d + amp * _bump_ds(s, c, width)
-        return d
+        warped, dwarped = self._warp(np.mod(s, 1.0))
+        slope = self.spline(np.mod(warped, 1.0), 1) * dwarped
+        for center, width, amplitude in self.bumps:
+            slope = slope + amplitude * _bump_ds(s, center, width)
+        return slope
 
 
 def _stride_time_s(speed_m_s: float, subject: Subject) -> float:
