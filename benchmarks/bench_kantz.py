@@ -1,4 +1,4 @@
-"""Time :func:`gaitstats.nonlinear.kantz_stretching` against a plain-NumPy evaluation of the same definition.
+"""Time :func:`gaitstats.nonlinear.kantz_stretching` against TISEAN ``lyap_k`` and a plain-NumPy evaluation.
 
 Run from the project root::
 
@@ -6,18 +6,27 @@ Run from the project root::
     .venv/bin/python benchmarks/bench_kantz.py --sizes 1000 10000 --repeats 5
 
 Each case is a Hénon x series (a = 1.4, b = 0.3, from (0.1, 0.1), 1000 iterates
-discarded) embedded in m = 2..3 with delay 1, steps 20, Theiler window 0 and the five
-default ``lyap_k`` radii (range/1000 .. range/100).  The kernel is timed warm (first call
-excluded, best of ``--repeats``).  The plain-NumPy reference loops over reference points
-in Python with vectorised distances to all others (O(N^2)); above ``--plain-max-n`` it
-runs on the first ``--plain-sample`` reference points only and its time is extrapolated
-linearly (marked ``"plain_extrapolated": true``).  Where the reference runs in full,
-the two results are compared (largest |dS| and whether every count agrees).
+discarded; the first N values of the series of ``../shared/reference/kantz/timing.json``)
+embedded in m = 2..3 with delay 1, steps 20, Theiler window 0 and the five default
+``lyap_k`` radii (range/1000 .. range/100).
 
-The speed targets live here, not in the tests: at N = 1e4 the kernel should be at least 8x
-faster than the plain-NumPy reference (``meets_speedup_goal``), and take at most twice TISEAN
-3.0.1 ``lyap_k`` (0.14 s on the development machine for this case; ``meets_target``).
-Prints one JSON document.
+* ``kernel_s_best``: warm (first call excluded), best of ``--repeats``.
+* ``cold_process_s``: a fresh ``python -c`` that imports gaitstats, calls
+  ``kantz_stretching`` once (numba's compiled code comes from its cache) and exits:
+  what one ``gaitstats kantz`` costs, comparable to TISEAN's wall time, which includes
+  its process start and ASCII read.
+* ``neighbour_pairs``: ordered neighbour pairs over radii and dimensions, compared with
+  TISEAN's count in ``timing.json`` (``pairs_identical_to_tisean``).
+* The plain-NumPy reference loops over reference points in Python (O(N^2)); above
+  ``--plain-max-n`` it runs on the first ``--plain-sample`` points and is extrapolated.
+  Where it runs in full the results are compared (largest |dS|, identical counts).
+
+Goal (issue #19): the kernel (warm) at most 1.0x TISEAN ``lyap_k`` at N = 1e4 and 1e5,
+with identical pair counts.  The cold process is reported beside it; its floor,
+``import_floor_s`` (a process that only starts Python and imports numpy, pandas, numba and
+gaitstats.nonlinear), is measured too: at small N that floor, not the kernel, is the cost.  TISEAN's times are those of ``timing.json`` (the same kind of
+2-vCPU machine, gcc -O2), or the constants below without ``../shared``.  Prints one JSON
+document.
 """
 
 from __future__ import annotations
@@ -25,18 +34,23 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import platform
+import subprocess
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
 from gaitstats.nonlinear import kantz_stretching, lyap_k_radii
 
-#: lyap_k -m2 -M3 -d1 -s20 -t0 on the N = 1e4 Hénon series, seconds (development machine).
-TISEAN_SECONDS_N10K = 0.14
-TARGET_FACTOR = 2.0
-#: Issue goal: at N = 1e4 at least this many times faster than the plain-NumPy reference.
-SPEEDUP_GOAL_N10K = 8.0
+#: TISEAN 3.0.1 lyap_k -m2 -M3 -d1 -s20 -t0 on these series, wall seconds and neighbour pairs
+#: (../shared/reference/kantz/timing.json, median of 3; used when that file is absent).
+TIMING_JSON = Path(__file__).resolve().parents[1].parent / "shared" / "reference" / "kantz" / "timing.json"
+TISEAN_FALLBACK = {1000: (0.0041, 16932), 10000: (0.138, 1647316), 100000: (9.8365, 160883494)}
+#: Issue #19 goal: at most this multiple of TISEAN's time.
+TARGET_FACTOR = 1.0
 OPTIONS = {"dim_min": 2, "dim_max": 3, "delay": 1, "steps": 20, "theiler_window": 0}
 
 
@@ -47,6 +61,37 @@ def henon_x(n: int) -> np.ndarray:
         if k >= 1000:
             out[k - 1000] = x
     return out
+
+
+def tisean_reference() -> dict[int, tuple[float, int]]:
+    """{N: (lyap_k wall seconds, neighbour pairs)} from timing.json, or the fallback constants."""
+    if not TIMING_JSON.exists():
+        return dict(TISEAN_FALLBACK)
+    data = json.loads(TIMING_JSON.read_text())
+    return {int(n): (float(data["seconds_median_of_3"][n]["tisean_lyap_k"]), int(data["neighbour_pairs_total"][n]))
+            for n in data["neighbour_pairs_total"]}
+
+
+def cold_process_s(n: int) -> float:
+    """Wall time of one fresh process that computes the N-sample case once."""
+    code = ("import sys; sys.path.insert(0, 'benchmarks'); from bench_kantz import henon_x, OPTIONS; "
+            "from gaitstats.nonlinear import kantz_stretching, lyap_k_radii; "
+            f"x = henon_x({n}); kantz_stretching(x, radii=lyap_k_radii(x), **OPTIONS)")
+    # the series is generated in Python (~0.1 s per 1e5): time it alone and subtract it
+    gen = f"import sys; sys.path.insert(0, 'benchmarks'); from bench_kantz import henon_x; henon_x({n})"
+    root = Path(__file__).resolve().parents[1]
+    times = {}
+    for name, source in (("full", code), ("series", gen)):
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", source], cwd=root, check=True)
+        times[name] = time.perf_counter() - start
+    return times["full"] - times["series"] + _python_start_s()
+
+
+def _python_start_s() -> float:
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
+    return time.perf_counter() - start
 
 
 def plain_numpy(x, *, dim_min, dim_max, delay, steps, theiler_window, radii, n_reference=None):
@@ -87,17 +132,25 @@ def _as_arrays(table, radii, dims, steps):
     return s, c
 
 
-def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int) -> dict:
+def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int, tisean: dict) -> dict:
     x = henon_x(n)
     radii = lyap_k_radii(x)
-    kantz_stretching(x, radii=radii, **OPTIONS)  # warm-up: imports, first-touch memory
+    kantz_stretching(x, radii=radii, **OPTIONS)  # warm-up: imports, compiled code, first-touch memory
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         table = kantz_stretching(x, radii=radii, **OPTIONS)
         times.append(time.perf_counter() - start)
     result = {"n": n, "kernel_s_best": min(times), "kernel_s_median": float(np.median(times)),
-              "rows": len(table)}
+              "cold_process_s": cold_process_s(n), "rows": len(table),
+              "neighbour_pairs": table.attrs["neighbour_pairs"]}
+    if n in tisean:
+        seconds, pairs = tisean[n]
+        result.update({"tisean_lyap_k_s": seconds, "pairs_identical_to_tisean": pairs == result["neighbour_pairs"],
+                       "ratio_warm_to_tisean": result["kernel_s_best"] / seconds,
+                       "ratio_cold_to_tisean": result["cold_process_s"] / seconds})
+        result["meets_goal"] = bool(result["ratio_warm_to_tisean"] <= TARGET_FACTOR
+                                    and result["pairs_identical_to_tisean"])
     n_ref = n - OPTIONS["steps"] - (OPTIONS["dim_max"] - 1) * OPTIONS["delay"]
     full = n <= plain_max_n
     sample = n_ref if full else min(plain_sample, n_ref)
@@ -105,7 +158,7 @@ def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int) -> dict:
     log_sum, count = plain_numpy(x, radii=radii, n_reference=sample, **OPTIONS)
     plain = (time.perf_counter() - start) * n_ref / sample
     result.update({"plain_numpy_s": plain, "plain_extrapolated": not full,
-                   "speedup": plain / result["kernel_s_best"]})
+                   "speedup_over_plain": plain / result["kernel_s_best"]})
     if full:
         dims = list(range(OPTIONS["dim_min"], OPTIONS["dim_max"] + 1))
         ours_s, ours_c = _as_arrays(table, radii, dims, OPTIONS["steps"])
@@ -123,20 +176,22 @@ def main() -> None:
     parser.add_argument("--plain-max-n", type=int, default=10000)
     parser.add_argument("--plain-sample", type=int, default=2000)
     args = parser.parse_args()
-    cases = [bench(n, repeats=args.repeats, plain_max_n=args.plain_max_n, plain_sample=args.plain_sample)
-             for n in args.sizes]
-    target = TARGET_FACTOR * TISEAN_SECONDS_N10K
-    at_10k = [c["kernel_s_best"] for c in cases if c["n"] == 10000]
-    speedup_10k = [c["speedup"] for c in cases if c["n"] == 10000]
+    tisean = tisean_reference()
+    cases = [bench(n, repeats=args.repeats, plain_max_n=args.plain_max_n, plain_sample=args.plain_sample,
+                   tisean=tisean) for n in args.sizes]
+    floor_code = "import numpy, pandas, numba, gaitstats.nonlinear, gaitstats._kantz_kernel"
+    start = time.perf_counter()
+    subprocess.run([sys.executable, "-c", floor_code], check=True)
+    import_floor_s = time.perf_counter() - start
+    judged = [c["meets_goal"] for c in cases if c["n"] in (10000, 100000) and "meets_goal" in c]
     print(json.dumps({
         "case": "henon x, " + ", ".join(f"{k}={v}" for k, v in OPTIONS.items()) + ", 5 default lyap_k radii",
         "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
-                    "numpy": np.__version__},
-        "tisean_lyap_k_s_at_n10000": TISEAN_SECONDS_N10K,
-        "target_s_at_n10000": target,
-        "meets_target": (at_10k[0] <= target) if at_10k else None,
-        "speedup_goal_at_n10000": SPEEDUP_GOAL_N10K,
-        "meets_speedup_goal": (speedup_10k[0] >= SPEEDUP_GOAL_N10K) if speedup_10k else None,
+                    "numpy": np.__version__, "load_average_1min": round(os.getloadavg()[0], 2)},
+        "tisean_source": str(TIMING_JSON) if TIMING_JSON.exists() else "fallback constants",
+        "target_factor": TARGET_FACTOR,
+        "import_floor_s": import_floor_s,
+        "meets_goal_at_1e4_and_1e5": all(judged) if judged else None,
         "results": cases,
     }, indent=1, default=lambda v: None if isinstance(v, float) and math.isnan(v) else v))
 

@@ -141,12 +141,15 @@ def _direct_lyap_k(x, *, dim_min, dim_max, delay, steps, theiler_window, radii):
     return pd.DataFrame(rows, columns=["epsilon", "dim", "dn", "S", "count"])
 
 
-def test_stretching_with_delay_window_ties_and_blocks_equals_direct_definition(monkeypatch):
+@pytest.mark.parametrize("max_boxes", [1024, 2, 1])
+def test_stretching_with_delay_window_ties_and_boxes_equals_direct_definition(monkeypatch, max_boxes):
     # Integers from a small alphabet give exactly repeated vectors (zero distances are
-    # skipped), delay 2 and window 3 are paths the TISEAN cases do not take, and the
-    # tiny blocks force the block loop through many iterations.
-    monkeypatch.setattr(nonlinear, "_FIRST_BLOCK", 7)
-    monkeypatch.setattr(nonlinear, "_BLOCK_ELEMENTS", 64)
+    # skipped), delay 2 and window 3 are paths the TISEAN cases do not take, and dim 1 uses
+    # one-dimensional boxes.  Fewer, larger boxes than the radius needs (2 per axis, or
+    # one box for all) must give the same pairs.
+    from gaitstats import _kantz_kernel
+
+    monkeypatch.setattr(_kantz_kernel, "MAX_BOXES_PER_AXIS", max_boxes)
     x = np.random.default_rng(5).integers(0, 4, size=90).astype(float)
     options = dict(dim_min=1, dim_max=3, delay=2, steps=4, theiler_window=3, radii=[0.2, 0.4, 0.8])
     ours, direct = kantz_stretching(x, **options), _direct_lyap_k(x, **options)

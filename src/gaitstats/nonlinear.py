@@ -60,10 +60,6 @@ MIN_TOE_OFF_PAIRS = 5
 
 #: Columns of the table :func:`kantz_stretching` returns (those of ``lyap_k``'s output).
 _STRETCHING_COLUMNS = ["epsilon", "dim", "dn", "S", "count"]
-#: Aim for about this many doubles in one block of pair differences (64 MiB).
-_BLOCK_ELEMENTS = 2**23
-#: Reference points in the first block; later blocks are sized from its pair count.
-_FIRST_BLOCK = 2048
 
 
 def _count(value, name: str, *, minimum: int) -> int:
@@ -207,11 +203,13 @@ def kantz_stretching(
       non-zero distance at that dn; ``count`` is their number.
 
     The slope of ``S`` against dn in its linear range (:func:`kantz_slopes`) estimates
-    the largest Lyapunov exponent per sample.  Neighbours are found with a k-d tree
-    (``scipy.spatial.cKDTree``) in blocks of reference points, and each pair is
-    evaluated once for both of its points; the time is close to that of ``lyap_k``'s
-    box-assisted search (``benchmarks/bench_kantz.py``).  Memory is one block of pairs
-    (about 64 MiB) plus two sums per reference point, radius, dimension and dn.
+    the largest Lyapunov exponent per sample.  Neighbours are found with ``lyap_k``'s
+    box-assisted search, compiled with numba (:mod:`gaitstats._kantz_kernel`), and each
+    pair is evaluated once for both of its points: faster than ``lyap_k`` itself
+    (``benchmarks/bench_kantz.py``).  Memory is three sums per reference point, radius,
+    dimension and dn (20 bytes each; 0.2 GB at N = 1e5 with the benchmark's settings).
+    ``table.attrs["neighbour_pairs"]`` holds the number of ordered neighbour pairs summed
+    over radii and dimensions.
 
     References: Kantz (1994), Phys. Lett. A 185, 77; Hegger, Kantz & Schreiber (1999),
     Chaos 9, 413.
@@ -244,7 +242,7 @@ def kantz_stretching(
         )
     low, interval = _interval(series, what="kantz_stretching")
     rescaled = (series - low) / interval
-    log_sums, counts = _stretching_sums(
+    log_sums, counts, n_pairs = _stretching_sums(
         rescaled, dims=range(dim_min, dim_max + 1), delay=delay, steps=steps,
         window=window, radii=radii / interval,
     )
@@ -260,16 +258,22 @@ def kantz_stretching(
                 "S": log_sums[dim][level][dn] / n[dn],
                 "count": n[dn].astype(np.int64),
             }))
-    return pd.concat(frames, ignore_index=True)[_STRETCHING_COLUMNS]
+    table = pd.concat(frames, ignore_index=True)[_STRETCHING_COLUMNS]
+    table.attrs["neighbour_pairs"] = n_pairs
+    return table
 
 
 def _stretching_sums(y, *, dims, delay, steps, window, radii):
     """Sum of per-reference log RMS distances and their counts, per dim, radius and dn.
 
-    Returns two dicts keyed by dim, each value of shape (n_radii, steps + 1).
+    Returns two dicts keyed by dim, each value of shape (n_radii, steps + 1), and the
+    number of (ordered) neighbour pairs summed over radii and dimensions.  The pair
+    loop is compiled (:mod:`gaitstats._kantz_kernel`); this function prepares its arrays
+    and reduces its sums.
     """
     from numpy.lib.stride_tricks import sliding_window_view
-    from scipy.spatial import cKDTree
+
+    from gaitstats import _kantz_kernel
 
     dims = list(dims)
     dim_low, dim_high = dims[0], dims[-1]
@@ -277,90 +281,22 @@ def _stretching_sums(y, *, dims, delay, steps, window, radii):
     n_lev = radii.size
     width = steps + 1
     span = steps + (dim_high - 1) * delay + 1
-    eps2 = radii * radii
-    # Every neighbour in dimension m is one in dimension dim_low (distances only grow
-    # with m), so one tree on dim_low coordinates finds all candidate pairs; the exact
-    # test below repeats lyap_k's arithmetic.  The tiny widening only keeps a pair at
-    # exactly epsilon that the tree's own rounding would lose.
-    points = np.column_stack([y[k * delay:k * delay + n_ref] for k in range(dim_low)])
-    tree = cKDTree(points)
-    radius = float(radii[-1]) * (1.0 + 1e-9)
-    windows = sliding_window_view(y, span)  # row i: y[i], ..., y[i + span - 1]
-    factor = {m: np.zeros((n_ref * n_lev, width)) for m in dims}
-    neighbours = {m: np.zeros(n_ref * n_lev, dtype=np.int64) for m in dims}
-    zeros = {m: None for m in dims}
-
-    start, block = 0, min(n_ref, _FIRST_BLOCK)
-    while start < n_ref:
-        stop = min(n_ref, start + block)
-        found = cKDTree(points[start:stop]).sparse_distance_matrix(
-            tree, radius, output_type="ndarray"
-        )
-        i = found["i"].astype(np.int64) + start
-        j = found["j"].astype(np.int64)
-        keep = j - i > window  # each unordered pair once; Theiler window
-        i, j = i[keep], j[keep]
-        _add_pairs(windows, i, j, dims=dims, delay=delay, width=width, eps2=eps2, n_lev=n_lev,
-                   first=start, factor=factor, neighbours=neighbours, zeros=zeros)
-        rate = max(i.size / (stop - start), 1.0)
-        block = int(min(n_ref, max(64, _BLOCK_ELEMENTS / (span * rate))))
-        start = stop
-
-    log_sums, counts = {}, {}
-    for m in dims:
-        total = factor[m].reshape(n_ref, n_lev, width).cumsum(axis=1)  # radius levels nest
-        n = np.broadcast_to(neighbours[m].reshape(n_ref, n_lev, 1).cumsum(axis=1), total.shape)
-        if zeros[m] is not None:
-            n = n - zeros[m].reshape(n_ref, n_lev, width).cumsum(axis=1)
-        has = n > 0
-        logs = np.log(np.where(has, total, 1.0) / np.where(has, n, 1)) / 2.0
-        logs[~has] = 0.0
-        log_sums[m] = logs.sum(axis=0)
-        counts[m] = has.sum(axis=0)
-    return log_sums, counts
-
-
-def _add_pairs(windows, i, j, *, dims, delay, width, eps2, n_lev, first, factor, neighbours, zeros):
-    """Add the squared future distances of pairs (i, j) to both points' sums, in place.
-
-    Every pair has ``first <= i < j``, so only rows from reference point `first` on change.
-    """
-    import scipy.sparse as sp
-
-    diff = windows[i] - windows[j]
-    np.square(diff, out=diff)  # diff[p, t] = (y[i+t] - y[j+t])**2
-    dist2 = diff[:, 0:width].copy()
-    for k in range(1, dims[0]):
-        dist2 += diff[:, k * delay:k * delay + width]
-    rows = None
-    for m in dims:
-        if m > dims[0]:
-            columns = slice((m - 1) * delay, (m - 1) * delay + width)
-            dist2 += diff[:, columns] if rows is None else diff[rows, columns]
-        # level: smallest radius with |v_i - v_j|^2 <= eps^2, summed in lyap_k's order
-        level = np.searchsorted(eps2, dist2[:, 0], side="left")
-        inside = np.flatnonzero(level < n_lev)
-        if inside.size < level.size:
-            rows = inside if rows is None else rows[inside]
-            dist2, level, i, j = dist2[inside], level[inside], i[inside], j[inside]
-        if i.size == 0:
-            return
-        # Incidence matrix: column p adds pair p's distances to row (i, level) and (j, level).
-        offset = first * n_lev
-        n_cells = neighbours[m].size - offset
-        cells = np.empty(2 * i.size, dtype=np.int64)
-        cells[0::2] = i * n_lev + level - offset
-        cells[1::2] = j * n_lev + level - offset
-        pointer = np.arange(0, cells.size + 1, 2)
-        incidence = sp.csc_matrix((np.ones(cells.size), cells, pointer), shape=(n_cells, i.size))
-        factor[m][offset:] += incidence @ dist2
-        neighbours[m][offset:] += np.bincount(cells, minlength=n_cells)
-        zero = dist2 == 0.0  # lyap_k skips zero distances
-        with_zero = np.flatnonzero(zero.any(axis=1))
-        if with_zero.size:
-            if zeros[m] is None:
-                zeros[m] = np.zeros_like(factor[m])
-            zeros[m][offset:] += incidence[:, with_zero] @ zero[with_zero].astype(float)
+    # Every neighbour in dimension m is one in dimension dim_low (distances only grow with
+    # m), so boxes on (at most two of) the dim_low coordinates find all candidate pairs.
+    box_coordinates = np.column_stack([y[k * delay:k * delay + n_ref] for k in range(min(dim_low, 2))])
+    order, box_start, n_per_axis = _kantz_kernel.box_order(box_coordinates, float(radii[-1]))
+    windows = np.ascontiguousarray(sliding_window_view(y, span)[:n_ref][order])
+    factor = np.zeros((n_ref, len(dims), n_lev, width))
+    counts = np.zeros((n_ref, len(dims), n_lev), dtype=np.int64)
+    zeros = np.zeros((n_ref, len(dims), n_lev, width), dtype=np.int32)
+    _kantz_kernel.pair_sums(windows, order.astype(np.int64), box_start, n_per_axis, dim_low >= 2, radii * radii,
+                            dim_low, len(dims), delay, width, window, factor, counts, zeros)
+    log_sums = np.zeros((len(dims), n_lev, width))
+    n_used = np.zeros((len(dims), n_lev, width), dtype=np.int64)
+    _kantz_kernel.reduce_sums(factor, counts, zeros, log_sums, n_used)
+    log_sums = {m: log_sums[k] for k, m in enumerate(dims)}
+    n_used = {m: n_used[k] for k, m in enumerate(dims)}
+    return log_sums, n_used, int(counts.cumsum(axis=2).sum())
 
 
 def kantz_slopes(stretching: pd.DataFrame, *, dn_first: int, dn_last: int) -> pd.DataFrame:
