@@ -13,7 +13,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from gaitstats import nonlinear
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.nonlinear import (
     kantz_slopes,

@@ -60,7 +60,6 @@ def pair_sums(windows, index, box_start, n_per_axis, two_d, eps2, dim_low, n_dim
     ``zeros[p, m, level, dn]`` are indexed the same way.  ``m`` counts dimensions from
     ``dim_low``.
     """
-    n = windows.shape[0]
     span = windows.shape[1]
     n_lev = eps2.shape[0]
     eps2_max = eps2[n_lev - 1]
