@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import warnings
 from collections import Counter
 from pathlib import Path
 
@@ -415,3 +416,67 @@ def test_quiet_offset_is_the_treadmill_unloaded_offset(trials):
     offset, quiet_s = unloaded_offset(np.column_stack([fz, fz, fz]), sampling_rate_hz=plate.sampling_rate_hz)
     assert corrected.offset.vertical_N == pytest.approx(offset[2]) and corrected.offset.quiet_s == quiet_s
     assert_allclose(corrected.vertical_force_N, fz - offset[2])
+
+
+# --------------------------------------------------------------------------- issue 16: read what ezc3d 1.7.2 reads
+def _renamed_subject_height(tmp_path, new_name):
+    """Eb015pi.c3d with SUBJECT:HEIGHT renamed (a parameter gaitstats does not use; ezc3d 1.7.2 reads all these)."""
+    raw = bytearray((C3D_DIR / "Eb015pi.c3d").read_bytes())
+    at = raw.index(b"HEIGHT")
+    raw[at : at + 6] = new_name
+    path = tmp_path / "renamed.c3d"
+    path.write_bytes(bytes(raw))
+    return path
+
+
+@pytest.mark.parametrize("new_name", [b"H IGHT", b"HeIGHT", b"H\xe9IGHT"])
+def test_parameter_name_outside_the_format_characters_is_read_with_a_warning(tmp_path, new_name):
+    path = _renamed_subject_height(tmp_path, new_name)
+    layout = check_c3d_file(path)
+    assert not layout.problems and not layout.risks
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GaitDataWarning)
+        trial = read_c3d(path, strict=True)
+    assert trial.n_frames == 450
+    odd = [w for w in trial.warnings if "characters other than letters, digits and _" in w]
+    assert len(odd) == (0 if new_name == b"HeIGHT" else 1)  # Vicon Nexus writes mixed case: no warning
+    assert all(f"'SUBJECT:{new_name.decode('latin-1')}'" in w for w in odd)
+
+
+def test_control_bytes_in_a_name_are_refused_for_analysis_but_read_by_inspect(tmp_path):
+    path = _renamed_subject_height(tmp_path, b"H\x01IGHT")
+    with pytest.raises(GaitDataError, match=r"renamed\.c3d: corrupt parameter record at byte \d+: expected a "
+                                            r"printable name"):
+        read_c3d(path)
+    with pytest.warns(GaitDataWarning, match=r"corrupt parameter record"):
+        trial = read_c3d(path, strict=False)  # ezc3d 1.7.2 reads it (tried in a child process first)
+    assert trial.n_frames == 450 and len(trial.force_plates) == 2
+
+
+def test_missing_analog_scale_is_refused_by_inspect_after_ezc3d_crashes_in_a_child(tmp_path):
+    with pytest.raises(GaitDataError, match=r"noscale\.c3d: ezc3d 1\.7\.2 crashes reading the file \(signal "
+                                            r"\d+\): parameter ANALOG:SCALE is missing, but the header says"):
+        read_c3d(_copy_without_analog_scale(tmp_path), strict=False)
+
+
+def test_truncated_data_section_is_read_by_inspect_as_ezc3d_reads_it(tmp_path):
+    path = tmp_path / "cut.c3d"
+    path.write_bytes((C3D_DIR / "test_small.c3d").read_bytes()[:-20000])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GaitDataWarning)
+        trial = read_c3d(path, strict=False)
+    assert trial.n_frames == 332  # the complete frames left, as ezc3d 1.7.2 reads them
+    assert trial.warnings[0].startswith(f"{path}: the file is truncated: 337 frames")
+    assert any("the header promises 337 frames but ezc3d read 332" in w for w in trial.warnings)
+
+
+def test_risky_file_is_read_in_a_child_process_first(tmp_path, monkeypatch):
+    from gaitstats.io.c3d import reader
+
+    probed = []
+    monkeypatch.setattr(reader, "_probe_with_ezc3d", lambda path, risks: probed.append(risks))
+    read_c3d(C3D_DIR / "Eb015pi.c3d")
+    assert probed == []  # a file without risks is read in-process directly
+    with pytest.warns(GaitDataWarning, match=r"corrupt parameter record"):
+        read_c3d(_renamed_subject_height(tmp_path, b"H\x01IGHT"), strict=False)
+    assert len(probed) == 1 and "corrupt parameter record" in probed[0][0]

@@ -23,6 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from gaitstats.errors import GaitDataError
+from gaitstats.io.c3d import read_c3d, remove_plate_offset
+from gaitstats.manifest import inspect_table
 
 __all__ = ["HELP", "NAME", "add_arguments", "c3d_summary", "run"]
 
@@ -124,17 +126,24 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
     -------
     dict
         Keys ``file, kind, processor, point_rate_hz, analog_rate_hz, n_frames,
-        first_frame, start_time_s, manufacturer, subjects, markers, model_outputs,
-        analog_channels, force_plates, walking_direction, detected_events, events``.
+        first_frame, start_time_s, n_points, n_analog_channels, declared_plate_types,
+        manufacturer, subjects, markers, model_outputs, analog_channels, force_plates,
+        walking_direction, detected_events, events, warnings``.  The file is read as
+        ezc3d 1.7.2 reads it (``read_c3d(strict=False)``): ``warnings`` lists each odd
+        parameter, what was found and what was assumed.
         Each plate has ``detected_events`` (``heel_strikes_s``, ``toe_offs_s``, or
         ``error``, or None without a body weight); the top-level ``detected_events``
         says how they were found.  ``events`` are the file's own events.
     """
-    from gaitstats.signals.contacts import detect_contacts
-    from gaitstats.io.c3d import read_c3d, remove_plate_offset
+    trial = read_c3d(path, strict=False)
+    t0 = float(trial.analog_time_s[0]) if trial.analog_time_s.size else 0.0
+    return _summary(trial, _plate_summaries(trial, t0, threshold_N=threshold_N, body_mass_kg=body_mass_kg))
 
-    trial = read_c3d(path)
-    t0 = float(trial.analog_time_s[0]) if trial.n_frames else 0.0
+
+def _plate_summaries(trial, t0, *, threshold_N, body_mass_kg):
+    """(detection info, one dict per plate): offset, contacts and detected events of each plate."""
+    from gaitstats.signals.contacts import detect_contacts
+
     corrected, offsets = [], {}
     for plate in trial.force_plates:
         try:
@@ -162,12 +171,23 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
             "vertical_axis": ("+" if plate.up_sign > 0 else "-") + _AXES[plate.vertical_axis],
             "sign_flipped": plate.sign_flipped,
             "loaded": plate.loaded,
-            "peak_vertical_force_N": round(float(np.nanmax(plate.vertical_force_N)), 1),
+            "peak_vertical_force_N": _peak(plate.vertical_force_N),
             "offset": offsets[plate.number],
             "contacts": [{"on_s": round(t0 + c.on_index / rate, 4), "off_s": round(t0 + c.off_index / rate, 4),
                           "cut_by_start": c.starts_at_edge, "cut_by_end": c.ends_at_edge} for c in contacts],
             "detected_events": detected[plate.number],
         })
+    return detection, plates
+
+
+def _peak(values):
+    finite = np.asarray(values)[np.isfinite(values)]
+    return round(float(finite.max()), 1) if finite.size else None
+
+
+def _summary(trial, plate_summaries):
+    """The JSON-ready summary of a trial (see :func:`c3d_summary`)."""
+    detection, plates = plate_summaries
     direction = None if trial.walking_direction is None else trial.walking_direction.tolist()
     return {
         "file": str(trial.path),
@@ -177,7 +197,10 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
         "analog_rate_hz": trial.analog_rate_hz,
         "n_frames": trial.n_frames,
         "first_frame": trial.first_frame,
-        "start_time_s": round(float(trial.point_time_s[0]), 4) if trial.n_frames else None,
+        "start_time_s": round(float(trial.point_time_s[0]), 4) if trial.n_frames and trial.point_rate_hz > 0 else None,
+        "n_points": len(trial.markers) + sum(len(v) for v in trial.model_outputs.values()),
+        "n_analog_channels": len(trial.analogs),
+        "declared_plate_types": list(trial.declared_plate_types),
         "manufacturer": trial.manufacturer,
         "subjects": list(trial.subjects),
         "markers": list(trial.markers),
@@ -187,6 +210,7 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
         "walking_direction": {"vector": direction, "rule": trial.walking_direction_rule},
         "detected_events": detection,
         "events": [{"context": c, "label": lab, "time_s": round(t, 4)} for c, lab, t in trial.events],
+        "warnings": list(trial.warnings),
     }
 
 
@@ -264,19 +288,18 @@ def run(args):
     """Print the summary of ``args.file``; return the exit code."""
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
-        summary = c3d_summary(path, threshold_N=args.threshold_n, body_mass_kg=args.body_mass_kg)
+        try:
+            summary = c3d_summary(path, threshold_N=args.threshold_n, body_mass_kg=args.body_mass_kg)
+        except (GaitDataError, OSError):
+            raise
+        except Exception as exc:  # noqa: BLE001 - a real file must never end in a traceback (issue 16)
+            raise GaitDataError(f"{path}: gaitstats could not summarise the file ({type(exc).__name__}: {exc}); "
+                                "please report it with the file.") from exc
         if args.json:
             print(json.dumps(summary, indent=2))
         else:
             _print_text(summary)
         return 0
-    try:
-        from gaitstats.manifest import inspect_table
-    except ImportError:
-        inspect_table = None
-    if inspect_table is None:
-        raise GaitDataError(f"{path}: unknown file kind (expected a .c3d file or a table that "
-                            "gaitstats.manifest recognises).")
     result = inspect_table(path)
     result["detected_events"] = _table_events(path, result["kind"], body_mass_kg=args.body_mass_kg)
     if args.json:

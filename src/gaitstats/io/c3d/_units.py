@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import math
+import warnings
 
-from gaitstats.errors import GaitDataError
+from gaitstats.errors import GaitDataError, GaitDataWarning
 
 __all__ = []
 
@@ -39,15 +40,35 @@ def _to_si(unit):
 
 
 
-def _factor(path, unit, table, what, default):
-    """SI factor for a unit parameter of the file; GaitDataError when unknown."""
+#: Spelled-out unit names; a unit string that is the start of one of them (a cut-off
+#: CHAR parameter such as ``'mete'``) is taken as that unit when not reading strictly.
+_SPELLED_OUT = {"millimeters": "mm", "millimetres": "mm", "centimeters": "cm", "centimetres": "cm",
+                "meters": "m", "metres": "m", "newtons": "n", "degrees": "deg", "radians": "rad", "watts": "w"}
+
+
+def _assumed_unit(key, table, default):
+    """Key of ``table`` a lenient read assumes for the unknown unit ``key``, and why."""
+    for name, unit in _SPELLED_OUT.items():
+        if len(key) >= 3 and name.startswith(key) and unit in table:
+            return unit, f"'{unit}' (the start of '{name}')"
+    return default, f"'{default}' (the C3D default)"
+
+
+def _factor(path, unit, table, what, default, *, strict=True):
+    """SI factor for a unit parameter of the file.
+
+    Unknown units raise GaitDataError with ``strict``; otherwise a GaitDataWarning says
+    which unit was assumed.
+    """
     if unit is None:
         return table[default]
     key = _unit_key(unit)
-    if key not in table:
-        raise GaitDataError(
-            f"{path}: unknown {what} {unit!r}; expected one of {sorted(table)}. "
-            "Fix the unit parameter in the file or add the unit to gaitstats.io.c3d."
-        )
-    return table[key]
-
+    if key in table:
+        return table[key]
+    message = (f"{path}: unknown {what} {unit!r}; expected one of {sorted(table)}.")
+    if strict:
+        raise GaitDataError(f"{message} Fix the unit parameter in the file or add the unit to gaitstats.io.c3d.")
+    assumed, why = _assumed_unit(key, table, default)
+    warnings.warn(f"{message} Assumed {why}; values in that unit are doubtful for analysis.", GaitDataWarning,
+                  stacklevel=4)
+    return table[assumed]

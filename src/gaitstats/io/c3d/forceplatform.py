@@ -235,6 +235,9 @@ def _plate_channels(params, k, plate_type, n_channels, *, source):
         raise GaitDataError(f"{source}: FORCE_PLATFORM:CHANNEL has dimensions {list(dims)}; expected "
                             f"{expected}.")
     channels = [int(c) for c in values[k * dims[0] : k * dims[0] + n_needed]]
+    if n_channels == 0:
+        raise GaitDataError(f"{source}: a type-{plate_type} plate needs {n_needed} analog channels, but ezc3d "
+                            "1.7.2 reads no analog channels from the file.")
     for row, channel in enumerate(channels, start=1):
         if not 1 <= channel <= n_channels:
             raise GaitDataError(f"{source}: FORCE_PLATFORM:CHANNEL names analog channel {channel} (its "

@@ -217,7 +217,8 @@ def _zero_samples(params, ratio):
     return None
 
 
-def _plates(path, c3d, params, platforms, analog_labels, raw_units, length_m, markers, min_cop_force_N):
+def _plates(path, c3d, params, platforms, analog_labels, raw_units, length_m, markers, min_cop_force_N, *,
+            strict=True):
     """Force plates in SI; also returns {channel index: unit} for the plate moment channels.
 
     ``platforms`` are the plates in the file's units from :func:`_plates_in_file_units`.
@@ -227,7 +228,7 @@ def _plates(path, c3d, params, platforms, analog_labels, raw_units, length_m, ma
     rate = float(c3d["header"]["analogs"]["frame_rate"])
     zero_samples = _zero_samples(params, int(round(rate / c3d["header"]["points"]["frame_rate"])))
     force_unit = (_param(params, "FORCE_PLATFORM", "UNITS") or ["N"])[0]
-    force_factor = _factor(path, force_unit, _FORCE_TO_N, "FORCE_PLATFORM:UNITS", "n")
+    force_factor = _factor(path, force_unit, _FORCE_TO_N, "FORCE_PLATFORM:UNITS", "n", strict=strict)
     ezc3d_moment_factor = force_factor * length_m
     moment_unit = f"{force_unit}{(_param(params, 'POINT', 'UNITS') or ['mm'])[0]}"
     plates, moment_units = [], {}

@@ -41,9 +41,10 @@ def strip_subject_prefix(label, prefixes):
 
 
 
-def _points(path, c3d, params, layout):
+def _points(path, c3d, params, layout, *, strict=True):
+    """Markers and model outputs in SI: (markers, residuals, outputs, point labels, POINT:UNITS in m)."""
     labels = _strings(params, "POINT", "LABELS")
-    n_used = layout.n_points
+    n_used = int(c3d["data"]["points"].shape[1])  # ezc3d's count (POINT:USED), as the data arrays hold them
     if len(labels) < n_used:
         labels += [f"POINT{i + 1}" for i in range(len(labels), n_used)]
     labels = labels[:n_used]
@@ -52,11 +53,18 @@ def _points(path, c3d, params, layout):
     stripped = [strip_subject_prefix(lab, prefixes) for lab in labels]
     if len(set(stripped)) < len(stripped):  # several subjects: keep the original labels
         stripped = list(labels)
+    if len(set(stripped)) < len(stripped):  # a label used twice: the later ones get #<entry number>
+        seen = set()
+        for i, lab in enumerate(stripped):
+            stripped[i] = lab if lab not in seen else f"{lab}#{i + 1}"
+            seen.add(lab)
+        labels = [lab if lab == short else short for lab, short in zip(labels, stripped)]
     point_labels = dict(zip(stripped, labels))
 
     xyz = np.asarray(c3d["data"]["points"][:3], dtype=float)  # (3, n_points, n_frames)
     residual = np.asarray(c3d["data"]["meta_points"]["residuals"][0], dtype=float)
-    length = _factor(path, (_param(params, "POINT", "UNITS") or [None])[0], _LENGTH_TO_M, "POINT:UNITS", "mm")
+    length = _factor(path, (_param(params, "POINT", "UNITS") or [None])[0], _LENGTH_TO_M, "POINT:UNITS", "mm",
+                     strict=strict)
     kinds = {
         "angles": ("ANGLES", "ANGLE_UNITS", _ANGLE_TO_RAD, "deg"),
         "forces": ("FORCES", "FORCE_UNITS", _FORCE_TO_N, "n"),
@@ -72,7 +80,7 @@ def _points(path, c3d, params, layout):
         if unit is None:
             warnings.warn(f"{path}: POINT:{list_name} is set but POINT:{unit_name} is missing; "
                           f"assuming {default}.", GaitDataWarning, stacklevel=3)
-        factor = _factor(path, unit, table, f"POINT:{unit_name}", default)
+        factor = _factor(path, unit, table, f"POINT:{unit_name}", default, strict=strict)
         for lab in members:
             kind_of[lab] = (kind, factor)
     markers, residuals = {}, {}

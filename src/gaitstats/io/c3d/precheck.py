@@ -6,6 +6,7 @@ See ``docs/c3d-reader.md`` for why the pre-check exists and what it refuses.
 from __future__ import annotations
 
 import math
+import re
 import struct
 from dataclasses import dataclass
 from pathlib import Path
@@ -47,6 +48,20 @@ class C3DLayout:
         Smallest file size that holds every frame the header promises, bytes.
     header_events : tuple of (str, float)
         Header event-block labels and times (s from the start of the capture).
+    problems : tuple of str
+        Inconsistencies that make a value of the file doubtful for analysis (one
+        message each, naming the file, what was found and what ezc3d 1.7.2 does).
+        ``check_c3d_file(strict=True)`` refuses the first; :func:`read_c3d` with
+        ``strict=False`` reads the file as ezc3d does and warns.
+    risks : tuple of str
+        Why ezc3d 1.7.2 might crash or hang on the file (a parameter section that
+        does not chain to an end record, ANALOG:SCALE or OFFSET missing or shorter than
+        ANALOG:USED, an empty frame range, data shorter than the header says);
+        :func:`read_c3d` then tries ezc3d in a child process first and refuses the
+        file only if ezc3d fails there.
+    notes : tuple of str
+        Odd but harmless findings (a parameter absent whose value the header holds),
+        each with what was assumed; given as warnings.
     """
 
     processor: str
@@ -59,6 +74,9 @@ class C3DLayout:
     point_rate_hz: float
     expected_size_bytes: int
     header_events: tuple = ()
+    problems: tuple = ()
+    risks: tuple = ()
+    notes: tuple = ()
 
     @property
     def n_frames(self):
@@ -79,16 +97,25 @@ def _refuse(path, what):
     raise GaitDataError(f"{path}: {what}")
 
 
+class _NoEndRecord(GaitDataError):
+    """The parameter records chain cleanly up to the data section but no end record closes them."""
+
+
 def _record_name(raw, path, pos, stop):
-    """(name, group id, offset of the next-record word) of the record at ``pos``."""
+    """(name, group id, offset of the next-record word) of the record at ``pos``.
+
+    The name is kept as stored (ezc3d 1.7.2 looks names up exactly as stored).  Bytes
+    that are not text at all (control characters) mean the record is damaged; other
+    characters other than letters, digits and _ are only noted (:func:`_name_notes`).
+    """
     nchar, gid = struct.unpack_from("<bb", raw, pos)
     n = abs(nchar)
     name_bytes = raw[pos + 2 : pos + 2 + n]
-    if len(name_bytes) < n or not all(32 < b < 127 for b in name_bytes) or gid == 0:
+    if len(name_bytes) < n or any(b < 32 or b == 127 for b in name_bytes) or gid == 0:
         _refuse(path, f"corrupt parameter record at byte {pos}: expected a printable name and a "
                       f"non-zero group id, found name bytes {bytes(name_bytes)!r} and group id {gid}. "
                       "The parameter section is damaged; re-export the file.")
-    name = name_bytes.decode("ascii").upper()
+    name = name_bytes.decode("latin-1")
     off_pos = pos + 2 + n
     if off_pos + 2 > stop:
         _refuse(path, f"parameter record {name!r} at byte {pos} is cut off by the end of the "
@@ -127,15 +154,32 @@ def _parameter_record(raw, path, pos, name, body, limit):
     return dtype, dims, data_pos
 
 
-def _parse_parameters(raw, path, start, stop, processor):
-    """Walk the parameter records; return {(GROUP, PARAM): (type, dims, offset)}."""
+def _parse_parameters(raw, path, start, stop, processor, partial=None):
+    """Walk the parameter records; return {(GROUP, PARAM): (type, dims, offset)}.
+
+    When a record is damaged, GaitDataError is raised; ``partial`` (a dict), if given,
+    then holds the parameters read before it.
+    """
     groups, pending = {}, []
+    try:
+        _walk_records(raw, path, start, stop, groups, pending)
+    finally:
+        # A parameter whose group record is missing (TYPE-2.C3D has some) lands in a
+        # group without a name, as ezc3d does.
+        found = {(groups.get(gid, ""), name): (dtype, dims, data_pos)
+                 for gid, name, dtype, dims, data_pos in pending}
+        if partial is not None:
+            partial.update(found)
+    return found
+
+
+def _walk_records(raw, path, start, stop, groups, pending):
+    """Fill ``groups`` {id: name} and ``pending`` [(group id, name, type, dims, offset)]."""
     pos = start + 4
     while True:
         if pos + 2 > stop:
-            _refuse(path, f"parameter section runs past byte {stop} without an end record "
-                          "(expected a record with name length 0 or next-offset 0); the file is "
-                          "truncated or corrupt. Re-export it from the capture software.")
+            raise _NoEndRecord(f"{path}: parameter section runs past byte {stop} without an end record "
+                               "(expected a record with name length 0 or next-offset 0)")
         if raw[pos] == 0:
             break
         name, gid, off_pos = _record_name(raw, path, pos, stop)
@@ -153,9 +197,6 @@ def _parse_parameters(raw, path, start, stop, processor):
         if next_pos is None:
             break
         pos = next_pos
-    # A parameter whose group record is missing (TYPE-2.C3D has some) lands in a
-    # group without a name, as ezc3d does.
-    return {(groups.get(gid, ""), name): (dtype, dims, data_pos) for gid, name, dtype, dims, data_pos in pending}
 
 
 def _first_number(raw, params, key, processor):
@@ -200,13 +241,23 @@ def _check_analog_rate(path, raw, params, processor, n_analog_per_frame, a_used,
     expected = p_rate * ratio
     if a_rate is not None and math.isclose(a_rate, expected, rel_tol=1e-6, abs_tol=1e-6):
         return
-    header = (f"header: {n_analog_per_frame} analog samples per frame = {a_used} channels x {ratio}")
+    _refuse(path, _analog_rate_message(a_rate, p_rate, n_analog_per_frame, a_used, ratio))
+
+
+def _analog_rate_message(a_rate, p_rate, n_analog_per_frame, a_used, ratio):
+    """What is wrong with ANALOG:RATE, what was expected and which rate ezc3d 1.7.2 uses instead."""
+    header = f"header: {n_analog_per_frame} analog samples per frame = {a_used} channels x {ratio}"
     multiple = a_rate is not None and a_rate > 0 and math.isclose(a_rate / p_rate, round(a_rate / p_rate),
                                                                   rel_tol=0, abs_tol=1e-6)
-    what = ("disagrees with the header at" if multiple else "is not an integer multiple of")
-    _refuse(path, f"ANALOG:RATE {a_rate:g} Hz {what} POINT:RATE {p_rate:g} Hz ({header}); expected "
-                  f"ANALOG:RATE = {expected:g} Hz. Correct ANALOG:RATE (or the analog ratio) in the capture "
-                  "software and re-export the file.")
+    what = "disagrees with the header at" if multiple else "is not an integer multiple of"
+    used = ""
+    if a_rate is not None and a_rate > 0 and p_rate > 0:
+        per_frame = int(a_rate / p_rate)  # ezc3d 1.7.2 truncates, as static_cast<size_t> does
+        used = (f" ezc3d 1.7.2 follows ANALOG:RATE, rounded down to whole samples per frame: {per_frame} per "
+                f"frame, {per_frame * p_rate:g} Hz.")
+    return (f"ANALOG:RATE {a_rate:g} Hz {what} POINT:RATE {p_rate:g} Hz ({header}); expected ANALOG:RATE = "
+            f"{p_rate * ratio:g} Hz.{used} Correct ANALOG:RATE (or the analog ratio) in the capture software and "
+            "re-export the file.")
 
 
 def _check_plate_channels(path, raw, params, processor, a_used):
@@ -273,7 +324,7 @@ def _processor(path, raw):
 def _header(raw, processor):
     """The header words gaitstats uses, as a dict (frame numbers 1-based as stored)."""
     words = struct.unpack_from("<12H", raw, 0)
-    return {"pblock": raw[0], "n_points": words[1], "n_analog_per_frame": words[2],
+    return {"processor": processor, "pblock": raw[0], "n_points": words[1], "n_analog_per_frame": words[2],
             "first_frame": words[3], "last_frame": words[4], "scale": _floats(raw, 12, 1, processor)[0],
             "data_start": words[8], "rate": _floats(raw, 20, 1, processor)[0]}
 
@@ -288,56 +339,150 @@ def _header_events(raw, processor):
     return tuple((lab, float(t)) for lab, t in zip(labels, times))
 
 
+def _collect(problems, check, *args, risks=None):
+    """Run a check; a GaitDataError it raises becomes a problem (and a risk, given ``risks``); None is returned."""
+    try:
+        return check(*args)
+    except GaitDataError as exc:
+        problems.append(str(exc))
+        if risks is not None:
+            risks.append(str(exc))
+        return None
+
+
+#: Names made of these characters are taken as they are; the C3D format itself names
+#: parameters with upper-case A-Z, 0-9 and _, but Vicon Nexus, for one, writes mixed case.
+_PLAIN_NAME = re.compile(r"[A-Za-z0-9_]+")
+
+
+def _name_notes(path, params):
+    """One note listing the group and parameter names with characters other than letters, digits and _."""
+    odd = sorted({group for group, _ in params if group and not _PLAIN_NAME.fullmatch(group)}
+                 | {f"{group}:{name}" for group, name in params if not _PLAIN_NAME.fullmatch(name)})
+    if not odd:
+        return []
+    return [f"{path}: parameter names with characters other than letters, digits and _ (the C3D format "
+            f"names parameters with A-Z, 0-9 and _): {', '.join(repr(name) for name in odd)}; kept as "
+            "stored, as ezc3d 1.7.2 does."]
+
+
+def _point_notes(path, params, header):
+    """POINT parameters that are absent: what ezc3d 1.7.2 assumes instead (notes, not problems)."""
+    notes = []
+    if ("POINT", "RATE") not in params and ("POINT", "USED") not in params:
+        notes.append(f"{path}: POINT:RATE and POINT:USED are missing; ezc3d 1.7.2 then takes the frame rate to "
+                     f"be 0 Hz (the header says {header['rate']:g} Hz), so times are unknown.")
+    elif ("POINT", "RATE") not in params:
+        notes.append(f"{path}: POINT:RATE is missing; the header's frame rate {header['rate']:g} Hz is used "
+                     "(as ezc3d 1.7.2 does).")
+    if ("POINT", "SCALE") not in params:
+        notes.append(f"{path}: POINT:SCALE is missing; the header's scale {header['scale']:g} is used "
+                     f"({'floating-point' if header['scale'] < 0 else 'integer'} data).")
+    if ("POINT", "USED") not in params and header["n_points"] == 0:
+        notes.append(f"{path}: POINT:USED is missing; 0 points, as the header says.")
+    return notes
+
+
 def _check_points(path, raw, params, processor, header):
-    """POINT:USED, SCALE, RATE and DATA_START against the header; returns (POINT:SCALE, point rate Hz)."""
-    for key in [("POINT", "USED"), ("POINT", "RATE"), ("POINT", "SCALE")]:
-        if key not in params:
-            _refuse(path, f"parameter {':'.join(key)} is missing (expected in every C3D file); "
-                          "the parameter section is damaged or incomplete.")
+    """POINT:USED, RATE and DATA_START against the header; GaitDataError for the first disagreement."""
     p_used = _first_number(raw, params, ("POINT", "USED"), processor)
-    p_scale = _first_number(raw, params, ("POINT", "SCALE"), processor)
     p_rate = _first_number(raw, params, ("POINT", "RATE"), processor)
     p_start = _first_number(raw, params, ("POINT", "DATA_START"), processor)
+    if ("POINT", "USED") not in params and header["n_points"]:
+        _refuse(path, f"parameter POINT:USED is missing but the header says {header['n_points']} points per "
+                      "frame; ezc3d 1.7.2 then reads no points.")
     if p_used is not None and (p_used & 0xFFFF) != header["n_points"]:
         _refuse(path, f"header says {header['n_points']} points per frame but POINT:USED is {p_used}; "
-                      "the file is inconsistent.")
+                      "the file is inconsistent (ezc3d 1.7.2 follows POINT:USED).")
     if p_start is not None and (p_start & 0xFFFF) != header["data_start"]:
         _refuse(path, f"header says the data start at block {header['data_start']} but POINT:DATA_START is "
-                      f"{p_start}; the file is inconsistent.")
-    if not (p_rate and math.isfinite(p_rate) and p_rate > 0):
-        _refuse(path, f"POINT:RATE is {p_rate}; expected a positive frame rate in Hz.")
+                      f"{p_start}; the file is inconsistent (ezc3d 1.7.2 follows the header).")
+    if ("POINT", "RATE") in params and not (p_rate and math.isfinite(p_rate) and p_rate > 0):
+        _refuse(path, f"POINT:RATE is {p_rate}; expected a positive frame rate in Hz (the header says "
+                      f"{header['rate']:g} Hz).")
+    if p_rate and not math.isclose(p_rate, header["rate"], rel_tol=1e-4):
+        _refuse(path, f"POINT:RATE {p_rate:g} Hz disagrees with the header's frame rate {header['rate']:g} Hz "
+                      "(ezc3d 1.7.2 follows POINT:RATE); correct the rate and re-export the file.")
+
+
+def _check_frame_range(path, header):
     if header["last_frame"] < header["first_frame"]:
         _refuse(path, f"header frame range {header['first_frame']} to {header['last_frame']} is empty; expected "
                       "last frame >= first frame.")
-    return p_scale, p_rate
 
 
-def _check_analogs(path, raw, params, processor, n_analog_per_frame, p_rate):
-    """ANALOG parameters that ezc3d needs whenever the header announces analog samples."""
-    # ezc3d 1.7.2 segfaults when ANALOG:SCALE or ANALOG:OFFSET is missing.
+def _shadow_defaults(params):
+    """True when ezc3d 1.7.2 supplies SCALE 1 and OFFSET 0 itself (files with a SHADOW group)."""
+    return any(group == "SHADOW" for group, _ in params)
+
+
+def _analog_scale_findings(path, raw, params, processor, n_analog_per_frame):
+    """(problems, risks, notes) for ANALOG:SCALE/OFFSET without values although there are analog channels.
+
+    ezc3d 1.7.2 then indexes an empty vector (it segfaults, the child-process read finds
+    out), except in files with a SHADOW group, for which it assumes SCALE 1 and OFFSET 0.
+    """
     a_used = _first_number(raw, params, ("ANALOG", "USED"), processor)
-    for name in ("USED", "SCALE", "OFFSET", "GEN_SCALE", "RATE"):
-        if ("ANALOG", name) not in params:
-            _refuse(path, f"parameter ANALOG:{name} is missing, but the header says there are "
-                          f"{n_analog_per_frame} analog samples per frame; the parameter section is "
-                          "damaged (ezc3d 1.7.2 cannot read such a file safely).")
+    if not a_used or a_used <= 0:
+        return [], [], []
+    problems, risks, notes = [], [], []
     for name in ("SCALE", "OFFSET"):
+        dims = params.get(("ANALOG", name), (None, (0,), None))[1]
+        if ("ANALOG", name) in params and not (dims and int(np.prod(dims)) == 0):
+            continue
+        message = (f"{path}: parameter ANALOG:{name} is missing, but the header says there are "
+                   f"{n_analog_per_frame} analog samples per frame")
+        if _shadow_defaults(params):
+            notes.append(f"{message}; ezc3d 1.7.2 assumes {'1' if name == 'SCALE' else '0'} for every channel "
+                         "(files with a SHADOW group), and so does gaitstats.")
+            continue
+        problems.append(f"{message}; the analog channels cannot be scaled. The parameter section is damaged "
+                        "(ezc3d 1.7.2 may crash on such a file); re-export the file.")
+        risks.append(problems[-1])
+    return problems, risks, notes
+
+
+def _check_analog_values(path, raw, params, processor):
+    """ANALOG:SCALE and OFFSET must hold one value per channel (ezc3d reads past their end otherwise)."""
+    a_used = _first_number(raw, params, ("ANALOG", "USED"), processor)
+    for name in ("SCALE", "OFFSET"):
+        if ("ANALOG", name) not in params:
+            continue
         dims = params[("ANALOG", name)][1]
         n_values = int(np.prod(dims)) if dims else 1
         if a_used is not None and n_values < a_used:
             _refuse(path, f"ANALOG:{name} has {n_values} values for ANALOG:USED = {a_used} channels; "
-                          "expected one per channel. The parameter section is damaged.")
-    _check_analog_rate(path, raw, params, processor, n_analog_per_frame, a_used, p_rate)
-    _check_plate_channels(path, raw, params, processor, a_used)
+                          f"expected one per channel. Channels {n_values + 1}-{a_used} are read as NaN "
+                          "(ezc3d 1.7.2 reads past the end of the parameter for them).")
 
 
-def _expected_size(path, raw, header, float_storage):
+def _check_analogs(path, raw, params, processor, n_analog_per_frame, p_rate, findings):
+    """ANALOG:SCALE/OFFSET/RATE and FORCE_PLATFORM:CHANNEL against the header's analog samples per frame."""
+    problems, risks, notes = findings
+    scale_problems, scale_risks, scale_notes = _analog_scale_findings(path, raw, params, processor,
+                                                                      n_analog_per_frame)
+    problems += scale_problems
+    risks += scale_risks
+    notes += scale_notes
+    a_used = _first_number(raw, params, ("ANALOG", "USED"), processor)
+    _collect(problems, _check_analog_values, path, raw, params, processor, risks=risks)
+    if ("ANALOG", "USED") not in params or ("ANALOG", "RATE") not in params:
+        missing = [name for name in ("USED", "RATE") if ("ANALOG", name) not in params]
+        problems.append(f"{path}: ANALOG:{' and ANALOG:'.join(missing)} missing, but the header says there are "
+                        f"{n_analog_per_frame} analog samples per frame; ezc3d 1.7.2 then takes the analog rate "
+                        "to be 0 Hz and reads no analog channels, and neither does gaitstats.")
+        return
+    _collect(problems, _check_analog_rate, path, raw, params, processor, n_analog_per_frame, a_used, p_rate)
+    _collect(problems, _check_plate_channels, path, raw, params, processor, a_used)
+
+
+def _check_size(path, raw, header, float_storage):
     """Bytes needed by every frame the header promises; GaitDataError when the file is shorter."""
     n_points, n_analog = header["n_points"], header["n_analog_per_frame"]
     n_frames = header["last_frame"] - header["first_frame"] + 1
     bytes_per_frame = (4 * n_points + n_analog) * (4 if float_storage else 2)
     data_at = (header["data_start"] - 1) * _BLOCK
-    expected = data_at + n_frames * bytes_per_frame
+    expected = data_at + max(n_frames, 0) * bytes_per_frame
     if len(raw) < expected:
         _refuse(path, f"the file is truncated: {n_frames} frames of {n_points} points and "
                       f"{n_analog} analog samples ({'float' if float_storage else 'integer'}) "
@@ -347,50 +492,83 @@ def _expected_size(path, raw, header, float_storage):
     return expected
 
 
-def check_c3d_file(path):
+def _parameters(path, raw, header, findings):
+    """The parameter records (those before a damaged one) and whether the section was walked to its end."""
+    problems, risks, notes = findings
+    if header["data_start"] <= header["pblock"]:
+        _collect(problems, _refuse, path, f"the header puts the data section at block {header['data_start']}, "
+                 f"at or before the parameter section (block {header['pblock']}); the header is damaged.",
+                 risks=risks)
+    start = (header["pblock"] - 1) * _BLOCK
+    stop = min(len(raw), max(header["data_start"] - 1, header["pblock"]) * _BLOCK)
+    params = {}
+    try:
+        _parse_parameters(raw, path, start, stop, header["processor"], partial=params)
+    except _NoEndRecord as exc:
+        notes.append(f"{exc}; the records up to the data section are used.")
+        risks.append(str(exc))
+    except GaitDataError as exc:
+        problems.append(str(exc))
+        risks.append(str(exc))
+        return params, False
+    return params, True
+
+
+def _check_parameters(path, raw, params, header, findings):
+    """The checks of a parameter section walked to its end: POINT and ANALOG against the header."""
+    problems, _, notes = findings
+    processor = header["processor"]
+    notes += _point_notes(path, params, header) + _name_notes(path, params)
+    _collect(problems, _check_points, path, raw, params, processor, header)
+    if header["n_analog_per_frame"] > 0:
+        p_rate = _first_number(raw, params, ("POINT", "RATE"), processor) or header["rate"]
+        _check_analogs(path, raw, params, processor, header["n_analog_per_frame"], p_rate, findings)
+
+
+def check_c3d_file(path, *, strict=True):
     """Check the header and parameter section of a C3D file without ezc3d.
 
     Parameters
     ----------
     path : str or Path
         The C3D file.
+    strict : bool, optional
+        Refuse the first of :attr:`C3DLayout.problems` (inconsistent parameters, a
+        damaged parameter section, a truncated file).  False returns them instead.
 
     Returns
     -------
     C3DLayout
-        What the header and parameters say about the data section.
+        What the header and parameters say about the data section, with the problems,
+        risks and notes found.
 
     Raises
     ------
     GaitDataError
-        When the file is missing, empty, not a C3D file, uses SGI/MIPS byte order,
-        has a damaged parameter section, or is shorter than its header promises.
-        The message names the file, what was expected and what was found.
+        Always when the file is missing, empty, not a C3D file (no C3D key in the
+        header), or its processor type is not Intel or DEC (SGI/MIPS: ezc3d 1.7.2 cannot
+        read it); with ``strict``, also for the first problem.  The message names the
+        file, what was expected and what was found.
     """
     path = Path(path)
     raw = _read_file(path)
-    processor = _processor(path, raw)
-    header = _header(raw, processor)
-    if header["data_start"] <= header["pblock"]:
-        _refuse(path, f"the header puts the data section at block {header['data_start']}, at or before the "
-                      f"parameter section (block {header['pblock']}); the header is damaged.")
-    start = (header["pblock"] - 1) * _BLOCK
-    stop = min(len(raw), (header["data_start"] - 1) * _BLOCK)
-    params = _parse_parameters(raw, path, start, stop, processor)
-    p_scale, p_rate = _check_points(path, raw, params, processor, header)
-    if header["n_analog_per_frame"] > 0:
-        _check_analogs(path, raw, params, processor, header["n_analog_per_frame"], p_rate)
+    header = _header(raw, _processor(path, raw))
+    findings = problems, risks, notes = [], [], []
+    params, complete = _parameters(path, raw, header, findings)
+    if complete:
+        _check_parameters(path, raw, params, header, findings)
+    _collect(problems, _check_frame_range, path, header, risks=risks)
+    p_scale = _first_number(raw, params, ("POINT", "SCALE"), header["processor"])
     float_storage = (p_scale if p_scale is not None else header["scale"]) < 0
-    expected = _expected_size(path, raw, header, float_storage)
+    expected = _collect(problems, _check_size, path, raw, header, float_storage, risks=risks)
+    if strict and problems:
+        raise GaitDataError(problems[0])
     return C3DLayout(
-        processor=processor,
-        n_points=header["n_points"],
-        n_analog_per_frame=header["n_analog_per_frame"],
-        first_frame=header["first_frame"],
-        last_frame=header["last_frame"],
-        data_start_block=header["data_start"],
+        processor=header["processor"], n_points=header["n_points"], n_analog_per_frame=header["n_analog_per_frame"],
+        first_frame=header["first_frame"], last_frame=header["last_frame"], data_start_block=header["data_start"],
         float_storage=bool(float_storage),
-        point_rate_hz=float(p_rate),
-        expected_size_bytes=expected,
-        header_events=_header_events(raw, processor),
+        point_rate_hz=float(_first_number(raw, params, ("POINT", "RATE"), header["processor"]) or header["rate"]),
+        expected_size_bytes=expected if expected is not None else len(raw),
+        header_events=_header_events(raw, header["processor"]),
+        problems=tuple(problems), risks=tuple(risks), notes=tuple(notes),
     )

@@ -56,6 +56,11 @@ class C3DTrial:
         Unit vector of walking in the lab frame, None when it cannot be told.
     walking_direction_rule : str
         How ``walking_direction`` was found (docs/c3d-reader.md).
+    declared_plate_types : tuple of int
+        FORCE_PLATFORM:TYPE of the FORCE_PLATFORM:USED plates, as the file declares them
+        (also those that could not be computed and are missing from ``force_plates``).
+    warnings : tuple of str
+        Every warning given while reading (odd parameters, and what was assumed).
     """
 
     path: Path
@@ -76,21 +81,29 @@ class C3DTrial:
     processor: str
     walking_direction: np.ndarray | None
     walking_direction_rule: str
+    declared_plate_types: tuple = ()
+    warnings: tuple = field(default=(), repr=False)
 
     @property
     def analog_ratio(self):
-        """Analog samples per point frame."""
+        """Analog samples per point frame (0 when the file gives no point rate)."""
+        if not self.point_rate_hz > 0:
+            return 0
         return int(round(self.analog_rate_hz / self.point_rate_hz))
 
     @property
     def point_time_s(self):
-        """Capture time of each point frame, s; shape (n_frames,)."""
+        """Capture time of each point frame, s; shape (n_frames,); NaN when the file gives no rate."""
+        if not self.point_rate_hz > 0:
+            return np.full(self.n_frames, np.nan)
         return (self.first_frame - 1 + np.arange(self.n_frames)) / self.point_rate_hz
 
     @property
     def analog_time_s(self):
         """Capture time of each analog sample, s; shape (n_frames * analog_ratio,)."""
         n = self.n_frames * self.analog_ratio
+        if not self.analog_rate_hz > 0:
+            return np.full(n, np.nan)
         return ((self.first_frame - 1) * self.analog_ratio + np.arange(n)) / self.analog_rate_hz
 
     @property
