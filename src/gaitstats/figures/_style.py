@@ -54,9 +54,43 @@ def mean_sd_band(ax, x, mean, sd, *, color, label=None, alpha=0.2):
     ax.plot(x, mean, color=color, label=label)
 
 
+#: OpenType tables left out of the TrueType subsets embedded in a PDF (see :func:`_lean_pdf_font_subsets`).
+PDF_DROPPED_FONT_TABLES = ("GPOS", "GSUB", "GDEF", "MATH")
+
+
+@contextlib.contextmanager
+def _lean_pdf_font_subsets():
+    """Embed the (Type 42) font subsets of a PDF without their OpenType layout tables.
+
+    A PDF places every glyph where matplotlib put it; viewers never apply a font's
+    positioning or substitution tables, so embedding them changes nothing on the page,
+    while subsetting them is about a third of the time a figure takes to save
+    (``benchmarks/bench_figures.py``).  matplotlib has no option for it: its subsetting
+    builds ``fontTools.subset.Options`` itself, so the tables are added to the dropped
+    ones for the duration of one save, and put back afterwards.
+    """
+    from fontTools import subset
+
+    original = subset.Options.__init__
+
+    def lean(self, **kwargs):
+        original(self, **kwargs)
+        self.drop_tables = [*self.drop_tables, *PDF_DROPPED_FONT_TABLES]
+
+    subset.Options.__init__ = lean
+    try:
+        yield
+    finally:
+        subset.Options.__init__ = original
+
+
 def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
-    """Save a figure as vector PDF and 200-dpi PNG (deterministic PDF metadata)."""
-    with figure_style():
+    """Save a figure as vector PDF and 200-dpi PNG (deterministic PDF metadata).
+
+    Text in the PDF is TrueType (Type 42, ``pdf.fonttype``), as journals ask, embedded as
+    subsets without OpenType layout tables (:func:`_lean_pdf_font_subsets`).
+    """
+    with figure_style(), _lean_pdf_font_subsets():
         fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
         if png_path is not None:
             # the PNG keeps the layout solved for the PDF: solving it again costs ~0.3 s a figure
