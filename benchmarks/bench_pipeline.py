@@ -29,19 +29,26 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    script does nothing, run for 1 and for 11 jobs) whose difference / 10 is Snakemake's
    whole cost per script job; the null script also reports how long after its process
    started its first line ran (interpreter + Snakemake preamble).
-2. ``incremental``: after the cold run, one brace subject is copied under a new id
+2. ``versus_script``: the same analysis as one plain Python process on one core
+   (``benchmarks/single_process.py``: every subject, study, figure and provenance record
+   with gaitstats' own functions) on a fresh copy of the same raw folder.  Workflow wall /
+   script wall [<= 0.6] and workflow CPU / script CPU [<= 1.3]; the two ``results/`` must
+   hold byte-identical products (``compare_results.py``); per-figure times of the script.
+3. ``incremental``: after the cold run, one brace subject is copied under a new id
    (``subject.yaml`` ``id`` edited) and the workflow re-run; the jobs that ran (from the
    log) are listed and checked against what may run (that subject's validation and
    per-trial jobs, and the brace group jobs: study metrics, stats, the brace figure, the
-   methods/provenance record, ``all``).  Wall time / cold wall time [<= 0.25].
-3. ``scaling``: brace-only raw folders written by
+   methods/provenance record, ``all``).  Wall time / cold wall time [<= 0.25], and
+   against that subject's own steps in one process (``single_process.py --subject``):
+   [<= 2 x that + 3 s].
+4. ``scaling``: brace-only raw folders written by
    ``gaitstats.simulate.brace.write_brace_study(..., walking_s=60)`` for N participants
    (10, 30, 100; ``--quick``: 3, 6, 12), run cold with ``--cores 2``.  Wall time of the
    largest over the smallest [<= N ratio, i.e. at most linear], and the peak memory of
    any one job at each N [flat: largest / smallest <= 1.5].
-4. ``cores``: the cold run with ``--cores 1`` on another fresh copy; speed-up =
+5. ``cores``: the cold run with ``--cores 1`` on another fresh copy; speed-up =
    wall(1) / wall(2) [>= 1.7].
-5. ``kantz``: the JSON of ``benchmarks/bench_kantz.py`` (``--quick``: N = 1e3, 1e4).
+6. ``kantz``: the JSON of ``benchmarks/bench_kantz.py`` (``--quick``: N = 1e3, 1e4).
 
 Per-job memory and time: Snakemake 9 has no ``--stats``, and ``benchmark:`` /
 ``--benchmark-extended`` need the directive in the rules, so a thread samples the
@@ -86,7 +93,10 @@ DEMO_RAW = ROOT / "raw"
 TINY_RAW = ROOT / "tests" / "data" / "raw"
 PYTHON = Path(sys.executable)
 SNAKEMAKE = PYTHON.with_name("snakemake")
-GOALS = {"cold_over_floor": 5.0, "incremental_over_cold": 0.25, "cores_speedup": 1.7, "job_peak_rss_growth": 1.5}
+GOALS = {"cold_over_floor": 5.0, "incremental_over_cold": 0.25, "cores_speedup": 1.7, "job_peak_rss_growth": 1.5,
+         # issue #19: the workflow against one plain process doing the same (benchmarks/single_process.py)
+         "cold_wall_over_script": 0.6, "cold_cpu_over_script": 1.3,
+         "incremental_over_subject_script_factor": 2.0, "incremental_over_subject_script_plus_s": 3.0}
 SCRIPT_RE = re.compile(r"\.snakemake/scripts/tmp[^/.]+\.(\w+)\.py")
 
 
@@ -470,6 +480,45 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
     return result
 
 
+# --------------------------------------------------------------------------- single process
+
+def single_process(work: Path, raw: Path, opts, *, subject: str | None = None) -> dict:
+    """benchmarks/single_process.py in a fresh copy of the project with ``raw``: wall, CPU, phases, figures."""
+    copy_workflow(work, raw, all_cycles=opts.quick)
+    env = dict(os.environ, MPLBACKEND="Agg")
+    cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    proc = subprocess.run([str(PYTHON), str(ROOT / "benchmarks" / "single_process.py"),
+                           *(["--subject", subject] if subject else [])],
+                          cwd=work, env=env, capture_output=True, text=True, timeout=opts.timeout_s)
+    wall = time.perf_counter() - start
+    cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise RuntimeError(f"single_process.py in {work} exited {proc.returncode}: {proc.stderr[-2000:]}")
+    detail = json.loads(proc.stdout.splitlines()[-1])
+    return {"wall_s": round(wall, 2),
+            "cpu_s": round((cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime), 2),
+            "phases": detail["phases"], "figures_s": detail["figures_s"],
+            "median_figure_s": round(statistics.median(detail["figures_s"].values()), 3) if detail["figures_s"] else None}
+
+
+def versus_script(base: Path, raw: Path, cold_run: dict, opts) -> dict:
+    """The cold workflow run against one process doing the same; the products must be byte-identical."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from compare_results import compare
+
+    script = single_process(base / "script", raw, opts)
+    same = compare(base / "cold_2" / "results", base / "script" / "results")
+    wall_ratio, cpu_ratio = cold_run["wall_s"] / script["wall_s"], cold_run["cpu_s"] / script["cpu_s"]
+    return {"script": script, "workflow_wall_s": round(cold_run["wall_s"], 2), "workflow_cpu_s": round(cold_run["cpu_s"], 2),
+            "wall_over_script": round(wall_ratio, 3), "cpu_over_script": round(cpu_ratio, 3),
+            "goal_wall": GOALS["cold_wall_over_script"], "goal_cpu": GOALS["cold_cpu_over_script"],
+            "meets_goal": wall_ratio <= GOALS["cold_wall_over_script"] and cpu_ratio <= GOALS["cold_cpu_over_script"],
+            "products_identical": not (same["different"] or same["only_old"] or same["only_new"]),
+            "products_compared": len(same["identical"]) + len(same["different"]),
+            "products_different": same["different"] + same["only_old"] + same["only_new"]}
+
+
 # --------------------------------------------------------------------------- incremental
 
 def add_subject(raw: Path, source: str, new_id: str) -> None:
@@ -491,7 +540,12 @@ def incremental(work: Path, cold_run: dict, opts) -> dict:
     unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)
     ratio = run["wall_s"] / cold_run["wall_s"]
+    alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
+    bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
+             + GOALS["incremental_over_subject_script_plus_s"])
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
+            "subject_single_process_wall_s": alone["wall_s"],
+            "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": run["wall_s"] <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
             "meets_goal": ratio <= GOALS["incremental_over_cold"] and not unexpected,
@@ -506,8 +560,8 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="tiny data (tests/data/raw), scaling 3/6/12")
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     parser.add_argument("--scaling", type=int, nargs="*", help="participant counts (default 10 30 100; quick 3 6 12)")
-    parser.add_argument("--skip", nargs="*", default=[], choices=["cold", "incremental", "cores", "scaling", "kantz"],
-                        help="sections to leave out (incremental needs cold; cores needs cold)")
+    parser.add_argument("--skip", nargs="*", default=[], choices=["cold", "script", "incremental", "cores", "scaling", "kantz"],
+                        help="sections to leave out (script, incremental and cores need cold)")
     parser.add_argument("--work", type=Path, help="folder for the run copies (default: a new temporary folder)")
     parser.add_argument("--keep", action="store_true", help="keep the work folder")
     parser.add_argument("--sample-s", type=float, default=0.05, help="process sampling interval, s")
@@ -564,6 +618,9 @@ def main() -> None:
                 "note": "lower bound: lazy imports inside the functions (scipy.signal in filter_trial, "
                         "ezc3d, matplotlib) come on top",
             }
+            if "script" not in opts.skip:
+                progress("the same analysis in one process (single_process.py)")
+                doc["versus_script"] = versus_script(base, raw, cold_run, opts)
             if "incremental" not in opts.skip:
                 progress("incremental run")
                 doc["incremental"] = incremental(base / "cold_2", cold_run, opts)

@@ -4,11 +4,9 @@ Importing the package has no side effects: no file access, no network and no
 Matplotlib settings.  The science lives in the sub-modules; see ``README.md``.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("gaitstats")
-except PackageNotFoundError:  # running from a source tree that was not installed
-    __version__ = "0.0.0+unknown"
+#: The package version (pyproject.toml reads it from here).  A literal, not
+#: ``importlib.metadata``: every workflow job imports the package, and that lookup costs
+#: a tenth of a second per process.
+__version__ = "0.1.0"
 
 __all__ = ["__version__"]
