@@ -79,3 +79,22 @@ studies:
     stats_metrics: [migration_norm, force_top_norm, force_bottom_norm]
     conditions:
       brace: {type: string, levels: [Control, SA, PPC, PSC]}
+
+plausibility:                                # bands [low, high]: unit, sign and plumbing mistakes stop the trial
+  joint_angle_rad: {ankle: [-1.95, 1.70], knee: [-1.92, 3.14]}        # Schwartz 2008 peaks +- their span
+  joint_velocity_rad_s: [-20.0, 20.0]                                 # 2 x the steepest Schwartz slope at a 0.7-s stride
+  joint_moment_Nm_per_kg: {ankle: [-2.65, 4.25], knee: [-3.0, 3.45]}
+  joint_power_W_per_kg: {ankle: [-7.7, 12.25], knee: [-9.4, 7.9]}
+  grf_peak_BW: [0.3, 3.55]                                            # largest force of each loaded belt / plate
+  plate_body_weight_ratio: [0.85, 1.15]                               # treadmill: mean total force / (mass_kg g)
+  strap_force_N: [-10.0, 500.0]
+  strap_fit_force_ratio: [0.5, 2.0]                                   # first 2 s of the strap log / brace_f0_*_N
+  migration_mm: [1.0, 60.0]                                           # or exactly 0
+  mass_kg: [20.0, 250.0]
+  height_m: [1.0, 2.3]
+  bmi_kg_per_m2: [16.0, 40.0]
+  flat_run_max_s: 5.0                                                 # longest run of one repeated value, s
+  velocity_scale: [0.8, 1.25]                                         # logged velocity / d(logged angle)/dt
+  angle_scale: [0.6, 1.6]                                             # C3D marker ankle angle / controller angle
+  angle_bias_max_rad: 0.35
+  n_cycles_tolerance: 2                                               # cycles found vs n_cycles_expected (warning)

@@ -182,6 +182,161 @@ properties:
               description: "Scale each toe-off axis by the SD of its continuous signal over the analysed cycles (sd) or use rad and rad/s (raw)."}
       fit_window: {type: [array, "null"], items: {type: integer, minimum: 0}, minItems: 2, maxItems: 2, default: null,
                    description: "Pair indices [a, b] (inclusive) of the ln d_k fit; null: all pairs."}
+  plausibility:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: >-
+      Plausible bands [low, high] of each quantity (docs/raw-data.md, "Plausibility checks"): a value outside
+      its band stops the trial with a line naming the file, the column, the value, the band and the likely
+      cause (x57.3: degrees; x1000: kN or mm; /2.2: pounds; /9.81: kgf; negative: sign). The bands come from
+      Schwartz et al. 2008 (368 children, five speeds: the individual extremes of the ANOVA sheet, else the
+      curves' mean +- 1 SD) widened by their own span on each side, so that adult, slow and prosthetic gait fit
+      and a unit factor of 2.2 or more does not; they catch unit, sign and plumbing mistakes, not unusual gait.
+    properties:
+      joint_angle_rad:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Joint angle, rad (ankle dorsiflexion +, knee flexion +)."
+        properties:
+          ankle: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-1.95, 1.70],
+                  description: "Ankle angle band, rad (-112 to 97 deg; Schwartz peaks -42 to 28 deg +- 70 deg)."}
+          knee: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-1.92, 3.14],
+                 description: "Knee angle band, rad (-110 to 180 deg; Schwartz peaks -14 to 83 deg +- 97 deg)."}
+      joint_velocity_rad_s:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [-20.0, 20.0]
+        description: >-
+          Joint angular velocity band, rad/s: twice the steepest slope of the Schwartz ankle and knee
+          mean +- 1 SD curves (3.7 deg per % of the cycle) at a 0.7-s stride (9 rad/s).
+      joint_moment_Nm_per_kg:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Internal joint moment per kg of body mass, N.m/kg (plantarflexor / extensor +)."
+        properties:
+          ankle: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-2.65, 4.25],
+                  description: "Ankle band, N.m/kg (Schwartz -0.33 to 1.96 +- 2.29)."}
+          knee: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-3.0, 3.45],
+                 description: "Knee band, N.m/kg (Schwartz -0.85 to 1.29 +- 2.14)."}
+      joint_power_W_per_kg:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Joint power per kg of body mass, W/kg (generated +)."
+        properties:
+          ankle: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-7.7, 12.25],
+                  description: "Ankle band, W/kg (Schwartz -1.05 to 5.59 +- 6.64)."}
+          knee: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-9.4, 7.9],
+                 description: "Knee band, W/kg (Schwartz -3.64 to 2.11 +- 5.75)."}
+      grf_peak_BW:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.3, 3.55]
+        description: >-
+          Largest vertical force of each belt or plate that is stepped on, body weights (mass_kg x g):
+          Schwartz first vertical peaks 0.48 to 2.01 BW, +- their span 1.53 (lower end floored at 0.3).
+      plate_body_weight_ratio:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.85, 1.15]
+        description: >-
+          Treadmill (or plates loaded throughout): mean total vertical force / (mass_kg x g). Over whole
+          strides it is 1 (no net vertical acceleration); partial strides at the ends and a 10-deg slope
+          (cos = 0.985) move it by a few %.
+      strap_force_N:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [-10.0, 500.0]
+        description: >-
+          Brace strap force, N: a strap pulls, so not below the sensor's noise (-10 N); thesis ch. 5 peaks
+          stay below 100 N, so 500 N is a fivefold margin (an ADC maximum such as 1023 is outside it).
+      strap_fit_force_ratio:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.5, 2.0]
+        description: >-
+          Median strap force of the first 2 s of the log / the fit force measured after donning
+          (measurements.brace_f0_top_N / _bottom_N): the same sensor at rest, so near 1 (kgf gives 0.1).
+      migration_mm:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [1.0, 60.0]
+        description: >-
+          Brace migration after the trial, mm (0 is also accepted: no migration). Below 1 mm is below the
+          resolution of the measurement (a value in cm); above 60 mm the brace has left the knee.
+      mass_kg:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [20.0, 250.0]
+        description: "Body mass of an adult or adolescent gait-lab subject, kg."
+      height_m:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [1.0, 2.3]
+        description: "Body height, m."
+      bmi_kg_per_m2:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [16.0, 40.0]
+        description: >-
+          mass_kg / height_m^2, kg/m^2: WHO adult classes from severe thinness (< 16) to class III obesity
+          (>= 40), the usual exclusion limits of gait studies; a mass in pounds gives 2.2 times the BMI.
+      flat_run_max_s:
+        type: number
+        exclusiveMinimum: 0
+        default: 5.0
+        description: >-
+          Longest run of one repeated value accepted in a measured signal (angles, velocities, torques,
+          belt forces, strap forces), s: a sensor stuck, clipped at a constant or unplugged.
+      velocity_scale:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.8, 1.25]
+        description: >-
+          Logged angular velocity / time derivative of the logged angle (least-squares slope): 1 when
+          both are in the same unit and sign (deg/s gives 57.3, a flipped sign -1).
+      angle_scale:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.6, 1.6]
+        description: >-
+          C3D marker ankle angle / controller ankle angle (least-squares slope at the clock offset):
+          marker and encoder angles differ by a few tens of %; degrees give 1/57.3, opposite signs -1.
+      angle_bias_max_rad:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.35
+        description: "Largest accepted constant difference between the C3D and the controller ankle angle, rad (20 deg)."
+      n_cycles_tolerance:
+        type: integer
+        minimum: 0
+        default: 2
+        description: "Cycles found may differ from measurements.n_cycles_expected by this many without a warning."
   healthy_reference:
     type: [string, "null"]
     default: null
