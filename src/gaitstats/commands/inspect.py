@@ -127,7 +127,8 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
     dict
         Keys ``file, kind, processor, point_rate_hz, analog_rate_hz, n_frames,
         first_frame, start_time_s, n_points, n_analog_channels, declared_plate_types,
-        manufacturer, subjects, markers, model_outputs, analog_channels, force_plates,
+        manufacturer, subjects, markers, model_outputs, model_output_units, body_mass_kg,
+        analog_channels, force_plates,
         walking_direction, detected_events, events, warnings``.  The file is read as
         ezc3d 1.7.2 reads it (``read_c3d(strict=False)``): ``warnings`` lists each odd
         parameter, what was found and what was assumed.
@@ -205,6 +206,8 @@ def _summary(trial, plate_summaries):
         "subjects": list(trial.subjects),
         "markers": list(trial.markers),
         "model_outputs": {kind: list(values) for kind, values in trial.model_outputs.items()},
+        "model_output_units": dict(trial.model_output_units),
+        "body_mass_kg": trial.body_mass_kg,
         "analog_channels": [{"label": k, "unit": trial.analog_units[k]} for k in trial.analogs],
         "force_plates": plates,
         "walking_direction": {"vector": direction, "rule": trial.walking_direction_rule},

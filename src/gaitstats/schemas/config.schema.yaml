@@ -104,6 +104,31 @@ properties:
       scale: {$ref: "#/$defs/scale", default: {}}
       saturation_min_s: {type: number, exclusiveMinimum: 0, default: 0.5,
                          description: "Time at the sensor maximum that counts as saturation, s."}
+  c3d:
+    description: "C3D files (the reader's settings)."
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      model_outputs_per_kg:
+        enum: [auto, true, false]
+        default: auto
+        description: >-
+          Whether the moment and power model outputs are per kg of body mass. Plug-in Gait, pyCGM2 and
+          Nexus write N.mm/kg and W/kg while POINT:MOMENT_UNITS / POWER_UNITS say Nmm / W; auto reads
+          them per kg unless a value is too large to be (docs/raw-data.md, gaitstats.io.c3d.model_outputs).
+  model_outputs:
+    description: "Which C3D model outputs are the joint angles, moments and powers."
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      label_suffix:
+        type: string
+        default: ""
+        description: >-
+          Suffix of the model's labels: "" for Plug-in Gait (LAnkleAngles, LAnkleMoment, LAnklePower),
+          "_CGM_2.4" for pyCGM2's CGM 2.4 outputs (LAnkleAngles_CGM_2.4).
   alignment:
     type: object
     default: {}

@@ -25,7 +25,8 @@ FILTER_KINDS = ("kinematics", "kinetics", "grf", "brace_force")
 def filter_kind(column: str) -> str | None:
     """Return which cut-off of config ``filter`` a signal column gets, or None for none.
 
-    Joint angles and velocities are ``kinematics``, joint moments ``kinetics``, per-foot
+    Joint angles and velocities are ``kinematics``, joint moments (and a joint power read
+    from a file, e.g. a C3D model output) ``kinetics``, per-foot
     forces (``prosthetic_*_N``, ``intact_*_N``) ``grf`` and strap forces ``brace_force``
     (thesis ch. 4: 20 Hz; ch. 5: 10 Hz).  Controller parameters (stiffness, damping,
     reference angle), phase, state and sensor columns are exact values: not filtered.
@@ -37,7 +38,7 @@ def filter_kind(column: str) -> str | None:
     """
     if column.endswith(("_angle_rad", "_velocity_rad_s")) and "ref_angle" not in column:
         return "kinematics"
-    if column.endswith("_moment_Nm"):
+    if column.endswith(("_moment_Nm", "_power_W")):
         return "kinetics"
     if column.endswith("_N") and column.startswith(("prosthetic_", "intact_")):
         return "grf"

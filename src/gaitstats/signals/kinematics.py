@@ -38,6 +38,8 @@ __all__ = [
     "ankle_angle_from_c3d",
     "sagittal_ankle_angle_rad",
     "sagittal_basis",
+    "BODY_MASS_TOLERANCE_PCT",
+    "model_output_body_mass_kg",
     "sagittal_model_outputs",
 ]
 
@@ -175,28 +177,65 @@ def ankle_angle_from_c3d(c3d, side: str) -> tuple[np.ndarray, np.ndarray]:
 _MODEL_JOINTS = (("ankle", "Ankle"), ("knee", "Knee"))
 
 
-def sagittal_model_outputs(c3d, side: str) -> pd.DataFrame:
-    """Sagittal angles, velocities and moments of one leg from a C3D file's model outputs.
+#: Largest accepted difference between PROCESSING:Bodymass and the subject's mass_kg, %.
+BODY_MASS_TOLERANCE_PCT = 2.0
+
+
+def model_output_body_mass_kg(c3d, subject_mass_kg: float | None) -> float | None:
+    """The mass the per-kg model outputs of a file were divided by, kg.
+
+    ``PROCESSING:Bodymass`` when the file has it (Nexus divided by that), else the
+    subject's ``mass_kg``.  A :class:`~gaitstats.errors.GaitDataWarning` names both when
+    they differ by more than :data:`BODY_MASS_TOLERANCE_PCT`.
+    """
+    import warnings
+
+    from gaitstats.errors import GaitDataWarning
+
+    file_mass = getattr(c3d, "body_mass_kg", None)
+    if file_mass is None:
+        return subject_mass_kg
+    if subject_mass_kg and abs(file_mass - subject_mass_kg) > BODY_MASS_TOLERANCE_PCT / 100 * subject_mass_kg:
+        warnings.warn(f"{c3d.path}: PROCESSING:Bodymass is {file_mass:.2f} kg but subject.yaml says mass_kg "
+                      f"{subject_mass_kg:g} kg ({100 * (file_mass / subject_mass_kg - 1):+.1f} %); the model "
+                      "outputs are per kg of the file's mass, so it is used to undo that; per-kg results use "
+                      "mass_kg.", GaitDataWarning, stacklevel=2)
+    return file_mass
+
+
+def sagittal_model_outputs(c3d, side: str, *, body_mass_kg: float | None = None,
+                           label_suffix: str = "") -> pd.DataFrame:
+    """Sagittal angles, velocities, moments and powers of one leg from a C3D file's model outputs.
 
     Parameters
     ----------
     c3d : gaitstats.io.c3d.C3DTrial
         Uses ``model_outputs`` (``<S>AnkleAngles``, ``<S>KneeAngles``, ``<S>AnkleMoment``,
-        ``<S>KneeMoment``; first component = sagittal) and ``point_time_s``.
+        ``<S>KneeMoment``: first component = sagittal; ``<S>AnklePower``, ``<S>KneePower``:
+        the total joint power is the third component, as Plug-in Gait writes it),
+        ``model_output_units`` and ``point_time_s``.
     side : {"left", "right"}
         Which leg (``S`` = ``L`` or ``R``).
+    body_mass_kg : float, optional
+        The mass that per-kg moments and powers were divided by
+        (:func:`model_output_body_mass_kg`); needed when the file's are per kg.
+    label_suffix : str, optional
+        Suffix of the model's labels, e.g. ``"_CGM_2.4"`` for pyCGM2's ``LAnkleAngles_CGM_2.4``
+        (config ``model_outputs.label_suffix``; Plug-in Gait's labels have none).
 
     Returns
     -------
     DataFrame
         ``time_s`` and, per joint whose angles are present, ``<joint>_angle_rad``,
         ``<joint>_velocity_rad_s`` (central differences of the angle) and, when present,
-        ``<joint>_moment_Nm``.
+        ``<joint>_moment_Nm`` and ``<joint>_power_W``, absolute (per-kg values times
+        ``body_mass_kg``).
 
     Raises
     ------
     GaitDataError
-        If ``side`` is not left or right, or the file has no ankle angles for that side.
+        If ``side`` is not left or right, the file has no ankle angles for that side, or
+        its moments or powers are per kg and no body mass is given.
     """
     if side not in ("left", "right"):
         raise GaitDataError(f"{c3d.path}: the side of the model outputs must be 'left' or 'right'; found {side!r}.")
@@ -204,19 +243,36 @@ def sagittal_model_outputs(c3d, side: str) -> pd.DataFrame:
     outputs = c3d.model_outputs
     time = c3d.point_time_s
     columns = {"time_s": time}
+    scale = {kind: _absolute_scale(c3d, kind, body_mass_kg) for kind in ("moments", "powers")}
     for joint, label in _MODEL_JOINTS:
-        angle = outputs.get("angles", {}).get(f"{prefix}{label}Angles")
-        moment = outputs.get("moments", {}).get(f"{prefix}{label}Moment")
+        angle = outputs.get("angles", {}).get(f"{prefix}{label}Angles{label_suffix}")
+        moment = outputs.get("moments", {}).get(f"{prefix}{label}Moment{label_suffix}")
+        power = outputs.get("powers", {}).get(f"{prefix}{label}Power{label_suffix}")
         if angle is None:
             continue
         theta = np.asarray(angle, dtype=float)[:, 0]
         columns[f"{joint}_angle_rad"] = theta
         columns[f"{joint}_velocity_rad_s"] = np.gradient(theta, time)
         if moment is not None:
-            columns[f"{joint}_moment_Nm"] = np.asarray(moment, dtype=float)[:, 0]
+            columns[f"{joint}_moment_Nm"] = np.asarray(moment, dtype=float)[:, 0] * scale["moments"]
+        if power is not None:
+            columns[f"{joint}_power_W"] = np.asarray(power, dtype=float)[:, 2] * scale["powers"]
     if "ankle_angle_rad" not in columns:
         raise GaitDataError(
-            f"{c3d.path}: no {prefix}AnkleAngles model output (POINT:ANGLES) for the {side} side; "
+            f"{c3d.path}: no {prefix}AnkleAngles{label_suffix} model output (POINT:ANGLES) for the {side} side; "
             f"found angles {sorted(outputs.get('angles', {}))}."
         )
     return pd.DataFrame(columns)
+
+
+def _absolute_scale(c3d, kind: str, body_mass_kg: float | None) -> float:
+    """Factor from the file's moments or powers to N·m or W: the body mass when they are per kg."""
+    unit = getattr(c3d, "model_output_units", {}).get(kind, "")
+    if not unit.endswith("/kg"):
+        return 1.0
+    if not body_mass_kg or not body_mass_kg > 0:
+        raise GaitDataError(
+            f"{c3d.path}: the {kind} model outputs are per kg ({unit}) but the file has no PROCESSING:Bodymass "
+            "and no body mass was given; set mass_kg in subject.yaml."
+        )
+    return float(body_mass_kg)

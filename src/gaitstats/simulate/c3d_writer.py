@@ -113,6 +113,7 @@ def write_c3d(
     extra_analogs: dict,
     events: list,
     subject: str,
+    body_mass_kg: float | None = None,
 ) -> None:
     """Write one trial to ``path`` as C3D (Intel byte order, floating point).
 
@@ -130,7 +131,8 @@ def write_c3d(
         Marker trajectories, mm.
     model_outputs : dict or None
         ``{'ANGLES': {label: ndarray (n_frames, 3)}, 'MOMENTS': {...}, 'POWERS': {...}}``,
-        deg, N*mm, W.
+        deg, N*mm/kg, W/kg (per kg of body mass, as Plug-in Gait writes them; the unit
+        parameters say Nmm and W, as Nexus's do).
     plate_channels : list of ndarray, each shape (6, n_frames * ratio)
         Per plate, the channels of :func:`plate_analog_channels` plus any offset or noise.
     extra_analogs : dict of str to (ndarray (n_frames * ratio,), str)
@@ -139,6 +141,8 @@ def write_c3d(
         (context, label, time in s from the capture start).
     subject : str
         Subject name for EVENT:SUBJECTS and SUBJECTS:NAMES.
+    body_mass_kg : float, optional
+        Written as PROCESSING:Bodymass (the mass the model outputs are divided by), kg.
     """
     ratio = int(round(analog_rate_hz / point_rate_hz))
     c3d = ezc3d.c3d()
@@ -150,6 +154,8 @@ def write_c3d(
     _set_force_platforms(c3d, n_plates=len(plate_channels))
     _set_events(c3d, events, subject=subject)
     _set_trial(c3d, point_rate_hz=point_rate_hz, first_frame=first_frame, n_frames=n_frames, subject=subject)
+    if body_mass_kg is not None:
+        c3d.add_parameter("PROCESSING", "Bodymass", np.array([float(body_mass_kg)]))
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -1041,7 +1041,7 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
             "markers_mm": _markers(spec, time_point, joints.ankle, joints.knee, joints.hip, joints.other, side_p),
             "model_outputs": model, "plate_channels": [_plate_channels(belts[belt], belt) for belt in (1, 2)],
             "extra_analogs": extra, "events": _c3d_events(feet, side_p, data_start=data_start, n_frames=n_frames),
-            "truth": model_truth,
+            "body_mass_kg": mass if model is not None else None, "truth": model_truth,
         }
     return treadmill, c3d
 
@@ -1249,7 +1249,8 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
     Returns
     -------
     model : dict
-        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm, W.
+        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm/kg, W/kg
+        (the Vicon convention: per kg of body mass, total power in the third component).
     truth : dict
         Per complete cycle the heel strike (s), peak ankle power (W/kg) and peak dorsiflexion (deg).
     """
@@ -1278,12 +1279,15 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
     def vec(x, total=False):
         return np.round(np.column_stack([x, zeros, x if total else zeros]), 4)
 
+    # as Plug-in Gait / Nexus write them: moments in N*mm per kg and powers in W per kg
+    # (while POINT:MOMENT_UNITS / POWER_UNITS say Nmm / W), total power in the third component
     model = {
         "ANGLES": {f"{prefix}AnkleAngles": vec(np.rad2deg(ankle_angle)),
                    f"{prefix}KneeAngles": vec(np.rad2deg(knee_angle))},
-        "MOMENTS": {f"{prefix}AnkleMoment": vec(ankle_moment * _MM_PER_M),
-                    f"{prefix}KneeMoment": vec(knee_moment * _MM_PER_M)},
-        "POWERS": {f"{prefix}AnklePower": vec(ankle_power, True), f"{prefix}KneePower": vec(knee_power, True)},
+        "MOMENTS": {f"{prefix}AnkleMoment": vec(ankle_moment * _MM_PER_M / mass),
+                    f"{prefix}KneeMoment": vec(knee_moment * _MM_PER_M / mass)},
+        "POWERS": {f"{prefix}AnklePower": vec(ankle_power / mass, True),
+                   f"{prefix}KneePower": vec(knee_power / mass, True)},
     }
     cycles = []
     for strike, off, _contact, _ in events:

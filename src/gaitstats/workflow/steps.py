@@ -184,17 +184,21 @@ def _device_side(subject: Subject, trial: Trial) -> str:
     return subject.device_side
 
 
-def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict) -> pd.DataFrame:
+def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config: Mapping) -> pd.DataFrame:
     """The joint signals of the trial: the controller log's, else the C3D model outputs of the device side."""
-    from gaitstats.signals.kinematics import sagittal_model_outputs
+    from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
 
     if log is not None:
         report["rate_hz"] = float(log.rate_hz_measured)
         report["joints"] = list(log.joints)
         return log.signals()
-    signals = sagittal_model_outputs(c3d, _device_side(subject, trial))
+    signals = sagittal_model_outputs(c3d, _device_side(subject, trial),
+                                     body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
+                                     label_suffix=config["model_outputs"]["label_suffix"])
     report["rate_hz"] = float(c3d.point_rate_hz)
     report["joints"] = [j for j in _JOINTS if f"{j}_angle_rad" in signals]
+    report["model_outputs"] = {"units": dict(c3d.model_output_units), "body_mass_kg_in_file": c3d.body_mass_kg,
+                               "power": "file" if any(c.endswith("_power_W") for c in signals) else "moment x velocity"}
     return signals
 
 
@@ -298,7 +302,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     if report["kind"] == "brace":
         return _ingest_brace(read, report)
     log, c3d, grf = _gait_sources(trial, read, config)
-    signals = _joint_signals(subject, trial, log, c3d, report)
+    signals = _joint_signals(subject, trial, log, c3d, report, config)
     if grf is None:
         report.update(clock="controller", prosthetic_belt=None, time_offset_s=None)
         return signals, _empty_grf(), report
@@ -343,8 +347,9 @@ def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, conf
         return out
 
     filtered = run(signals, float(report["rate_hz"]))
-    for joint in _JOINTS:
-        if f"{joint}_moment_Nm" in filtered and f"{joint}_velocity_rad_s" in filtered:
+    for joint in _JOINTS:  # a power the file has (C3D model outputs) is kept, filtered as a moment
+        if (f"{joint}_power_W" not in filtered and f"{joint}_moment_Nm" in filtered
+                and f"{joint}_velocity_rad_s" in filtered):
             filtered[f"{joint}_power_W"] = joint_power_W(filtered[f"{joint}_moment_Nm"],
                                                          filtered[f"{joint}_velocity_rad_s"])
     filtered_grf = run(grf, float(report["grf_rate_hz"])) if len(grf) else grf

@@ -15,6 +15,7 @@ from gaitstats.io.c3d._params import _param, _strings
 from gaitstats.io.c3d._units import _to_si
 from gaitstats.io.c3d.events import _events
 from gaitstats.io.c3d.forceplatform import _plates_in_file_units
+from gaitstats.io.c3d.model_outputs import model_output_units, processing_body_mass_kg
 from gaitstats.io.c3d.plates import _analog_units, _plates, _unloaded_offset
 from gaitstats.io.c3d.points import _points, _walking_direction
 from gaitstats.io.c3d.precheck import check_c3d_file
@@ -157,7 +158,7 @@ def _ezc3d_read(path, *, strict, note):
     return layout, _read_with_ezc3d(path)
 
 
-def read_c3d(path, *, min_cop_force_N=20.0, require_unloaded=True, strict=True):
+def read_c3d(path, *, min_cop_force_N=20.0, require_unloaded=True, strict=True, model_outputs_per_kg="auto"):
     """Read a C3D file into SI units.
 
     Parameters
@@ -176,6 +177,10 @@ def read_c3d(path, *, min_cop_force_N=20.0, require_unloaded=True, strict=True):
         analysis (:attr:`C3DLayout.problems`, an unknown unit, a plate never
         unloaded).  False (``gaitstats inspect``): read what ezc3d 1.7.2 reads and
         give each of those as a :class:`GaitDataWarning`, with what was assumed.
+    model_outputs_per_kg : {"auto", True, False}, optional
+        Whether the moment and power model outputs are per kg of body mass (config
+        ``c3d.model_outputs_per_kg``).  ``"auto"``: per kg, as Vicon's models write them,
+        unless a value is too large to be (:mod:`gaitstats.io.c3d.model_outputs`).
 
     Returns
     -------
@@ -200,17 +205,27 @@ def read_c3d(path, *, min_cop_force_N=20.0, require_unloaded=True, strict=True):
     path = Path(path)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        trial = _read(path, min_cop_force_N=min_cop_force_N, require_unloaded=require_unloaded, strict=strict)
+        trial = _read(path, min_cop_force_N=min_cop_force_N, require_unloaded=require_unloaded, strict=strict,
+                      per_kg=_per_kg_setting(model_outputs_per_kg, path))
     for w in caught:
         warnings.warn(w.message, w.category, stacklevel=2)
     return replace(trial, warnings=tuple(str(w.message) for w in caught if issubclass(w.category, GaitDataWarning)))
+
+
+def _per_kg_setting(value, path):
+    if value == "auto":
+        return None
+    if isinstance(value, bool):
+        return value
+    raise GaitDataError(f"{path}: model_outputs_per_kg must be 'auto', true or false (config "
+                        f"c3d.model_outputs_per_kg); found {value!r}.")
 
 
 def _note(message):
     warnings.warn(message, GaitDataWarning, stacklevel=2)
 
 
-def _read(path, *, min_cop_force_N, require_unloaded, strict):
+def _read(path, *, min_cop_force_N, require_unloaded, strict, per_kg):
     """:func:`read_c3d` without the collection of its warnings."""
     note = _note
     layout, c3d = _ezc3d_read(path, strict=strict, note=note)
@@ -223,6 +238,9 @@ def _read(path, *, min_cop_force_N, require_unloaded, strict):
         note(f"{exc} The force plates could not be computed; the trial is read without them.")
         platforms = ()
     markers, residuals, outputs, point_labels, length_m = _points(path, c3d, params, layout, strict=strict)
+    output_units, notes = model_output_units(outputs, per_kg=per_kg, path=path)
+    for message in notes:
+        note(message)
     n_channels = analog.shape[0]
     labels = (_strings(params, "ANALOG", "LABELS") + [f"CH{i + 1}" for i in range(n_channels)])[:n_channels]
     raw_units = _analog_units(params, n_channels)
@@ -247,4 +265,5 @@ def _read(path, *, min_cop_force_N, require_unloaded, strict):
         subjects=tuple(n for n in _strings(params, "SUBJECTS", "NAMES") if n),
         processor=layout.processor, walking_direction=direction, walking_direction_rule=rule,
         declared_plate_types=_declared_plate_types(params),
+        model_output_units=output_units, body_mass_kg=processing_body_mass_kg(params),
     )

@@ -33,7 +33,14 @@ class C3DTrial:
         (-1 marks a gap).
     model_outputs : dict of str to dict of str to ndarray, shape (n_frames, 3)
         ``{"angles": ..., "forces": ..., "moments": ..., "powers": ...}`` from
-        POINT:ANGLES/FORCES/MOMENTS/POWERS, in rad, N, N·m and W.
+        POINT:ANGLES/FORCES/MOMENTS/POWERS, in rad, N, N·m (or N·m/kg) and W (or W/kg):
+        ``model_output_units`` says which.
+    model_output_units : dict of str to str
+        Unit of the moments and powers: ``"N*m/kg"`` and ``"W/kg"`` when they are per kg
+        of body mass, as Plug-in Gait, pyCGM2 and Nexus write them although the unit
+        parameters say N·mm and W (:mod:`gaitstats.io.c3d.model_outputs`), else ``"N*m"``, ``"W"``.
+    body_mass_kg : float or None
+        PROCESSING:Bodymass, kg: the mass the per-kg model outputs were divided by.
     point_labels : dict of str to str
         Prefix-stripped label -> the file's original POINT label.
     analogs : dict of str to ndarray, shape (n_analog_samples,)
@@ -83,6 +90,8 @@ class C3DTrial:
     walking_direction_rule: str
     declared_plate_types: tuple = ()
     warnings: tuple = field(default=(), repr=False)
+    model_output_units: dict = field(default_factory=dict, repr=False)
+    body_mass_kg: float | None = None
 
     @property
     def analog_ratio(self):
