@@ -129,6 +129,7 @@ def _new_report(subject: Subject, trial: Trial) -> dict[str, Any]:
     return {"subject": subject.id, "trial": trial.id, "study": trial.study,
             "conditions": dict(trial.conditions), "side": subject.device_side,
             "kind": trial_kind(trial), "warnings": [],
+            "n_cycles_expected": trial.measurements.get("n_cycles_expected"),
             "inputs_sha256": {kind: _sha256(path) for kind, path in trial.files.items()}}
 
 
@@ -153,8 +154,12 @@ def _empty_grf() -> pd.DataFrame:
     return pd.DataFrame({c: pd.Series(dtype=float) for c in GRF_COLUMNS})
 
 
-def _ingest_brace(read, report: dict) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+def _ingest_brace(subject: Subject, trial: Trial, read, report: dict, config: Mapping,
+                  ) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+    from gaitstats.workflow.validation import check_brace_sources
+
     log = read("brace_force")
+    check_brace_sources(subject, trial, log, config)
     report.update(clock="logger", rate_hz=float(log.rate_hz))
     signals = pd.DataFrame({"time_s": log.time_s, "strap_top_N": log.strap_top_N,
                             "strap_bottom_N": log.strap_bottom_N})
@@ -184,21 +189,17 @@ def _device_side(subject: Subject, trial: Trial) -> str:
     return subject.device_side
 
 
-def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config: Mapping) -> pd.DataFrame:
+def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict) -> pd.DataFrame:
     """The joint signals of the trial: the controller log's, else the C3D model outputs of the device side."""
-    from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
+    from gaitstats.signals.kinematics import sagittal_model_outputs
 
     if log is not None:
         report["rate_hz"] = float(log.rate_hz_measured)
         report["joints"] = list(log.joints)
         return log.signals()
-    signals = sagittal_model_outputs(c3d, _device_side(subject, trial),
-                                     body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
-                                     label_suffix=config["model_outputs"]["label_suffix"])
+    signals = sagittal_model_outputs(c3d, _device_side(subject, trial))
     report["rate_hz"] = float(c3d.point_rate_hz)
     report["joints"] = [j for j in _JOINTS if f"{j}_angle_rad" in signals]
-    report["model_outputs"] = {"units": dict(c3d.model_output_units), "body_mass_kg_in_file": c3d.body_mass_kg,
-                               "power": "file" if any(c.endswith("_power_W") for c in signals) else "moment x velocity"}
     return signals
 
 
@@ -254,6 +255,15 @@ def _belt_of_device_from_file_events(subject: Subject, trial: Trial, c3d, strike
     context = (subject.device_side or "").capitalize()
     file_strikes = [t for ctx, label, t in c3d.events if ctx == context and label == "Foot Strike"]
     belt = belt_matching_file_events(file_strikes, strikes, **config["alignment"]["file_events"])
+    for factor in (2.0, 0.5) if belt is None and file_strikes else ():   # a time base off by 2 is a rate, not events
+        if belt_matching_file_events([t * factor for t in file_strikes], strikes,
+                                     **config["alignment"]["file_events"]) is not None:
+            raise GaitDataError(
+                f"{trial.files['c3d']}: the file's {context} Foot Strike events match a plate's load onsets only "
+                f"when their times are multiplied by {factor:g}; expected the events and the plates on one time "
+                f"base. Likely cause: POINT:RATE and ANALOG:RATE are {'half' if factor == 2 else 'twice'} the "
+                f"rates of the capture ({c3d.point_rate_hz:g} Hz, {c3d.analog_rate_hz:g} Hz written)."
+            )
     if belt is None:
         raise GaitDataError(
             f"{trial.files['c3d']}: cannot tell which force plate carries the {subject.device_side} "
@@ -300,9 +310,12 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     report = _new_report(subject, trial)
     read = _reader(trial, report, config)
     if report["kind"] == "brace":
-        return _ingest_brace(read, report)
+        return _ingest_brace(subject, trial, read, report, config)
+    from gaitstats.workflow import validation
+
     log, c3d, grf = _gait_sources(trial, read, config)
-    signals = _joint_signals(subject, trial, log, c3d, report, config)
+    signals = _joint_signals(subject, trial, log, c3d, report)
+    validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=signals)
     if grf is None:
         report.update(clock="controller", prosthetic_belt=None, time_offset_s=None)
         return signals, _empty_grf(), report
@@ -311,8 +324,15 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     if log is not None:
         offset = _align_controller_log(subject, trial, log, c3d, strikes, report, config)
         signals["time_s"] = signals["time_s"] - offset   # controller clock -> capture clock
+        if c3d is not None:   # cross-checks: the controller's angle and the C3D's events against the capture
+            validation._raise_first(validation.angle_agreement_problems(log, c3d, subject.device_side, offset, config))
+            report["warnings"].extend(validation.event_side_problems(
+                c3d, subject.device_side, report["prosthetic_belt"], strikes[report["prosthetic_belt"]],
+                what="the controller's heel strikes chose"))
     else:
         belt = _belt_of_device_from_file_events(subject, trial, c3d, strikes, config)
+        validation._raise_first(validation.event_side_problems(c3d, subject.device_side, belt, strikes[belt],
+                                                               what="the file's Foot Strike events chose"))
         report.update(time_offset_s=0.0, prosthetic_belt=belt, offset_method="same clock (C3D)")
     report["clock"] = "capture"
     report["grf_rate_hz"] = float(grf.rate_hz_measured)
@@ -347,9 +367,8 @@ def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, conf
         return out
 
     filtered = run(signals, float(report["rate_hz"]))
-    for joint in _JOINTS:  # a power the file has (C3D model outputs) is kept, filtered as a moment
-        if (f"{joint}_power_W" not in filtered and f"{joint}_moment_Nm" in filtered
-                and f"{joint}_velocity_rad_s" in filtered):
+    for joint in _JOINTS:
+        if f"{joint}_moment_Nm" in filtered and f"{joint}_velocity_rad_s" in filtered:
             filtered[f"{joint}_power_W"] = joint_power_W(filtered[f"{joint}_moment_Nm"],
                                                          filtered[f"{joint}_velocity_rad_s"])
     filtered_grf = run(grf, float(report["grf_rate_hz"])) if len(grf) else grf
@@ -425,6 +444,13 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
         long = long.merge(g[["cycle", "cycle_pct", "grf_vertical_N"]], on=["cycle", "cycle_pct"], how="inner")
     keep = set(long["cycle"].unique())
     table = table[table["cycle"].isin(keep)].reset_index(drop=True)
+    from gaitstats.plausibility import cycle_count_warning
+
+    expected = report.get("n_cycles_expected")
+    note = cycle_count_warning(len(table), expected, tolerance=config["plausibility"]["n_cycles_tolerance"],
+                               source=source)
+    if note and note not in report["warnings"]:
+        report["warnings"].append(note)
     return _report_labels(report, long), _report_labels(report, table)
 
 
@@ -555,12 +581,14 @@ def estimate_trial_lyapunov(subject: Subject, trial: Trial, config: Mapping, *, 
 
 
 # --------------------------------------------------------------------------- study tables
-def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping) -> pd.DataFrame:
+def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping,
+                          heights_m: Mapping[str, float] | None = None) -> pd.DataFrame:
     """Join the per-trial metric tables of a study; normalise as the study needs.
 
     Gait studies: ``mean_norm``/``sd_norm`` against the healthy reference when the study
     names a ``healthy_speed_group`` (thesis fig. 3.8,
-    :func:`gaitstats.metrics.gait.normalize_to_healthy`).  A study with a ``baseline``
+    :func:`gaitstats.metrics.gait.normalize_to_healthy`): ``auto`` follows each trial's
+    dimensionless speed (``speed_m_s`` and the subject's height, ``heights_m``).  A study with a ``baseline``
     level (the brace study): one row per subject x level with the normalised forces and
     migration (thesis §5.4.2, :func:`gaitstats.metrics.brace.brace_metrics_table`).
     """
@@ -579,10 +607,28 @@ def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mappin
     if group:
         from gaitstats.metrics.gait import load_healthy_reference, normalize_to_healthy
 
-        norm = normalize_to_healthy(table, load_healthy_reference(config["healthy_reference"]), speed_group=group)
+        reference = load_healthy_reference(config["healthy_reference"])
+        if group == "auto":
+            norm = normalize_to_healthy(table, reference,
+                                        dimensionless_speed=_dimensionless_speeds(table, heights_m or {}, study))
+        else:
+            norm = normalize_to_healthy(table, reference, speed_group=group)
+        norm["healthy_reference"] = config["healthy_reference"] or "Schwartz et al. 2008 (children)"
     else:
         norm = pd.DataFrame(np.nan, index=table.index, columns=["mean_norm", "sd_norm", "healthy_mean"])
     return pd.concat([table, norm], axis=1)
+
+
+def _dimensionless_speeds(table: pd.DataFrame, heights_m: Mapping[str, float], study: str) -> pd.Series:
+    """Each row's walking speed (condition ``speed_m_s``) over sqrt(g x leg length of its subject)."""
+    from gaitstats.metrics.gait import dimensionless_speed
+
+    if "speed_m_s" not in table.columns:
+        raise GaitDataError(f"study {study!r}: healthy_speed_group auto needs a speed_m_s condition for every "
+                            f"trial; the trials have {sorted(set(table.columns) - {'metric', 'mean', 'sd'})}. "
+                            "Name a speed group instead.")
+    return pd.Series([dimensionless_speed(float(v), heights_m[s]) for s, v in zip(table["subject"], table["speed_m_s"])],
+                     index=table.index)
 
 
 _LYAPUNOV_LIST_FIELDS = ("separations", "cycles", "nolds_lyap_r_settings", "axis_sd")

@@ -20,7 +20,7 @@ __all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validat
 
 # kind -> (module, function, config section with the reader's settings)
 _READERS = {
-    "c3d": ("gaitstats.io.c3d", "read_c3d", "c3d"),
+    "c3d": ("gaitstats.io.c3d", "read_c3d", None),
     "treadmill": ("gaitstats.io.treadmill", "read_treadmill_csv", "treadmill"),
     "controller_log": ("gaitstats.io.prosthesis_log", "read_controller_log", "controller_log"),
     "brace_force": ("gaitstats.io.brace", "read_brace_force", "brace_force"),
@@ -59,6 +59,7 @@ def validate_subject(folder: Path, *, config: Mapping[str, Any]) -> tuple[list[s
     subject = load_subject(folder.parent, folder.name, studies=config.get("studies"))
     notes: list[str] = []
     for trial in subject.trials:
+        n_problems = len(problems)
         for kind, path in trial.files.items():
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", GaitDataWarning)
@@ -67,7 +68,34 @@ def validate_subject(folder: Path, *, config: Mapping[str, Any]) -> tuple[list[s
                 except GaitDataError as exc:
                     problems.extend(str(exc).splitlines())
             notes.extend(str(w.message) for w in caught if issubclass(w.category, GaitDataWarning))
+        if len(problems) == n_problems:   # every file reads: the checks of the subject's job
+            p, n = _job_checks(subject, trial, config)
+            problems.extend(p)
+            notes.extend(m for m in n if m not in notes)
     return problems, notes
+
+
+def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:
+    """Run the per-trial steps of the subject's job up to the cycles: every check they make.
+
+    Ingest (plausibility, cross-checks, clock alignment, belt identification), filtering,
+    events and cycles (``n_cycles_expected``).  The study's cycle selection is left to the
+    run: it depends on how many cycles the study asks for, not on the folder.
+    """
+    from gaitstats.manifest import trial_kind
+    from gaitstats.workflow import steps
+
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", GaitDataWarning)
+            signals, grf, report = steps.ingest_trial(subject, trial, config)
+            if trial_kind(trial) == "gait":
+                filtered, filtered_grf = steps.filter_trial(signals, grf, report, config)
+                events = steps.detect_trial_events(filtered, filtered_grf, report, config)
+                steps.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
+    except GaitDataError as exc:
+        return str(exc).splitlines(), []
+    return [], list(report["warnings"]) + [str(w.message) for w in caught if issubclass(w.category, GaitDataWarning)]
 
 
 def validate_raw(raw_dir: Path, *, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:
@@ -92,3 +120,367 @@ def write_validation_report(path: Path, *, folder: Path, notes: list[str]) -> No
     """Write the stamp of a validated subject folder: the folder and any reader warnings."""
     lines = [f"{folder}: ok"] + [f"warning: {n}" for n in notes]
     Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+# --------------------------------------------------------------------------- plausibility and cross-checks
+# Called by gaitstats.workflow.steps where the data are ingested, and so also by validate_subject:
+# each returns the problems found (one line each, naming the file); check_* raise the first.
+_JOINTS = ("ankle", "knee")
+#: Which joint moment dominates in walking, and the evidence (plausibility.dominant_sign_problem).
+_DOMINANT_MOMENT = {"ankle": ("plantarflexor", "dorsiflexor",
+                              "Schwartz 2008: peak plantarflexor moment 1.19 +- 0.25 N*m/kg, dorsiflexor above -0.33")}
+
+
+def _raise_first(problems: list[str]) -> None:
+    if problems:
+        raise GaitDataError(problems[0])
+
+
+def subject_plausibility_problems(subject, config: Mapping[str, Any]) -> list[str]:
+    """Body mass, height and BMI of a subject against config ``plausibility`` (a mass in pounds, a height in cm)."""
+    from gaitstats.plausibility import body_problems
+
+    p = config["plausibility"]
+    return body_problems(subject.mass_kg, subject.height_m, mass_band=p["mass_kg"], height_band=p["height_m"],
+                         bmi_band=p["bmi_kg_per_m2"], source=f"{subject.folder / 'subject.yaml'}")
+
+
+_HASHES: dict[tuple[str, int, int], str] = {}
+
+
+def _file_hash(path: Path) -> str:
+    from gaitstats.workflow.provenance import file_sha256
+
+    stat = Path(path).stat()
+    key = (str(path), stat.st_size, stat.st_mtime_ns)
+    if key not in _HASHES:
+        _HASHES[key] = file_sha256(path)
+    return _HASHES[key]
+
+
+def duplicate_file_problems(subject, trial) -> list[str]:
+    """Files of ``trial`` whose bytes equal a file of another trial of the subject (SHA-256).
+
+    The same recording listed under two conditions would enter the statistics twice.
+    """
+    problems = []
+    for kind, path in trial.files.items():
+        digest = _file_hash(path)
+        for other in subject.trials:
+            if other.id == trial.id:
+                continue
+            for other_path in other.files.values():
+                if Path(other_path).stat().st_size == Path(path).stat().st_size and _file_hash(other_path) == digest:
+                    problems.append(
+                        f"{path}: the same bytes (SHA-256 {digest[:12]}) as {other_path} of trial {other.id}; "
+                        f"expected one recording per trial ({kind} of trial {trial.id}). Remove the copy or list "
+                        "the right file in subject.yaml."
+                    )
+    return problems
+
+
+def _signal_source(log, c3d) -> str:
+    return str(log.path if log is not None else c3d.path)
+
+
+def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mapping[str, Any],
+                          from_log: bool) -> list[str]:
+    """Joint angles, velocities, moments and powers per kg against their bands; stuck signals; signs.
+
+    Parameters
+    ----------
+    signals : DataFrame
+        The joint signals of :func:`gaitstats.workflow.steps.ingest_trial` (SI, ``time_s``).
+    from_log : bool
+        True for a controller log: its columns are named ``<joint>_torque_Nm``, and its velocity
+        is checked against the derivative of its angle (the C3D's velocity is that derivative).
+    """
+    import numpy as np
+
+    from gaitstats.conventions import joint_power_W
+    from gaitstats.plausibility import (dominant_sign_problem, fit_scale, flat_run_problem, range_problem,
+                                        ratio_problem)
+
+    p = config["plausibility"]
+    time = signals["time_s"].to_numpy(dtype=float)
+    rate = float((time.size - 1) / (time[-1] - time[0])) if time.size > 1 and time[-1] > time[0] else 1.0
+    moment_name = "torque_Nm" if from_log else "moment_Nm"
+    problems: list[str] = []
+    for joint in _JOINTS:
+        angle_col, vel_col, mom_col = f"{joint}_angle_rad", f"{joint}_velocity_rad_s", f"{joint}_moment_Nm"
+        if angle_col not in signals:
+            continue
+        angle = signals[angle_col].to_numpy(dtype=float)
+        checks = [(angle_col, angle, "rad", p["joint_angle_rad"][joint], f"joint_angle_rad.{joint}")]
+        velocity = signals[vel_col].to_numpy(dtype=float) if vel_col in signals else None
+        if velocity is not None:
+            checks.append((vel_col, velocity, "rad/s", p["joint_velocity_rad_s"], "joint_velocity_rad_s"))
+        moment = signals[mom_col].to_numpy(dtype=float) if mom_col in signals else None
+        file_moment = f"{joint}_{moment_name}"
+        if moment is not None:
+            checks.append((f"{file_moment} / mass_kg", moment / mass_kg, "N*m/kg", p["joint_moment_Nm_per_kg"][joint],
+                           f"joint_moment_Nm_per_kg.{joint}"))
+            power_col = f"{joint}_power_W"
+            if power_col in signals:
+                power, what = signals[power_col].to_numpy(dtype=float), f"{power_col} / mass_kg"
+            elif velocity is not None:
+                power, what = joint_power_W(moment, velocity), f"{joint} power ({file_moment} x {vel_col}) / mass_kg"
+            else:
+                power = None
+            if power is not None:
+                checks.append((what, power / mass_kg, "W/kg", p["joint_power_W_per_kg"][joint],
+                               f"joint_power_W_per_kg.{joint}"))
+        for column, values, unit, band, setting in checks:
+            problem = range_problem(values, band=band, column=column, unit=unit, source=source, setting=setting,
+                                    time_s=time)
+            if problem:
+                problems.append(problem)
+        for column, values in ((angle_col, angle), (vel_col, velocity), (file_moment, moment)):
+            if values is not None:
+                problem = flat_run_problem(values, sampling_rate_hz=rate, max_s=p["flat_run_max_s"], column=column,
+                                           unit="", source=source, time_s=time)
+                if problem:
+                    problems.append(problem.replace(" ,", ","))
+        if from_log and velocity is not None and not problems:
+            scale, _, r2 = fit_scale(np.gradient(angle, time), velocity)
+            if np.isfinite(scale) and r2 > 0.5:
+                problem = ratio_problem(scale, band=p["velocity_scale"], source=source, setting="velocity_scale",
+                                        what=f"column {vel_col} / d({angle_col})/dt (least-squares slope)",
+                                        causes=[(180 / np.pi, f"{vel_col} is in deg/s, not rad/s (x57.3)"),
+                                                (np.pi / 180, f"{angle_col} is in degrees, {vel_col} in rad/s"),
+                                                (-1.0, f"the sign of {vel_col} (or of {angle_col}) is flipped")])
+                if problem:
+                    problems.append(problem)
+        if moment is not None and joint in _DOMINANT_MOMENT and not problems:
+            positive, negative, reference = _DOMINANT_MOMENT[joint]
+            problem = dominant_sign_problem(moment / mass_kg, column=file_moment, unit="N*m/kg", source=source,
+                                            positive=positive, negative=negative, reference=reference)
+            if problem:
+                problems.append(problem)
+    return problems
+
+
+def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: bool | None = None) -> list[str]:
+    """Belt / plate forces in body weights, and body weight from the plates against ``mass_kg``.
+
+    Parameters
+    ----------
+    grf : gaitstats.io.treadmill.TreadmillGRF
+        The belts (a treadmill export, or C3D plates through ``belts_from_c3d``).
+    continuous : bool, optional
+        Whether someone stands on the plates throughout (a treadmill): then every belt must
+        be stepped on and the mean total force must equal body weight.  Default: decided
+        from the data (the summed vertical force above 20 % of body weight in 95 % of the samples).
+    """
+    import numpy as np
+
+    from gaitstats.conventions import body_weight_N
+    from gaitstats.plausibility import flat_run_problem, range_problem, ratio_problem
+
+    p = config["plausibility"]
+    source = str(grf.path) if grf.path is not None else "force plates"
+    weight = body_weight_N(mass_kg)
+    total = np.sum([b.vertical_N for b in grf.belts], axis=0)
+    if continuous is None:
+        continuous = bool(np.mean(total > 0.2 * weight) >= 0.95)
+    problems = []
+    peaks = {b.name: float(np.nanmax(b.vertical_N)) for b in grf.belts}
+    checked = list(peaks) if continuous else [max(peaks, key=peaks.get)]
+    for name in checked:
+        problem = range_problem([peaks[name] / weight], band=p["grf_peak_BW"], column=f"{name} peak vertical force "
+                                f"/ (mass_kg x g = {weight:.0f} N)", unit="BW", source=source, setting="grf_peak_BW")
+        if problem:
+            problems.append(problem.replace("max ", "").replace(" (values ", " (peak ").replace(
+                f" to {peaks[name] / weight:.4g})", ")"))
+    if continuous and not problems:
+        ratio = float(np.mean(total)) / weight
+        problem = ratio_problem(ratio, band=p["plate_body_weight_ratio"], source=source,
+                                setting="plate_body_weight_ratio",
+                                what=f"body weight from the plates (mean total vertical force {np.mean(total):.0f} N) "
+                                     f"/ mass_kg x g ({mass_kg:g} kg: {weight:.0f} N)",
+                                causes=[(1 / 2.20462, "mass_kg is in pounds, not kg"),
+                                        (1e-3, "the forces are in kN, not N"), (1 / 9.80665, "the forces are in kgf"),
+                                        (0.5, "only one of two belts is connected")])
+        if problem:
+            problems.append(problem)
+    rate = float(grf.rate_hz_measured)
+    for belt in grf.belts:
+        problem = flat_run_problem(belt.vertical_N, sampling_rate_hz=rate, max_s=p["flat_run_max_s"],
+                                   column=f"{belt.name} vertical force", unit="N", source=source, time_s=grf.time_s)
+        if problem:
+            problems.append(problem)
+    return problems
+
+
+def brace_problems(log, trial, config: Mapping[str, Any]) -> list[str]:
+    """Strap forces against their band, stuck sensors, the fit forces and the migration of a brace trial."""
+    import numpy as np
+
+    from gaitstats.plausibility import flat_run_problem, range_problem, ratio_problem, value_problem
+
+    p = config["plausibility"]
+    source = str(log.path)
+    problems = []
+    for column, key in (("strap_top_N", "brace_f0_top_N"), ("strap_bottom_N", "brace_f0_bottom_N")):
+        values = np.asarray(getattr(log, column), dtype=float)
+        for problem in (
+            range_problem(values, band=p["strap_force_N"], column=column, unit="N", source=source,
+                          setting="strap_force_N", time_s=log.time_s),
+            flat_run_problem(values, sampling_rate_hz=float(log.rate_hz), max_s=p["flat_run_max_s"], column=column,
+                             unit="N", source=source, time_s=log.time_s),
+        ):
+            if problem:
+                problems.append(problem)
+        fit = trial.measurements.get(key)
+        if fit and not problems:
+            start = float(np.median(values[log.time_s - log.time_s[0] <= 2.0]))
+            problem = ratio_problem(start / float(fit), band=p["strap_fit_force_ratio"], source=source,
+                                    setting="strap_fit_force_ratio",
+                                    what=f"column {column}: median of the first 2 s ({start:.4g} N) / "
+                                         f"measurements.{key} ({float(fit):g} N)",
+                                    causes=[(1 / 9.80665, f"{column} is in kgf, not N (/9.81)"),
+                                            (9.80665, f"measurements.{key} is in kgf, not N"),
+                                            (-1.0, f"the sign of {column} is flipped"),
+                                            (1e-3, f"{column} is in kN, not N")])
+            if problem:
+                problems.append(problem)
+    migration = trial.measurements.get("migration_mm")
+    if migration is not None and float(migration) != 0.0:
+        problem = value_problem(float(migration), band=p["migration_mm"], field=f"trials[{trial.id}].measurements."
+                                "migration_mm", unit="mm", source=source.rsplit("/brace/", 1)[0] + "/subject.yaml",
+                                setting="migration_mm")
+        if problem:
+            problems.append(problem)
+    return problems
+
+
+def check_brace_sources(subject, trial, log, config: Mapping[str, Any]) -> None:
+    """Refuse a brace trial whose subject, files or strap forces are implausible (the first problem)."""
+    _raise_first(subject_plausibility_problems(subject, config) + duplicate_file_problems(subject, trial)
+                 + brace_problems(log, trial, config))
+
+
+def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, grf, signals) -> None:
+    """Refuse a gait trial whose subject, files or signals are implausible, or that lacks a sensor it needs.
+
+    Runs where the data are ingested (:func:`gaitstats.workflow.steps.ingest_trial`), before the
+    clocks are aligned, so that a unit mistake is named as such and not as a failed alignment.
+    """
+    problems = subject_plausibility_problems(subject, config) + duplicate_file_problems(subject, trial)
+    if grf is None and log is None:
+        where = trial.files.get("c3d", next(iter(trial.files.values())))
+        problems.append(
+            f"{where}: trial {trial.id} has no force plates (FORCE_PLATFORM with analog channels), no treadmill "
+            "file and no controller log, so nothing tells when the feet strike the ground; expected one of them "
+            "(a C3D with plate data, files.treadmill, or files.controller_log with heel_contact)."
+        )
+    if log is not None and grf is None:
+        heel = log.heel_contact
+        if heel.size and heel.min() == heel.max():
+            problems.append(
+                f"{log.path}: column heel_contact is {int(heel[0])} in all {heel.size} samples; the heel sensor "
+                "never changes, and this trial has no force data to find heel strikes with. Expected 0 (unloaded) "
+                "and 1 (loaded): check the sensor's wiring."
+            )
+    problems += joint_signal_problems(signals, source=_signal_source(log, c3d), mass_kg=subject.mass_kg,
+                                      config=config, from_log=log is not None)
+    if grf is not None:
+        problems += grf_problems(grf, mass_kg=subject.mass_kg, config=config,
+                                 continuous=True if "treadmill" in trial.files else None)
+    _raise_first(problems)
+
+
+def angle_agreement_problems(log, c3d, side: str, offset_s: float, config: Mapping[str, Any]) -> list[str]:
+    """Controller ankle angle against the C3D marker ankle angle at the clock offset (scale, sign, offset).
+
+    Skipped (no problem) when the C3D has no markers for the angle.
+    """
+    import numpy as np
+
+    from gaitstats.plausibility import fit_scale, ratio_problem
+    from gaitstats.signals.kinematics import ankle_angle_from_c3d
+
+    if "ankle" not in log.joints or side not in ("left", "right") or not c3d.markers:
+        return []
+    try:
+        time, marker_angle = ankle_angle_from_c3d(c3d, side)
+    except GaitDataError:
+        return []
+    logged = np.interp(time + offset_s, log.time_s, log.data["ankle_angle_rad"].to_numpy(dtype=float),
+                       left=np.nan, right=np.nan)
+    scale, bias, r2 = fit_scale(logged, marker_angle)
+    if not np.isfinite(scale):
+        return []
+    p = config["plausibility"]
+    problems = []
+    problem = ratio_problem(scale, band=p["angle_scale"], source=str(log.path), setting="angle_scale",
+                            what=f"column ankle_angle_rad against the {side} marker ankle angle of {c3d.path} "
+                                 f"(least-squares scale, R^2 {r2:.2f})",
+                            causes=[(np.pi / 180, "ankle_angle_rad is in degrees, not radians"),
+                                    (-1.0, "the sign of ankle_angle_rad is flipped (dorsiflexion must be +)")])
+    if problem:
+        problems.append(problem)
+    elif abs(bias) > p["angle_bias_max_rad"]:
+        problems.append(
+            f"{log.path}: column ankle_angle_rad differs from the {side} marker ankle angle of {c3d.path} by a "
+            f"constant {bias:+.3f} rad ({np.degrees(bias):+.1f} deg); expected at most {p['angle_bias_max_rad']:g} rad "
+            "(config plausibility.angle_bias_max_rad). Likely cause: the encoder's zero (or the marker model's "
+            "neutral angle) is off; re-zero the encoder or correct the offset."
+        )
+    return problems
+
+
+def _heel_marker(c3d, side: str):
+    letter = "R" if side == "right" else "L"
+    for label, xyz in c3d.markers.items():
+        if label.split(":")[-1].upper() == f"{letter}HEE":
+            return label, xyz
+    return None, None
+
+
+def event_side_problems(c3d, side: str, belt: str, strikes_s, *, what: str) -> list[str]:
+    """The device-side heel marker must be over the plate chosen for the device foot at its heel strikes.
+
+    Parameters
+    ----------
+    belt : str
+        The plate chosen for the device foot (``belt1``, ``belt2``: plate 1, 2 of the C3D).
+    strikes_s : array_like
+        Heel strikes of that plate, s (capture clock).
+    what : str
+        How the plate was chosen, for the message.
+    """
+    import numpy as np
+
+    other = "left" if side == "right" else "right"
+    label, mine = _heel_marker(c3d, side)
+    other_label, theirs = _heel_marker(c3d, other)
+    plates = {f"belt{k + 1}": p for k, p in enumerate(c3d.force_plates)}
+    plate = plates.get(belt)
+    if mine is None or theirs is None or plate is None or getattr(plate, "cop_m", None) is None:
+        return []
+    point_time = np.asarray(c3d.point_time_s, dtype=float)
+    analog_time = np.asarray(c3d.analog_time_s, dtype=float) if hasattr(c3d, "analog_time_s") else None
+    if analog_time is None or len(analog_time) != len(plate.cop_m):
+        return []
+    axis = plate.vertical_axis
+    closer_mine = closer_theirs = 0
+    for t in np.asarray(strikes_s, dtype=float):
+        ia = int(np.searchsorted(analog_time, t + 0.1))
+        ip = int(np.searchsorted(point_time, t + 0.1))
+        if ia >= len(analog_time) or ip >= len(point_time):
+            continue
+        cop = np.delete(np.asarray(plate.cop_m[ia], dtype=float), axis)
+        d_mine = np.linalg.norm(np.delete(np.asarray(mine[ip], dtype=float), axis) - cop)
+        d_theirs = np.linalg.norm(np.delete(np.asarray(theirs[ip], dtype=float), axis) - cop)
+        if np.isfinite(d_mine) and np.isfinite(d_theirs):
+            closer_mine += d_mine < d_theirs
+            closer_theirs += d_theirs < d_mine
+    if closer_theirs > max(2, 2 * closer_mine):
+        return [
+            f"{c3d.path}: {what} {belt} for the {side} (device) foot, but at {closer_theirs} of its "
+            f"{closer_mine + closer_theirs} heel strikes the centre of pressure is under the {other} heel marker "
+            f"{other_label}, not {label}; expected the device foot on its own plate. Likely cause: the Left/Right "
+            "contexts of the C3D events are swapped (or device_side in subject.yaml is wrong)."
+        ]
+    return []
