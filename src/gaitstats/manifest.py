@@ -24,6 +24,7 @@ __all__ = [
     "Trial",
     "find_subjects",
     "find_trials",
+    "duplicate_key_problems",
     "inspect_table",
     "load_subject",
     "subject_problems",
@@ -121,6 +122,44 @@ def _condition_problems(where: Path, index: int, trial: Mapping, studies: Mappin
     return problems
 
 
+def duplicate_key_problems(path: Path) -> list[str]:
+    """Keys that appear twice in one mapping of a YAML file (YAML itself keeps the last, silently).
+
+    Returns
+    -------
+    list of str
+        One message per repeated key, naming the file, both lines and the field; empty when the
+        file has none or is not valid YAML (:func:`gaitstats.schema.load_yaml` reports that).
+    """
+    import yaml
+
+    try:
+        root = yaml.compose(Path(path).read_text(encoding="utf-8-sig"), Loader=yaml.SafeLoader)
+    except (yaml.YAMLError, OSError, UnicodeDecodeError):
+        return []
+    problems: list[str] = []
+
+    def walk(node, where: str) -> None:
+        if isinstance(node, yaml.MappingNode):
+            seen: dict[str, int] = {}
+            for key, value in node.value:
+                name = str(key.value)
+                line = key.start_mark.line + 1
+                field_name = f"{where}.{name}" if where else name
+                if name in seen:
+                    problems.append(f"{path}: line {line}: field {field_name} appears twice (also line {seen[name]}); "
+                                    "YAML would keep the last value silently. Expected each field once: delete one.")
+                else:
+                    seen[name] = line
+                walk(value, field_name)
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                walk(item, f"{where}[{i}]")
+
+    walk(root, "")
+    return problems
+
+
 def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) -> list[str]:
     """Return every problem of a subject folder's metadata, one message per problem.
 
@@ -146,13 +185,14 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
         return [str(exc)]
     if not isinstance(data, dict):
         return [f"{where}: expected a mapping of fields (id, sex, mass_kg, ..., trials); found {type(data).__name__}."]
-    problems = schema_problems(data, schema("subject.schema.yaml"), where)
+    problems = duplicate_key_problems(where) + schema_problems(data, schema("subject.schema.yaml"), where)
     if data.get("id") is not None and data.get("id") != folder.name:
         problems.append(f"{where}: field id: expected the folder name {folder.name!r}; found {data.get('id')!r}.")
     if data.get("group") in _AMPUTEE_GROUPS and not data.get("device_side"):
         problems.append(f"{where}: field device_side: expected left or right for group {data['group']!r}; found none.")
     trials = data.get("trials") if isinstance(data.get("trials"), list) else []
     seen: dict[str, int] = {}
+    listed: dict[str, str] = {}
     for i, trial in enumerate(trials):
         if not isinstance(trial, dict):
             continue
@@ -169,6 +209,11 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
                 problems.append(f"{where}: field trials[{i}].files.{kind}: {rel!r} points outside the subject folder.")
             elif not target.is_file():
                 problems.append(f"{where}: field trials[{i}].files.{kind}: file {rel!r} does not exist in {folder}.")
+            elif str(target) in listed:
+                problems.append(f"{where}: field trials[{i}].files.{kind}: {rel!r} is also listed as "
+                                f"{listed[str(target)]}; expected one file per trial (one recording, one condition).")
+            else:
+                listed[str(target)] = f"trials[{i}].files.{kind}"
         if studies is not None:
             problems.extend(_condition_problems(where, i, trial, studies))
         if trial.get("study") == "brace":
