@@ -444,8 +444,9 @@ _ctl("ctl_phase_in_percent", "phase logged in % (0-100)",
 _ctl("ctl_nan_run", "ankle_angle_rad empty on lines 500-519 (a 20-sample run of NaN)",
      lambda lines: [(_set_field(lines, n, "ankle_angle_rad", "nan")[n - 1] if 500 <= n <= 519 else line)
                     for n, line in enumerate(lines, start=1)],
-     exit_code=0, expect=[r"column 'ankle_angle_rad' has 1 run\(s\) of missing values starting at line 500 "
-                          r"\(20 samples\)"])
+     # the reader accepts it with a warning, but the subject's job stops at the filter, and validate says so
+     file="", expect=[r"AMP01/walk_01 ankle_angle_rad: 20 sample\(s\) are NaN or infinite",
+                      r"The filter needs a complete signal"])
 _ctl("ctl_time_gap", "lines 600-619 missing (a 105 ms gap in the clock)",
      lambda lines: lines[:599] + lines[619:],
      exit_code=0, expect=[r"1 time gap\(s\) longer than 1\.5 samples of 200 Hz", r"line 600 \(105 ms"])
