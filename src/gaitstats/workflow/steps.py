@@ -189,17 +189,21 @@ def _device_side(subject: Subject, trial: Trial) -> str:
     return subject.device_side
 
 
-def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict) -> pd.DataFrame:
+def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config: Mapping) -> pd.DataFrame:
     """The joint signals of the trial: the controller log's, else the C3D model outputs of the device side."""
-    from gaitstats.signals.kinematics import sagittal_model_outputs
+    from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
 
     if log is not None:
         report["rate_hz"] = float(log.rate_hz_measured)
         report["joints"] = list(log.joints)
         return log.signals()
-    signals = sagittal_model_outputs(c3d, _device_side(subject, trial))
+    signals = sagittal_model_outputs(c3d, _device_side(subject, trial),
+                                     body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
+                                     label_suffix=config["model_outputs"]["label_suffix"])
     report["rate_hz"] = float(c3d.point_rate_hz)
     report["joints"] = [j for j in _JOINTS if f"{j}_angle_rad" in signals]
+    report["model_outputs"] = {"units": dict(c3d.model_output_units), "body_mass_kg_in_file": c3d.body_mass_kg,
+                               "power": "file" if any(c.endswith("_power_W") for c in signals) else "moment x velocity"}
     return signals
 
 
@@ -314,7 +318,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     from gaitstats.workflow import validation
 
     log, c3d, grf = _gait_sources(trial, read, config)
-    signals = _joint_signals(subject, trial, log, c3d, report)
+    signals = _joint_signals(subject, trial, log, c3d, report, config)
     validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=signals)
     if grf is None:
         report.update(clock="controller", prosthetic_belt=None, time_offset_s=None)
@@ -367,8 +371,9 @@ def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, conf
         return out
 
     filtered = run(signals, float(report["rate_hz"]))
-    for joint in _JOINTS:
-        if f"{joint}_moment_Nm" in filtered and f"{joint}_velocity_rad_s" in filtered:
+    for joint in _JOINTS:  # a power the file has (C3D model outputs) is kept, filtered as a moment
+        if (f"{joint}_power_W" not in filtered and f"{joint}_moment_Nm" in filtered
+                and f"{joint}_velocity_rad_s" in filtered):
             filtered[f"{joint}_power_W"] = joint_power_W(filtered[f"{joint}_moment_Nm"],
                                                          filtered[f"{joint}_velocity_rad_s"])
     filtered_grf = run(grf, float(report["grf_rate_hz"])) if len(grf) else grf
@@ -581,14 +586,12 @@ def estimate_trial_lyapunov(subject: Subject, trial: Trial, config: Mapping, *, 
 
 
 # --------------------------------------------------------------------------- study tables
-def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping,
-                          heights_m: Mapping[str, float] | None = None) -> pd.DataFrame:
+def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping) -> pd.DataFrame:
     """Join the per-trial metric tables of a study; normalise as the study needs.
 
     Gait studies: ``mean_norm``/``sd_norm`` against the healthy reference when the study
     names a ``healthy_speed_group`` (thesis fig. 3.8,
-    :func:`gaitstats.metrics.gait.normalize_to_healthy`): ``auto`` follows each trial's
-    dimensionless speed (``speed_m_s`` and the subject's height, ``heights_m``).  A study with a ``baseline``
+    :func:`gaitstats.metrics.gait.normalize_to_healthy`).  A study with a ``baseline``
     level (the brace study): one row per subject x level with the normalised forces and
     migration (thesis §5.4.2, :func:`gaitstats.metrics.brace.brace_metrics_table`).
     """
@@ -607,28 +610,10 @@ def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mappin
     if group:
         from gaitstats.metrics.gait import load_healthy_reference, normalize_to_healthy
 
-        reference = load_healthy_reference(config["healthy_reference"])
-        if group == "auto":
-            norm = normalize_to_healthy(table, reference,
-                                        dimensionless_speed=_dimensionless_speeds(table, heights_m or {}, study))
-        else:
-            norm = normalize_to_healthy(table, reference, speed_group=group)
-        norm["healthy_reference"] = config["healthy_reference"] or "Schwartz et al. 2008 (children)"
+        norm = normalize_to_healthy(table, load_healthy_reference(config["healthy_reference"]), speed_group=group)
     else:
         norm = pd.DataFrame(np.nan, index=table.index, columns=["mean_norm", "sd_norm", "healthy_mean"])
     return pd.concat([table, norm], axis=1)
-
-
-def _dimensionless_speeds(table: pd.DataFrame, heights_m: Mapping[str, float], study: str) -> pd.Series:
-    """Each row's walking speed (condition ``speed_m_s``) over sqrt(g x leg length of its subject)."""
-    from gaitstats.metrics.gait import dimensionless_speed
-
-    if "speed_m_s" not in table.columns:
-        raise GaitDataError(f"study {study!r}: healthy_speed_group auto needs a speed_m_s condition for every "
-                            f"trial; the trials have {sorted(set(table.columns) - {'metric', 'mean', 'sd'})}. "
-                            "Name a speed group instead.")
-    return pd.Series([dimensionless_speed(float(v), heights_m[s]) for s, v in zip(table["subject"], table["speed_m_s"])],
-                     index=table.index)
 
 
 _LYAPUNOV_LIST_FIELDS = ("separations", "cycles", "nolds_lyap_r_settings", "axis_sd")

@@ -20,7 +20,7 @@ __all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validat
 
 # kind -> (module, function, config section with the reader's settings)
 _READERS = {
-    "c3d": ("gaitstats.io.c3d", "read_c3d", None),
+    "c3d": ("gaitstats.io.c3d", "read_c3d", "c3d"),
     "treadmill": ("gaitstats.io.treadmill", "read_treadmill_csv", "treadmill"),
     "controller_log": ("gaitstats.io.prosthesis_log", "read_controller_log", "controller_log"),
     "brace_force": ("gaitstats.io.brace", "read_brace_force", "brace_force"),
