@@ -58,7 +58,7 @@ studies:
     within: controller
     cycles: {first: 0, count: 30}            # thesis: 30 cycles, split in halves for the Lyapunov exponent
     lyapunov: true
-    healthy_speed_group: Slow
+    healthy_speed_group: auto                 # healthy reference at the subject's dimensionless speed (fig. 3.8)
     conditions:
       controller: {type: string, levels: [discrete, continuous]}
       speed_m_s: {type: number}

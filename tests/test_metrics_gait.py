@@ -1,12 +1,16 @@
 """Gait metrics per cycle (gaitstats.metrics.gait)."""
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 
 from gaitstats.conventions import joint_power_W
 from gaitstats.errors import GaitDataError
+from gaitstats.metrics import gait
 from gaitstats.metrics.gait import (
+    dimensionless_speed,
     gait_cycle_metrics,
     load_healthy_reference,
     normalize_to_healthy,
@@ -88,9 +92,71 @@ def test_summary_gives_mean_sd_and_count():
     assert (s.loc["x", "mean"], s.loc["x", "sd"], s.loc["x", "n_cycles"]) == (2.0, 1.0, 3)
 
 
-def test_normalisation_divides_by_the_bundled_schwartz_value():
+def test_normalisation_divides_by_the_push_off_peak_of_the_healthy_mean_curve():
     ref = load_healthy_reference()
     summary = pd.DataFrame({"metric": ["peak_ankle_power_W_per_kg"], "mean": [0.9102835709729055], "sd": [0.1]})
     out = normalize_to_healthy(summary, ref, speed_group="Slow")
-    # Schwartz 2008 'Slow' Max Ankle Power Gen (stance) = 0.4551 W/kg (rounded in the table)
-    assert out["mean_norm"].iloc[0] == pytest.approx(0.9102835709729055 / 0.4551, rel=1e-12)
+    # Schwartz 2008 Slow group: the mean ankle-power curve peaks at 1.6667 W/kg at 56 % of the cycle
+    assert out["mean_norm"].iloc[0] == pytest.approx(0.9102835709729055 / 1.6667, rel=1e-12)
+    assert out["healthy_group"].iloc[0] == "Slow"
+
+
+def test_normalisation_follows_the_dimensionless_speed_between_two_groups():
+    ref = load_healthy_reference()
+    summary = pd.DataFrame({"metric": ["peak_ankle_power_W_per_kg", "stance_pct"], "mean": [1.0, 60.0],
+                            "sd": [0.1, 1.0]})
+    # the amputee's 0.23 lies between VerySlow (0.1721, 0.8057 W/kg) and Slow (0.2902, 1.6667 W/kg)
+    out = normalize_to_healthy(summary, ref, dimensionless_speed=0.23)
+    w = (0.23 - 0.1721) / (0.2902 - 0.1721)
+    assert out["healthy_mean"].iloc[0] == pytest.approx((1 - w) * 0.8057 + w * 1.6667, rel=1e-12)
+    assert "VerySlow-Slow interpolated at speed 0.230" in out["healthy_group"].iloc[0]
+    assert np.isnan(out["healthy_mean"].iloc[1])                    # no reference for stance_pct
+    fast = normalize_to_healthy(summary, ref, dimensionless_speed=0.9)    # beyond VeryFast: nearest group
+    assert fast["healthy_mean"].iloc[0] == pytest.approx(3.6083) and "nearest" in fast["healthy_group"].iloc[0]
+    # one value per row
+    rows = normalize_to_healthy(summary.iloc[[0, 0]].reset_index(drop=True), ref,
+                                dimensionless_speed=pd.Series([0.1721, 0.2902]))
+    np.testing.assert_allclose(rows["healthy_mean"], [0.8057, 1.6667], rtol=1e-12)
+
+
+def test_normalisation_refuses_an_unknown_group_a_zero_reference_and_an_ambiguous_request():
+    ref = load_healthy_reference()
+    summary = pd.DataFrame({"metric": ["peak_ankle_power_W_per_kg"], "mean": [1.0], "sd": [0.1]})
+    with pytest.raises(GaitDataError, match=r"no rows for speed group 'Brisk'"):
+        normalize_to_healthy(summary, ref, speed_group="Brisk")
+    zero = ref.copy()
+    zero.loc[zero["metric"] == "peak_ankle_power_W_per_kg", "mean"] = 0.0
+    with pytest.raises(GaitDataError, match=r"is 0 for Slow"):
+        normalize_to_healthy(summary, zero, speed_group="Slow")
+    with pytest.raises(GaitDataError, match="either a speed group or the dimensionless speed"):
+        normalize_to_healthy(summary, ref)
+    with pytest.raises(GaitDataError, match="no dimensionless_speed column"):
+        normalize_to_healthy(summary, ref.drop(columns="dimensionless_speed"), dimensionless_speed=0.3)
+
+
+SCHWARTZ = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "reference" / "schwartz2008"
+
+
+@pytest.mark.skipif(not SCHWARTZ.is_dir(), reason=f"Schwartz 2008 reference data not found at {SCHWARTZ}")
+def test_bundled_healthy_reference_is_what_its_generator_makes_from_the_schwartz_curves():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "make_healthy_reference", Path(gait.__file__).parent.parent / "data" / "make_healthy_reference.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    made = module.mean_curve_metrics(pd.read_csv(SCHWARTZ / "schwartz2008_curves.csv"),
+                                     pd.read_csv(SCHWARTZ / "schwartz2008_cycle_events.csv"),
+                                     pd.read_csv(SCHWARTZ / "schwartz2008_group_descriptives.csv"))
+    bundled = load_healthy_reference()
+    pd.testing.assert_frame_equal(made.reset_index(drop=True), bundled, check_dtype=False)
+    # the push-off peak of each group's mean curve lies above the spreadsheet's "Max Ankle Power Gen"
+    power = bundled[bundled["metric"] == "peak_ankle_power_W_per_kg"].set_index("speed_group")["mean"]
+    assert (power > pd.Series({"VerySlow": 0.2096, "Slow": 0.4551, "Free": 1.2806, "Fast": 2.4646,
+                               "VeryFast": 3.5589})).all()
+
+
+def test_dimensionless_speed_uses_leg_length_from_height():
+    assert dimensionless_speed(1.0, 1.0) == pytest.approx(1.0 / np.sqrt(9.80665 * 0.53), rel=1e-12)
+    with pytest.raises(GaitDataError, match="positive speed and height"):
+        dimensionless_speed(0.0, 1.7)

@@ -42,7 +42,7 @@ _COLUMNS = ("subject", "trial", "controller", "metric", "mean", "sd", "n_cycles"
             "healthy_mean")
 #: Columns of :func:`figure_data`, in order.
 COLUMNS = ("metric", "metric_label", "series", "controller", "subject", "trial", "mean_norm", "sd_norm", "mean",
-           "sd", "healthy_mean", "n_cycles")
+           "sd", "healthy_mean", "n_cycles", "healthy")
 
 
 def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes=_SCHEMES,
@@ -106,8 +106,14 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
                          "series": s.capitalize(), "controller": s, "subject": r["subject"], "trial": r["trial"],
                          "mean_norm": float(r["mean_norm"]), "sd_norm": float(r["sd_norm"]),
                          "mean": float(r["mean"]), "sd": float(r["sd"]), "healthy_mean": float(r["healthy_mean"]),
-                         "n_cycles": int(r["n_cycles"])})
+                         "n_cycles": int(r["n_cycles"]), "healthy": _healthy_note(r)})
     return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def _healthy_note(row) -> str:
+    """Which healthy reference and group a row was divided by (empty when the table does not say)."""
+    parts = [str(row[c]) for c in ("healthy_reference", "healthy_group") if c in row.index and isinstance(row[c], str)]
+    return ", ".join(parts)
 
 
 def build(data: pd.DataFrame):
@@ -137,4 +143,7 @@ def build(data: pd.DataFrame):
         ax.set_ylabel("Measured / healthy [-]")
         ax.set_ylim(bottom=min(0.0, float((data["mean_norm"] - data["sd_norm"].fillna(0.0)).min())))
         ax.legend(loc="upper left", frameon=False, ncols=3, bbox_to_anchor=(0.0, 1.12))
+        notes = sorted({n for n in data["healthy"].dropna() if n}) if "healthy" in data else []
+        if notes:
+            ax.set_xlabel("Healthy: " + "; ".join(notes), fontsize=6, color="0.3")
     return fig

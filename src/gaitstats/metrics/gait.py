@@ -33,14 +33,16 @@ from typing import Callable, Sequence
 import numpy as np
 import pandas as pd
 
-from gaitstats.conventions import body_weight_N
+from gaitstats.conventions import STANDARD_GRAVITY_M_S2, body_weight_N
 from gaitstats.errors import GaitDataError
 
 __all__ = [
     "GAIT_METRICS",
     "GaitMetric",
+    "LEG_LENGTH_PER_HEIGHT",
     "analysed_cycles",
     "curve_signals",
+    "dimensionless_speed",
     "gait_cycle_metrics",
     "load_healthy_reference",
     "normalize_to_healthy",
@@ -249,8 +251,49 @@ def load_healthy_reference(path: Path | None = None) -> pd.DataFrame:
     return table
 
 
-def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, speed_group: str) -> pd.DataFrame:
-    """Divide trial means and SDs by the healthy mean (dissertation figure 3.8).
+#: Leg length (greater-trochanter height) per body height: Winter (2009), *Biomechanics and
+#: Motor Control of Human Movement*, 4th ed., table 4.1 (0.530 H).
+LEG_LENGTH_PER_HEIGHT = 0.530
+
+
+def dimensionless_speed(speed_m_s: float, height_m: float) -> float:
+    """Walking speed over ``sqrt(g * leg length)``, the measure Schwartz et al. (2008) group by.
+
+    Leg length is taken as :data:`LEG_LENGTH_PER_HEIGHT` times the body height.
+
+    >>> round(dimensionless_speed(0.67, 1.63), 3)
+    0.23
+    """
+    if not (np.isfinite(speed_m_s) and speed_m_s > 0 and np.isfinite(height_m) and height_m > 0):
+        raise GaitDataError(f"dimensionless speed needs a positive speed and height; found speed {speed_m_s!r} m/s "
+                            f"and height {height_m!r} m.")
+    return float(speed_m_s / np.sqrt(STANDARD_GRAVITY_M_S2 * LEG_LENGTH_PER_HEIGHT * height_m))
+
+
+def _healthy_at_speed(reference: pd.DataFrame, speed: float) -> tuple[pd.Series, str]:
+    """Reference means interpolated linearly in dimensionless speed (nearest group outside the range)."""
+    if "dimensionless_speed" not in reference.columns:
+        raise GaitDataError("healthy reference: no dimensionless_speed column, so it cannot follow the "
+                            "subject's speed; name a healthy_speed_group for the study.")
+    groups = reference.groupby("speed_group")["dimensionless_speed"].first().sort_values()
+    low = groups[groups <= speed]
+    high = groups[groups >= speed]
+    if low.empty or high.empty:
+        group = groups.index[0] if low.empty else groups.index[-1]
+        return (reference[reference["speed_group"] == group].set_index("metric")["mean"],
+                f"{group} (nearest; speed {speed:.3f} outside {groups.iloc[0]:.3f}-{groups.iloc[-1]:.3f})")
+    g0, g1 = low.index[-1], high.index[0]
+    means = reference.pivot_table(index="metric", columns="speed_group", values="mean")
+    if g0 == g1:
+        return means[g0], f"{g0} (speed {speed:.3f})"
+    w = (speed - groups[g0]) / (groups[g1] - groups[g0])
+    return ((1 - w) * means[g0] + w * means[g1],
+            f"{g0}-{g1} interpolated at speed {speed:.3f} ({groups[g0]:.3f}-{groups[g1]:.3f})")
+
+
+def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, speed_group: str | None = None,
+                         dimensionless_speed: pd.Series | float | None = None) -> pd.DataFrame:
+    """Divide trial means and SDs by the healthy value of each metric (dissertation figure 3.8).
 
     Parameters
     ----------
@@ -258,37 +301,57 @@ def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, spee
         Rows with ``metric``, ``mean`` and ``sd`` (e.g. :func:`summarize_trial_metrics`,
         or several trials' summaries stacked).
     reference : DataFrame
-        Healthy table (``metric, speed_group, mean``; :func:`load_healthy_reference`).
-    speed_group : str
-        Which reference group to use.
+        Healthy table (``metric, speed_group, mean`` and, to follow the speed,
+        ``dimensionless_speed``; :func:`load_healthy_reference`).
+    speed_group : str, optional
+        Use this reference group for every row.
+    dimensionless_speed : float or Series, optional
+        Instead, the walking speed of each row (a Series aligned with ``summary``, or one
+        value), :func:`dimensionless_speed`: the reference is interpolated linearly between
+        the two groups around it, the nearest group outside their range.
 
     Returns
     -------
     DataFrame
-        Same index as ``summary``: ``healthy_mean``, ``mean_norm = mean / healthy_mean``
-        and ``sd_norm = sd / |healthy_mean|``; NaN in all three for a metric the
-        reference does not hold (such as ``stance_pct``).
+        Same index as ``summary``: ``healthy_mean``, ``mean_norm = mean / healthy_mean``,
+        ``sd_norm = sd / |healthy_mean|`` and ``healthy_group`` (which group, or which two
+        and where between); NaN for a metric the reference does not hold (such as ``stance_pct``).
 
     Raises
     ------
     GaitDataError
-        If the reference has no row for ``speed_group``, or a reference mean used is 0.
+        Neither or both of ``speed_group`` and ``dimensionless_speed``; no rows for
+        ``speed_group``; a reference value used is 0.
     """
-    ref = reference[reference["speed_group"] == speed_group].set_index("metric")["mean"]
-    if ref.empty:
-        raise GaitDataError(
-            f"healthy reference: no rows for speed group {speed_group!r}; "
-            f"found {sorted(reference['speed_group'].unique())}."
-        )
-    zero = sorted(set(summary["metric"]) & set(ref.index[ref == 0]))
-    if zero:
-        raise GaitDataError(f"healthy reference: {zero} is 0 for {speed_group!r}; cannot normalise.")
+    if (speed_group is None) == (dimensionless_speed is None):
+        raise GaitDataError("healthy reference: give either a speed group or the dimensionless speed.")
+    if speed_group is not None:
+        ref = reference[reference["speed_group"] == speed_group].set_index("metric")["mean"]
+        if ref.empty:
+            raise GaitDataError(
+                f"healthy reference: no rows for speed group {speed_group!r}; "
+                f"found {sorted(reference['speed_group'].unique())}."
+            )
+        lookups = {None: (ref, speed_group)}
+        key = pd.Series(None, index=summary.index, dtype=object)
+    else:
+        speeds = (dimensionless_speed if isinstance(dimensionless_speed, pd.Series)
+                  else pd.Series(float(dimensionless_speed), index=summary.index))
+        lookups = {v: _healthy_at_speed(reference, float(v)) for v in speeds.unique()}
+        key = speeds
     out = pd.DataFrame(index=summary.index, columns=["mean_norm", "sd_norm", "healthy_mean"], dtype=float)
-    hit = summary["metric"].isin(ref.index)
-    healthy = summary.loc[hit, "metric"].map(ref)
-    out.loc[hit, "healthy_mean"] = healthy
-    out.loc[hit, "mean_norm"] = summary.loc[hit, "mean"] / healthy
-    out.loc[hit, "sd_norm"] = summary.loc[hit, "sd"] / healthy.abs()
+    out["healthy_group"] = pd.Series(np.nan, index=summary.index, dtype=object)
+    for value, (ref, label) in lookups.items():
+        rows = summary.index if value is None else summary.index[key == value]
+        zero = sorted(set(summary.loc[rows, "metric"]) & set(ref.index[ref == 0]))
+        if zero:
+            raise GaitDataError(f"healthy reference: {zero} is 0 for {label}; cannot normalise.")
+        hit = rows[summary.loc[rows, "metric"].isin(ref.index)]
+        healthy = summary.loc[hit, "metric"].map(ref)
+        out.loc[hit, "healthy_mean"] = healthy
+        out.loc[hit, "mean_norm"] = summary.loc[hit, "mean"] / healthy
+        out.loc[hit, "sd_norm"] = summary.loc[hit, "sd"] / healthy.abs()
+        out.loc[hit, "healthy_group"] = label
     return out
 
 

@@ -54,8 +54,11 @@ $defs:
         default: []
         description: "Metric columns tested with Shapiro-Wilk, RM-ANOVA and Fisher LSD across subjects."
       healthy_speed_group:
-        enum: [VerySlow, Slow, Free, Fast, VeryFast]
-        description: "Speed group of the healthy reference used to normalise gait metrics (thesis fig. 3.8)."
+        enum: [auto, VerySlow, Slow, Free, Fast, VeryFast]
+        description: >-
+          Normalise gait metrics by the healthy reference (thesis fig. 3.8): auto interpolates it at each
+          trial's dimensionless speed v/sqrt(g * 0.53 height) (needs a speed_m_s condition); a group name
+          uses that group.
       conditions:
         type: object
         minProperties: 1

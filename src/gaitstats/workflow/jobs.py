@@ -198,7 +198,9 @@ def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial
     from gaitstats.workflow import steps as P
     from gaitstats import stats
 
-    out: dict[str, Any] = {"metrics": P.collect_study_metrics([p["metrics"] for _, _, p in trials], study, config)}
+    heights = {s.id: s.height_m for s, _, _ in trials}
+    out: dict[str, Any] = {"metrics": P.collect_study_metrics([p["metrics"] for _, _, p in trials], study, config,
+                                                              heights_m=heights)}
     gait = [(s, t, p) for s, t, p in trials if "cycles" in p]
     if gait:
         out["curves"] = P.collect_curves([(s, t, p["cycles"], p["cycle_table"]) for s, t, p in gait], study, config)

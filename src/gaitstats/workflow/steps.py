@@ -586,12 +586,14 @@ def estimate_trial_lyapunov(subject: Subject, trial: Trial, config: Mapping, *, 
 
 
 # --------------------------------------------------------------------------- study tables
-def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping) -> pd.DataFrame:
+def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mapping,
+                          heights_m: Mapping[str, float] | None = None) -> pd.DataFrame:
     """Join the per-trial metric tables of a study; normalise as the study needs.
 
     Gait studies: ``mean_norm``/``sd_norm`` against the healthy reference when the study
     names a ``healthy_speed_group`` (thesis fig. 3.8,
-    :func:`gaitstats.metrics.gait.normalize_to_healthy`).  A study with a ``baseline``
+    :func:`gaitstats.metrics.gait.normalize_to_healthy`): ``auto`` follows each trial's
+    dimensionless speed (``speed_m_s`` and the subject's height, ``heights_m``).  A study with a ``baseline``
     level (the brace study): one row per subject x level with the normalised forces and
     migration (thesis §5.4.2, :func:`gaitstats.metrics.brace.brace_metrics_table`).
     """
@@ -610,10 +612,28 @@ def collect_study_metrics(tables: list[pd.DataFrame], study: str, config: Mappin
     if group:
         from gaitstats.metrics.gait import load_healthy_reference, normalize_to_healthy
 
-        norm = normalize_to_healthy(table, load_healthy_reference(config["healthy_reference"]), speed_group=group)
+        reference = load_healthy_reference(config["healthy_reference"])
+        if group == "auto":
+            norm = normalize_to_healthy(table, reference,
+                                        dimensionless_speed=_dimensionless_speeds(table, heights_m or {}, study))
+        else:
+            norm = normalize_to_healthy(table, reference, speed_group=group)
+        norm["healthy_reference"] = config["healthy_reference"] or "Schwartz et al. 2008 (children)"
     else:
         norm = pd.DataFrame(np.nan, index=table.index, columns=["mean_norm", "sd_norm", "healthy_mean"])
     return pd.concat([table, norm], axis=1)
+
+
+def _dimensionless_speeds(table: pd.DataFrame, heights_m: Mapping[str, float], study: str) -> pd.Series:
+    """Each row's walking speed (condition ``speed_m_s``) over sqrt(g x leg length of its subject)."""
+    from gaitstats.metrics.gait import dimensionless_speed
+
+    if "speed_m_s" not in table.columns:
+        raise GaitDataError(f"study {study!r}: healthy_speed_group auto needs a speed_m_s condition for every "
+                            f"trial; the trials have {sorted(set(table.columns) - {'metric', 'mean', 'sd'})}. "
+                            "Name a speed group instead.")
+    return pd.Series([dimensionless_speed(float(v), heights_m[s]) for s, v in zip(table["subject"], table["speed_m_s"])],
+                     index=table.index)
 
 
 _LYAPUNOV_LIST_FIELDS = ("separations", "cycles", "nolds_lyap_r_settings", "axis_sd")
