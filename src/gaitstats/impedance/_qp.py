@@ -1,26 +1,34 @@
-"""Convex sub-problems of the impedance fits: one cvxpy problem built once, solved many times.
+"""Convex sub-problems of the impedance fits, solved with Clarabel, and the alternation of section 3.3.
 
-Every sub-problem of chapter 3-4 is a linearly constrained least-squares problem (a convex
-QP) once the bilinear term K(t) theta_ref(t) is split (section 3.3).  :class:`SubProblem`
-keeps the problem compiled (design matrices are cvxpy Parameters, so re-solving with a new
-theta_ref or new K, D skips the canonicalisation), solves it with Clarabel and turns a
-solver failure into a :class:`~gaitstats.errors.GaitDataError` that names the constraint.
+Every sub-problem of chapters 3-4 is a linearly constrained least-squares problem (a convex
+QP) once the bilinear term K(t) theta_ref(t) is split (section 3.3):
 
-Solver: Clarabel (interior point), ``max_iter`` 500, ``tol_gap_abs = tol_gap_rel =
-tol_feas = 1e-8`` (Clarabel's defaults, with a larger iteration limit).  After a solve every constraint group is re-checked on the returned
-point; a violation above :data:`CONSTRAINT_TOL` is an error, not a silent best effort.
+    minimise ||A x + f - tau||^2   subject to named groups  G x <= h  or  E x = e.
+
+:class:`QuadraticProgram` keeps the constraint groups with their labels (the equation they
+come from), passes the QP to Clarabel and turns a solver failure into a
+:class:`~gaitstats.errors.GaitDataError` that names the constraint.
+
+Solver: Clarabel (interior point) called directly with ``max_iter`` 500 and
+``tol_gap_abs = tol_gap_rel = tol_feas = 1e-8`` (its defaults, larger iteration limit).  The
+same QP written in cvxpy gives the same minimiser (tests/test_impedance_fit.py), but costs
+about 7 ms of cvxpy overhead per solve, and the alternation needs hundreds of solves.  After a
+solve every constraint group is re-checked on the returned point; a violation above
+:data:`CONSTRAINT_TOL` is an error, not a silent best effort.
 """
 
 from __future__ import annotations
 
-import warnings
-from typing import Callable, Mapping
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
+import scipy.sparse as sp
 
 from gaitstats.errors import GaitDataError
 
-__all__ = ["CONSTRAINT_TOL", "SOLVER_SETTINGS", "SubProblem"]
+__all__ = ["CONSTRAINT_TOL", "SOLVER_SETTINGS", "Constraint", "QuadraticProgram", "alternate", "bounds", "equal",
+           "gauss_newton_step", "joint_program"]
 
 #: Largest constraint violation accepted on a returned solution (in the constraint's own unit).
 CONSTRAINT_TOL = 1e-6
@@ -29,100 +37,146 @@ CONSTRAINT_TOL = 1e-6
 SOLVER_SETTINGS = {"max_iter": 500, "tol_gap_abs": 1e-8, "tol_gap_rel": 1e-8, "tol_feas": 1e-8}
 
 
-class SubProblem:
-    """One least-squares sub-problem ``min ||A x + f - tau||^2`` under named linear constraint groups.
+@dataclass(frozen=True)
+class Constraint:
+    """One named group of linear constraints ``M x <= v`` (``kind='<='``) or ``M x = v`` (``'=='``).
 
-    ``A x + f`` is the model torque of the samples (``f`` the part that does not depend on
-    the variables ``x``) and ``tau`` the data torque.
+    ``build(A, f) -> (M, v)`` receives the design matrix and the fixed torque part of the
+    sub-problem, so a constraint on the model torque ``A x + f`` (eq. 3.8) can be written too.
+    """
+
+    label: str
+    kind: str
+    build: Callable
+
+
+def bounds(label: str, rows: np.ndarray, lower: float, upper: float) -> Constraint:
+    """``lower <= rows @ x <= upper`` as one named group."""
+    M = np.vstack([rows, -rows])
+    v = np.concatenate([np.full(len(rows), float(upper)), np.full(len(rows), -float(lower))])
+    return Constraint(label, "<=", lambda A, f: (M, v))
+
+
+def equal(label: str, rows: np.ndarray, values) -> Constraint:
+    """``rows @ x = values`` as one named group."""
+    M, v = np.atleast_2d(rows), np.atleast_1d(np.asarray(values, dtype=float))
+    return Constraint(label, "==", lambda A, f: (M, v))
+
+
+def _clarabel(P, q, M, v, n_eq, settings=SOLVER_SETTINGS):
+    import clarabel
+
+    s = clarabel.DefaultSettings()
+    s.verbose = False
+    for key, value in settings.items():
+        setattr(s, key, value)
+    cones = []
+    if n_eq:
+        cones.append(clarabel.ZeroConeT(n_eq))
+    if M.shape[0] - n_eq:
+        cones.append(clarabel.NonnegativeConeT(M.shape[0] - n_eq))
+    solver = clarabel.DefaultSolver(sp.triu(sp.csc_matrix(P), format="csc"), q, sp.csc_matrix(M), v, cones, s)
+    return solver.solve()
+
+
+class QuadraticProgram:
+    """``min ||A x + f - tau||^2`` under named linear constraint groups, solved by Clarabel.
 
     Parameters
     ----------
     name : str
-        What the sub-problem is, for error messages (e.g. ``'sub-problem 1 (K, D), eq. 3.12-3.13'``).
-    n_rows, n_vars : int
-        Shape of the design matrix ``A``.
-    constraints : mapping of str to callable
-        ``label -> g(x, model) -> list of cvxpy constraints``; ``model`` is the cvxpy
-        expression of the model torque ``A x + f`` (for constraints on it such as eq. 3.8).
-        Each label names the constraint and its equation in error messages.
+        What the sub-problem is, for error messages (``'sub-problem 1 (K, D), eq. 3.12-3.13'``).
+    constraints : sequence of Constraint
+        Each group's label names the constraint and its equation in error messages.
     """
 
-    def __init__(self, name: str, n_rows: int, n_vars: int, constraints: Mapping[str, Callable]):
-        import cvxpy as cp
-
+    def __init__(self, name: str, constraints):
         self.name = name
-        self._cp = cp
-        self.x = cp.Variable(n_vars)
-        self.A = cp.Parameter((n_rows, n_vars))
-        self.f = cp.Parameter(n_rows)
-        self.tau = cp.Parameter(n_rows)
-        model = self.A @ self.x + self.f
-        self._groups = {label: list(build(self.x, model)) for label, build in constraints.items()}
-        objective = cp.Minimize(cp.sum_squares(model - self.tau))
-        self._objective = objective
-        self.problem = cp.Problem(objective, [c for group in self._groups.values() for c in group])
+        self.constraints = list(constraints)
+        self._last: dict = {}
 
-    def solve(self, A: np.ndarray, f: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    def _stack(self, A, f, groups):
+        eq = [g.build(A, f) for g in groups if g.kind == "=="]
+        ineq = [g.build(A, f) for g in groups if g.kind == "<="]
+        n = A.shape[1]
+        M = np.vstack([m for m, _ in eq + ineq]) if eq or ineq else np.zeros((0, n))
+        v = np.concatenate([b for _, b in eq + ineq]) if eq or ineq else np.zeros(0)
+        return M, v, sum(len(b) for _, b in eq)
+
+    def _run(self, A, f, tau, groups, prox=None):
+        """Solve in deviation form from the unconstrained minimiser ``x_ls``.
+
+        With ``x = x_ls + y`` the cost is ``||A y||^2`` plus a constant, so Clarabel's
+        tolerances apply to the part of the cost the constraints add, not to ``||tau||^2``
+        (which would hide the small cost differences along the K - theta_ref valley).
+        """
+        rows, rhs = A, tau - f
+        if prox is not None:  # + sum (w_j (x_j - c_j))^2
+            rows = np.vstack([A, np.diag(np.asarray(prox[0], dtype=float))])
+            rhs = np.concatenate([rhs, np.asarray(prox[0]) * np.asarray(prox[1])])
+        scale = max(float(np.max(np.abs(rows))), 1e-12)  # keeps the QP's numbers near 1
+        rows = rows / scale
+        x_ls = np.linalg.lstsq(rows, rhs / scale, rcond=None)[0]
+        M, v, n_eq = self._stack(A, f, groups)
+        result = _clarabel(rows.T @ rows, np.zeros(A.shape[1]), M, v - M @ x_ls, n_eq)
+        return result, x_ls + np.asarray(result.x, dtype=float)
+
+    def solve(self, A: np.ndarray, f: np.ndarray, tau: np.ndarray, *, prox=None) -> np.ndarray:
         """Return the minimiser for design matrix ``A``, fixed torque part ``f`` and data ``tau``.
+
+        ``prox = (w, c)`` adds ``sum_j (w_j (x_j - c_j))^2`` to the cost (damping of a
+        Gauss-Newton step).
 
         Raises
         ------
         GaitDataError
-            If the problem is infeasible (naming the constraint whose removal makes it
-            feasible), the solver stops at its iteration limit, or the returned point
-            violates a constraint by more than :data:`CONSTRAINT_TOL`.
+            If the problem is infeasible (naming the constraints whose removal makes it
+            feasible), Clarabel stops without a solution (iteration limit, numerical
+            trouble), or the returned point violates a constraint by more than
+            :data:`CONSTRAINT_TOL`.
         """
-        cp = self._cp
-        self.A.value = np.asarray(A, dtype=float)
-        self.f.value = np.asarray(f, dtype=float)
-        self.tau.value = np.asarray(tau, dtype=float)
-        try:
-            with warnings.catch_warnings():  # an inaccurate solution is reported below, as an error
-                warnings.simplefilter("ignore", UserWarning)
-                self.problem.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
-        except cp.error.SolverError as exc:
-            raise GaitDataError(f"{self.name}: the solver failed ({exc}).") from exc
-        status = self.problem.status
-        if status in (cp.INFEASIBLE, cp.INFEASIBLE_INACCURATE):
-            raise GaitDataError(f"{self.name} is infeasible: {self._culprit()}. Relax that constraint "
+        A, f, tau = (np.asarray(a, dtype=float) for a in (A, f, tau))
+        result, x = self._run(A, f, tau, self.constraints, prox)
+        status = str(result.status)
+        if "Infeasible" in status:
+            raise GaitDataError(f"{self.name} is infeasible: {self._culprit(A, f, tau)}. Relax that constraint "
                                 "(bounds, Lipschitz constant) or check the curves.")
-        if status == cp.USER_LIMIT or status.endswith("inaccurate"):
-            raise GaitDataError(f"{self.name}: Clarabel stopped at its iteration limit "
-                                f"({SOLVER_SETTINGS['max_iter']}) with status {status!r}; the constraints "
-                                f"{list(self._groups)} could not be met to the solver tolerance.")
-        if status != cp.OPTIMAL or self.x.value is None:
-            raise GaitDataError(f"{self.name}: the solver returned status {status!r}.")
-        x = np.array(self.x.value, dtype=float)
-        for label, group in self._groups.items():
-            worst = max((float(np.max(c.violation(), initial=0.0)) for c in group), default=0.0)
+        if status not in ("Solved", "AlmostSolved"):
+            raise GaitDataError(f"{self.name}: Clarabel stopped with status {status} after {result.iterations} "
+                                f"iterations (limit {SOLVER_SETTINGS['max_iter']}); the constraints "
+                                f"{[g.label for g in self.constraints]} could not be met to the solver tolerance.")
+        self._last = self._violations(x, A, f)
+        for label, worst in self._last.items():
             if worst > CONSTRAINT_TOL:
                 raise GaitDataError(f"{self.name}: the solution violates {label} by {worst:.3g} "
-                                    f"(more than {CONSTRAINT_TOL:g}).")
+                                    f"(more than {CONSTRAINT_TOL:g}; Clarabel status {status}).")
         return x
+
+    def _violations(self, x, A, f) -> dict:
+        out = {}
+        for g in self.constraints:
+            M, v = g.build(A, f)
+            r = M @ x - v
+            out[g.label] = float(np.max(np.abs(r) if g.kind == "==" else np.maximum(r, 0.0), initial=0.0))
+        return out
 
     def violations(self) -> dict:
         """Largest violation of each constraint group at the last solution (0 when met)."""
-        return {label: max((float(np.max(c.violation(), initial=0.0)) for c in group), default=0.0)
-                for label, group in self._groups.items()}
+        return dict(self._last)
 
-    def _culprit(self) -> str:
-        cp = self._cp
-        for label in self._groups:
-            rest = [c for other, group in self._groups.items() if other != label for c in group]
-            trial = cp.Problem(self._objective, rest)
-            try:
-                with warnings.catch_warnings():
-                    warnings.simplefilter("ignore", UserWarning)
-                    trial.solve(solver=cp.CLARABEL, **SOLVER_SETTINGS)
-            except cp.error.SolverError:
-                continue
-            if trial.status in (cp.OPTIMAL, cp.OPTIMAL_INACCURATE):
-                return f"the constraint {label} cannot be met together with the others"
-        return f"the constraints {list(self._groups)} cannot all be met"
+    def _culprit(self, A, f, tau) -> str:
+        culprits = []
+        for g in self.constraints:
+            rest = [o for o in self.constraints if o is not g]
+            if str(self._run(A, f, tau, rest)[0].status) in ("Solved", "AlmostSolved"):
+                culprits.append(g.label)
+        if culprits:
+            return "it becomes feasible when any one of these is dropped: " + "; ".join(culprits)
+        return f"the constraints {[g.label for g in self.constraints]} cannot all be met"
 
 
-def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change: Callable, tol: float,
-              window: int, max_iter: int, what: str):
+def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change: Callable, cost: Callable,
+              tol: float, window: int, max_iter: int, what: str, propose: Callable | None = None):
     """Alternate the two sub-problems of section 3.3 until eq. 3.20 holds.
 
     Parameters
@@ -135,10 +189,22 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
         Initial theta_ref coefficients (zero in the thesis).
     change : callable
         ``(kd_old, ref_old, kd_new, ref_new) -> e`` (eq. 3.19).
+    cost : callable
+        ``(kd, ref) -> ||tau_data - tau||^2``.
     tol, window : float, int
-        Converged when the last ``window`` changes sum to ``tol`` or less (eq. 3.20: 5, 0.01).
+        Converged when the last ``window`` changes sum to ``tol`` or less (eq. 3.20: 0.01, 5).
     max_iter : int
         Iteration limit; reaching it is a :class:`GaitDataError`.
+    propose : callable or None
+        ``(kd, ref, mu) -> ref``: a theta_ref to restart the alternation from (a damped,
+        constrained Gauss-Newton step of the joint problem, :func:`gauss_newton_step`).  After each plain
+        iteration the sub-problems are solved once more from the proposal and the result is
+        kept only if its cost is lower (``mu`` then shrinks tenfold, else grows tenfold); a
+        proposal from which a sub-problem is infeasible is rejected.
+        Every iterate stays a solution of sub-problem 1 given its theta_ref and of
+        sub-problem 2 given some K, D, so all constraints hold; only the path is shorter.
+        None: the plain alternation of the thesis (slow along the shallow valley of the
+        K - theta_ref trade-off, docs/impedance.md).
 
     Returns
     -------
@@ -150,9 +216,20 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
     ref = np.asarray(ref0, dtype=float)
     kd = step_kd(ref)
     changes: list[float] = []
+    mu = 1e-6
     for _ in range(max_iter):
         ref_new = step_ref(kd)
         kd_new = step_kd(ref_new)
+        if propose is not None:
+            try:
+                ref_try = step_ref(step_kd(propose(kd_new, ref_new, mu)))
+                kd_try = step_kd(ref_try)
+            except GaitDataError:  # a proposal is optional: one the constraints refuse is rejected
+                ref_try = kd_try = None
+            if ref_try is not None and cost(kd_try, ref_try) < cost(kd_new, ref_new):
+                ref_new, kd_new, mu = ref_try, kd_try, max(mu / 10.0, 1e-12)
+            else:
+                mu = min(mu * 10.0, 1e6)
         changes.append(float(change(kd, ref, kd_new, ref_new)))
         kd, ref = kd_new, ref_new
         if len(changes) >= window and sum(changes[-window:]) <= tol:
@@ -161,3 +238,55 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
         f"{what}: the alternating sub-problems did not converge in {max_iter} iterations (eq. 3.20: the last "
         f"{window} changes e sum to {sum(changes[-window:]):.3g} > {tol:g}). Raise max_iter or the tolerance."
     )
+
+
+def joint_program(sp1: QuadraticProgram, sp2: QuadraticProgram, n_kd: int) -> QuadraticProgram:
+    """The linearised joint problem in ``x = [kd, ref]`` under the constraints of both sub-problems.
+
+    A group written on the model torque (eq. 3.8) is built from the joint design matrix; a
+    group on one block's variables is embedded in its columns.
+    """
+
+    def embed(g, offset):
+        def build(A, f):
+            M, v = g.build(A, f)
+            if M.shape[1] == A.shape[1]:
+                return M, v
+            out = np.zeros((M.shape[0], A.shape[1]))
+            out[:, offset:offset + M.shape[1]] = M
+            return out, v
+        return Constraint(g.label, g.kind, build)
+
+    groups = {g.label: embed(g, 0) for g in sp1.constraints} | {g.label: embed(g, n_kd) for g in sp2.constraints}
+    return QuadraticProgram("linearised joint step (K, D and theta_ref)", groups.values())
+
+
+def gauss_newton_step(program: QuadraticProgram, J_kd, J_ref, f, tau, kd, ref, mu):
+    """theta_ref after one damped, constrained Gauss-Newton step of the joint (bilinear) problem.
+
+    Parameters
+    ----------
+    program : QuadraticProgram
+        :func:`joint_program` of the two sub-problems.
+    J_kd, J_ref : ndarray, shape (n, p_kd), (n, p_ref)
+        Derivatives of the model torque by the K, D and by the theta_ref coefficients at
+        ``(kd, ref)``; the linearised torque is ``J_kd kd' + J_ref ref' + f``.
+    f : ndarray, shape (n,)
+        Fixed part of the linearised torque.
+    tau : ndarray, shape (n,)
+        Data torque.
+    kd, ref : ndarray
+        Current point.
+    mu : float
+        Levenberg-Marquardt damping relative to the column norms of the Jacobian.
+
+    Returns
+    -------
+    ndarray
+        The theta_ref coefficients of the step; the step meets every constraint.
+    """
+    J = np.hstack([J_kd, J_ref])
+    x0 = np.concatenate([kd, ref])
+    weights = np.sqrt(mu) * np.maximum(np.linalg.norm(J, axis=0), 1e-12)
+    x = program.solve(J, f, tau, prox=(weights, x0))
+    return x[J_kd.shape[1]:]

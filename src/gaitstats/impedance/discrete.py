@@ -24,7 +24,8 @@ from __future__ import annotations
 import numpy as np
 
 from gaitstats.errors import GaitDataError
-from gaitstats.impedance._qp import SubProblem, alternate
+from gaitstats.impedance._qp import (Constraint, QuadraticProgram, alternate, bounds, equal, gauss_newton_step,
+                                      joint_program)
 from gaitstats.impedance.model import FitResult, check_curve, stance_basis, to_monomial
 
 __all__ = ["DEFAULT_STANCE_END", "fit_discrete", "section_index", "sections_of_set"]
@@ -70,9 +71,9 @@ def _check_sections(section_starts) -> np.ndarray:
 
 def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=_TABLE_3_1["A"],
                  stance_end: float = DEFAULT_STANCE_END, order_stiffness: int = 4, order_damping: int = 4,
-                 lipschitz_Nm_per_pct: float | None = None, ref_bound_rad: float | None = None,
+                 lipschitz_Nm_per_pct: float | None = None, ref_bound_rad: float = np.pi / 4,
                  grid_points: int = 201, tol: float = 0.01, window: int = 5, max_iter: int = 2000,
-                 what: str = "discrete fit") -> FitResult:
+                 accelerate: bool = True, what: str = "discrete fit") -> FitResult:
     """Fit K(t), D(t) and one theta_ref per section to one joint's torque (eq. 3.2-3.8).
 
     Parameters
@@ -94,12 +95,17 @@ def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=
     lipschitz_Nm_per_pct : float or None
         c of eq. 3.8, largest torque step between consecutive samples per 1 % of the cycle,
         N*m per %.  None: 1.5 times the largest step of the data (the thesis gives no value).
-    ref_bound_rad : float or None
-        c_1 of eq. 4.6, ``|theta_ref| <= c_1`` (16 deg ankle, 36 deg knee in ch. 4); None: unbounded.
+    ref_bound_rad : float
+        c_1 of eq. 4.6, ``|theta_ref| <= c_1``, rad (chapter 4: 16 deg ankle, 36 deg knee).  The
+        default, pi/4 (45 deg), is the "additional bound as needed" of section 3.2: a section
+        where K is close to 0 (swing, where K = k_0) leaves its angle undetermined without it.
     grid_points : int
         Points of the stance grid on which K >= 0 and D >= 0 are imposed.
     tol, window, max_iter :
         Convergence of eq. 3.20 (0.01 over 5 iterations) and the iteration limit.
+    accelerate : bool
+        Restart the sub-problems from a damped Gauss-Newton step when that lowers the cost
+        (:func:`gaitstats.impedance._qp.alternate`); False: the plain alternation.
     what : str
         Name of the data in error messages.
 
@@ -116,76 +122,82 @@ def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=
     """
     t, theta, omega, tau = check_curve(phase, angle_rad, velocity_rad_s, torque_Nm, what=what)
     starts = _check_sections(section_starts)
-    phi = float(stance_end)
+    phi, m, n = float(stance_end), int(order_stiffness), int(order_damping)
     if not 0.0 < phi < 1.0:
         raise GaitDataError(f"{what}: stance_end must be within (0, 1); got {phi:g}.")
-    m, n = int(order_stiffness), int(order_damping)
     dpct = 100.0 * np.diff(t)
     if lipschitz_Nm_per_pct is None:
         lipschitz_Nm_per_pct = 1.5 * float(np.max(np.abs(np.diff(tau)) / dpct))
     c = float(lipschitz_Nm_per_pct)
     section = section_index(t, starts)
-    n_sec = starts.size
-    if np.any(np.bincount(section, minlength=n_sec) == 0):
+    if np.any(np.bincount(section, minlength=starts.size) == 0):
         raise GaitDataError(f"{what}: a section of {starts.tolist()} holds no sample.")
-
-    Bk = stance_basis(t, stance_end=phi, order=m)
-    Bd = stance_basis(t, stance_end=phi, order=n)
-    grid = np.linspace(0.0, phi, int(grid_points))
-    Gk = stance_basis(grid, stance_end=phi, order=m, swing_constant=False)
-    Gd = stance_basis(grid, stance_end=phi, order=n, swing_constant=False)
-    ends = np.array([0.0, phi])
-    jump_k = np.diff(stance_basis(ends, stance_end=phi, order=m, swing_constant=False), axis=0)[0]
-    jump_d = np.diff(stance_basis(ends, stance_end=phi, order=n, swing_constant=False), axis=0)[0]
-    S = np.zeros((t.size, n_sec))
+    S = np.zeros((t.size, starts.size))
     S[np.arange(t.size), section] = 1.0
-
-    def lipschitz(model):
-        step = model[1:] - model[:-1]
-        return [step <= c * dpct, -step <= c * dpct]
-
-    sp1 = SubProblem(
-        "sub-problem 1 (K, D given theta_ref)", t.size, m + n + 2,
-        {
-            "K >= 0 (eq. 3.5)": lambda x, model: [Gk @ x[: m + 1] >= 0],
-            "D >= 0 (eq. 3.5)": lambda x, model: [Gd @ x[m + 1:] >= 0],
-            "continuity of K and D at toe off (eq. 3.7)": lambda x, model: [
-                jump_k @ x[: m + 1] == 0, jump_d @ x[m + 1:] == 0],
-            "|dtau/dt| <= c (eq. 3.8)": lambda x, model: lipschitz(model),
-        },
-    )
-    ref_constraints = {"|dtau/dt| <= c (eq. 3.8)": lambda x, model: lipschitz(model)}
-    if ref_bound_rad is not None:
-        bound = float(ref_bound_rad)
-        ref_constraints["|theta_ref| <= c_1 (eq. 4.6)"] = lambda x, model: [x <= bound, -x <= bound]
-    sp2 = SubProblem("sub-problem 2 (theta_ref given K, D)", t.size, n_sec, ref_constraints)
+    Bk, Bd = stance_basis(t, stance_end=phi, order=m), stance_basis(t, stance_end=phi, order=n)
+    sp1, sp2 = _sub_problems(stance_end=phi, m=m, n=n, n_sec=starts.size, lipschitz=c, dpct=dpct,
+                             ref_bound_rad=float(ref_bound_rad), grid_points=int(grid_points))
+    linearised = joint_program(sp1, sp2, m + n + 2)
     zeros = np.zeros(t.size)
 
-    def step_kd(ref):
-        r = S @ ref
-        A = np.hstack([Bk * (theta - r)[:, None], Bd * omega[:, None]])
-        return sp1.solve(A, zeros, tau)
+    def torque(kd, ref):
+        return (Bk @ kd[: m + 1]) * (theta - S @ ref) + (Bd @ kd[m + 1:]) * omega
+
+    def design_kd(ref):
+        return np.hstack([Bk * (theta - S @ ref)[:, None], Bd * omega[:, None]])
 
     def step_ref(kd):
         K, D = Bk @ kd[: m + 1], Bd @ kd[m + 1:]
         return sp2.solve(-K[:, None] * S, K * theta + D * omega, tau)
 
-    def change(kd0, r0, kd1, r1):
-        k0, k1 = to_monomial(kd0[: m + 1], stance_end=phi), to_monomial(kd1[: m + 1], stance_end=phi)
-        d0, d1 = to_monomial(kd0[m + 1:], stance_end=phi), to_monomial(kd1[m + 1:], stance_end=phi)
-        return np.linalg.norm(k0 - k1) + np.linalg.norm(d0 - d1) + np.linalg.norm(r0 - r1)
+    def propose(kd, ref, mu):  # linearised torque: J_kd kd' - K S ref' + K S ref
+        K = Bk @ kd[: m + 1]
+        return gauss_newton_step(linearised, design_kd(ref), -K[:, None] * S, K * (S @ ref), tau, kd, ref, mu)
 
-    kd, ref, changes = alternate(step_kd, step_ref, np.zeros(n_sec), change=change, tol=tol, window=window,
-                                 max_iter=max_iter, what=what)
-    K, D = Bk @ kd[: m + 1], Bd @ kd[m + 1:]
-    fitted = K * (theta - S @ ref) + D * omega
-    violations = sp1.violations() | sp2.violations()
+    def change(kd0, r0, kd1, r1):  # eq. 3.19 on the coefficients of t that table A.1 lists
+        mono = [to_monomial(a, stance_end=phi) for a in (kd0[: m + 1], kd1[: m + 1], kd0[m + 1:], kd1[m + 1:])]
+        return np.linalg.norm(mono[0] - mono[1]) + np.linalg.norm(mono[2] - mono[3]) + np.linalg.norm(r0 - r1)
+
+    kd, ref, changes = alternate(lambda ref: sp1.solve(design_kd(ref), zeros, tau), step_ref, np.zeros(starts.size),
+                                 change=change, cost=lambda kd, ref: float(np.sum((torque(kd, ref) - tau) ** 2)),
+                                 tol=tol, window=window, max_iter=max_iter, what=what,
+                                 propose=propose if accelerate else None)
     return FitResult(
         scheme="discrete", stance_end=phi, stiffness_coeffs=to_monomial(kd[: m + 1], stance_end=phi),
         damping_coeffs=to_monomial(kd[m + 1:], stance_end=phi), ref_angles_rad=np.asarray(ref, dtype=float),
         section_starts=starts, iterations=len(changes), step_changes=np.asarray(changes), phase=t,
-        torque_data_Nm=tau, torque_fit_Nm=fitted, violations=violations,
+        torque_data_Nm=tau, torque_fit_Nm=torque(kd, ref), violations=sp1.violations() | sp2.violations(),
         settings={"order_stiffness": m, "order_damping": n, "lipschitz_Nm_per_pct": c,
-                  "ref_bound_rad": ref_bound_rad, "grid_points": int(grid_points), "tol": tol, "window": window,
-                  "solver": "Clarabel"},
+                  "ref_bound_rad": float(ref_bound_rad), "grid_points": int(grid_points), "tol": tol,
+                  "window": window, "solver": "Clarabel", "initial_guess": "zero", "accelerate": accelerate},
     )
+
+
+def _sub_problems(*, stance_end, m, n, n_sec, lipschitz, dpct, ref_bound_rad, grid_points):
+    """The QPs for K, D given theta_ref and for theta_ref given K, D, with eq. 3.5-3.8 named."""
+    grid = np.linspace(0.0, stance_end, grid_points)
+    Gk = stance_basis(grid, stance_end=stance_end, order=m, swing_constant=False)
+    Gd = stance_basis(grid, stance_end=stance_end, order=n, swing_constant=False)
+    ends = np.array([0.0, stance_end])
+    jump_k = np.diff(stance_basis(ends, stance_end=stance_end, order=m, swing_constant=False), axis=0)[0]
+    jump_d = np.diff(stance_basis(ends, stance_end=stance_end, order=n, swing_constant=False), axis=0)[0]
+
+    def lipschitz_rows(A, f):  # |tau_{j+1} - tau_j| <= c * (100 Delta t)
+        step_A, step_f = A[1:] - A[:-1], f[1:] - f[:-1]
+        M = np.vstack([step_A, -step_A])
+        return M, np.concatenate([lipschitz * dpct - step_f, lipschitz * dpct + step_f])
+
+    lip = Constraint(f"|dtau/dt| <= {lipschitz:.4g} per 1 % of the cycle (eq. 3.8)", "<=", lipschitz_rows)
+    sp1 = QuadraticProgram("sub-problem 1 (K, D given theta_ref)", [
+        Constraint("K >= 0 (eq. 3.5)", "<=", lambda A, f: (-np.hstack([Gk, np.zeros((grid_points, n + 1))]),
+                                                           np.zeros(grid_points))),
+        Constraint("D >= 0 (eq. 3.5)", "<=", lambda A, f: (-np.hstack([np.zeros((grid_points, m + 1)), Gd]),
+                                                           np.zeros(grid_points))),
+        equal("continuity of K and D at toe off (eq. 3.7)",
+              np.vstack([np.concatenate([jump_k, np.zeros(n + 1)]), np.concatenate([np.zeros(m + 1), jump_d])]),
+              [0.0, 0.0]),
+        lip,
+    ])
+    sp2 = QuadraticProgram("sub-problem 2 (theta_ref given K, D)", [
+        lip, bounds("|theta_ref| <= c_1 (eq. 4.6)", np.eye(n_sec), -ref_bound_rad, ref_bound_rad)])
+    return sp1, sp2

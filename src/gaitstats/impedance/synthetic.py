@@ -17,22 +17,28 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["deflection", "trajectory"]
+__all__ = ["deflection", "meet_discrete_constraints", "trajectory"]
 
-_SHAPES = {  # joint -> (amplitudes of u^5 (1-u)^2 and u (1-u)^4 deflections [rad], swing bump [rad])
-    "ankle": (0.23, -0.12, 0.20),
-    "knee": (-0.25, 0.40, 0.45),
+_SHAPES = {  # joint -> (late, early and third-harmonic stance deflections [rad], swing bump [rad])
+    "ankle": (0.85, -0.9, 0.0, 0.20),
+    "knee": (-0.6, 1.6, 0.0, 0.45),
 }
 
 
 def deflection(u, *, joint: str) -> np.ndarray:
     """Return the stance deflection ``delta(u)`` [rad] of :func:`trajectory`, ``u = t / phi_TO``.
 
-    ``delta(0) = 0``, ``delta(1) = 0`` and ``delta'(1) = 0``.
+    ``delta = sin(pi u)^2 (a exp(3 (u - 1)) + b exp(-4 u) + c sin(3 pi u))``: ``delta(0) = 0``,
+    ``delta(1) = 0`` and ``delta'(1) = 0``.  Not a polynomial, on purpose: on a polynomial
+    trajectory the torque is a polynomial too, and K(t) theta(t) could not be told from
+    K(t) theta_ref(t).  Even so the continuous fit is badly conditioned (docs/impedance.md):
+    the smallest singular value of its column-normalised Jacobian is 7e-8 of the largest
+    (ankle; 2e-5 with ``c = 0.1``).  ``c`` is 0 by default.
     """
-    late, early, _ = _SHAPES[joint]
+    late, early, third, _ = _SHAPES[joint]
     u = np.asarray(u, dtype=float)
-    return late * u**5 * (1 - u) ** 2 / 0.0185 + early * u * (1 - u) ** 4 / 0.08192
+    return np.sin(np.pi * u) ** 2 * (late * np.exp(3.0 * (u - 1.0)) + early * np.exp(-4.0 * u)
+                                     + third * np.sin(3.0 * np.pi * u))
 
 
 def trajectory(ref: Callable, *, joint: str, stance_end: float = 0.63, stride_s: float = 1.2,
@@ -67,7 +73,7 @@ def trajectory(ref: Callable, *, joint: str, stance_end: float = 0.63, stride_s:
     start, start_slope = float(stance(0.0)), float((stance(h) - stance(0.0)) / h)
     end, end_slope = float(stance(phi)), float((stance(phi) - stance(phi - h)) / h)
     span = 1.0 - phi
-    bump = _SHAPES[joint][2]
+    bump = _SHAPES[joint][3]
 
     def swing(t):
         v = (np.asarray(t, dtype=float) - phi) / span
@@ -86,3 +92,32 @@ def trajectory(ref: Callable, *, joint: str, stance_end: float = 0.63, stride_s:
     # one-sided at the cycle ends and at toe off, where the two pieces meet with equal slope
     velocity = (angle(hi) - angle(lo)) / (hi - lo) / float(stride_s)
     return t, angle(t), velocity
+
+
+def meet_discrete_constraints(coeffs, *, stance_end: float = 0.63, grid_points: int = 201) -> np.ndarray:
+    """Return stance-polynomial coefficients changed as little as needed to meet eq. 3.5-3.7.
+
+    The published table A.1 polynomials end stance far from their swing value (set A:
+    ``K(0.63^-) = -50.5`` vs ``k_0 = 2.21`` N*m/rad), so they violate the continuity of eq. 3.7
+    and ``K >= 0`` of eq. 3.5 that the discrete fit imposes.  A recovery test needs a truth
+    inside the constraint set: this adds the multiple of ``t^4`` that makes ``p(stance_end) =
+    p(0)``, then the constant that lifts the minimum over stance to 0 when it is negative.
+
+    Parameters
+    ----------
+    coeffs : array_like
+        c_0..c_m of ``sum c_i t^i`` (m >= 1).
+    stance_end : float
+        Toe-off phase.
+
+    Returns
+    -------
+    ndarray
+        Adjusted coefficients, same length.
+    """
+    c = np.array(coeffs, dtype=float)
+    poly = np.polynomial.polynomial
+    c[-1] += (c[0] - poly.polyval(stance_end, c)) / stance_end ** (c.size - 1)
+    low = float(np.min(poly.polyval(np.linspace(0.0, stance_end, grid_points), c)))
+    c[0] -= min(low, 0.0)
+    return c
