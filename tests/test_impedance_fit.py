@@ -144,3 +144,60 @@ def test_quadratic_program_equals_cvxpy_with_clarabel():
                          [rows @ x >= -0.2, rows @ x <= 0.3, cp.sum(x) == 0.1])
     problem.solve(solver=cp.CLARABEL)
     np.testing.assert_allclose(qp.solve(A, f, tau), x.value, atol=1e-6)   # both at Clarabel's 1e-8 gap
+
+
+# --------------------------------------------------------------------------- families (chapter 4)
+def _known_family():
+    """K of five slopes from an orthogonalised table A.3 ankle basis and table 4.2-like weights."""
+    basis = published.coefficients()["slopes"]["basis_coeffs_per_kg"]["ankle"]["stiffness"]
+    u = np.linspace(0.0, 1.0, 101)
+    raw = np.array([polynomial(basis[c], u * STANCE_END) for c in ("comp1", "comp2")])
+    q, _ = np.linalg.qr(raw.T)                               # orthonormal pair spanning comp1, comp2
+    true_basis = q.T
+    slopes = np.array([-10.0, -5.0, 0.0, 5.0, 10.0])
+    # first component dominant; weight columns orthogonal (sum(slopes) = 0, sum(slopes^2) = 250), else
+    # an SVD returns a rotation of the basis within the same span, not the basis itself
+    weights = np.column_stack([20.0 + 0.5 * slopes, 0.375 - 0.3 * slopes])
+    return u, slopes, true_basis, weights
+
+
+def test_pca_returns_a_known_two_component_basis_and_its_weights():
+    from gaitstats.impedance.family import pca_basis
+
+    u, slopes, true_basis, weights = _known_family()
+    basis, w, explained = pca_basis(weights @ true_basis, n_components=2)
+    for j in range(2):
+        sign = np.sign(basis[j] @ true_basis[j])               # up to sign; both are unit norm
+        np.testing.assert_allclose(sign * basis[j], true_basis[j], atol=1e-9)
+        np.testing.assert_allclose(sign * w[:, j], weights[:, j], atol=1e-9)
+    assert explained.sum() == pytest.approx(1.0, abs=1e-12)   # exactly two components
+
+
+def test_weight_functions_recover_table_4_2_forms():
+    from gaitstats.impedance.family import fit_weight, weight_value
+
+    slopes = np.array([-10.0, -5.0, -2.5, 0.0, 5.0, 10.0])
+    spec = published.coefficients()["slopes"]["weights"]["ankle"]["w_K1"]   # -0.137 psi - 0.060 below 0
+    w = np.array([published.slope_weights("ankle", slope_deg=s)["w_K1"] for s in slopes])
+    coeffs = fit_weight(slopes, w, form="linear_below_zero")
+    np.testing.assert_allclose(coeffs, spec["coeffs"], atol=1e-12)
+    assert weight_value(coeffs, 3.0, form="linear_below_zero") == 0.0
+
+
+def test_family_controller_gives_the_generating_functions_at_a_new_condition():
+    from gaitstats.impedance.family import fit_family
+    from gaitstats.impedance.model import FitResult
+
+    u, slopes, true_basis, weights = _known_family()
+    fits = []
+    for w in weights:
+        k = np.polynomial.polynomial.polyfit(u * STANCE_END, w @ true_basis, 4)  # exact: quartics
+        fits.append(FitResult("continuous", STANCE_END, k, 0.1 * k, np.zeros(5), np.array([0.0]), 1,
+                              np.zeros(1), u, u, u))
+    family = fit_family(slopes, fits, weight_forms=("linear", "linear"))
+    t = np.linspace(0.0, STANCE_END * 0.999, 50)
+    K, D = family.parameters(t, condition=2.5, mass_kg=70.0)
+    w_true = np.array([20.0 + 0.5 * 2.5, 0.375 - 0.3 * 2.5])
+    expected = 70.0 * (w_true @ true_basis)
+    np.testing.assert_allclose(K, np.interp(t / STANCE_END, u, expected), rtol=1e-6, atol=1e-6)
+    np.testing.assert_allclose(D, 0.1 * K, rtol=1e-6, atol=1e-6)
