@@ -159,6 +159,10 @@ _KNEE_STANCE_LOAD_BW = 0.05  # vertical force above which the knee damps as in s
 _KNEE_STANCE_DAMPING_NMS_PER_RAD = 4.0
 _KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD = 0.3  # extra stance damping per degree downslope
 _KNEE_SWING_DAMPING_NMS_PER_RAD = 0.4
+# stance knee moment per degree of slope and body weight of load, N*m/kg: extension upslope (pushing the
+# body up), flexion downslope (the yielding knee, section 4.5.1), so the 40-60 % extension moment rises
+# from downslope to upslope as the thesis finds with both devices
+_KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG = 0.04
 _MIN_CYCLE_FRAMES = 10  # a cycle in the truth has at least this many point frames ...
 _MAX_CYCLE_START_GAP_S = 0.02  # ... and its first frame within this of the heel strike, s
 
@@ -308,7 +312,10 @@ def _ankle_effects_deg(spec: TrialSpec, s_to: float) -> list:
             "D": [(0.06, 0.03, -3.0), (0.45, 0.08, -3.5), (s_to + 0.06, 0.05, 6.0), (0.85, 0.08, -5.0)],
         }[spec.set_name]
     elif spec.scheme == "continuous":
-        fx += [(0.45, 0.08, 2.0), (0.30, 0.08, 1.0), (s_to + 0.05, 0.05, 3.0)]
+        # section 3.3.4: the ankle dorsiflexes earlier and further (peak about 33 % instead of 48 %),
+        # so the stiff continuous law meets a smaller deflection at push-off: lesser push-off torque and
+        # power than discrete; less plantarflexion at toe-off
+        fx += [(0.33, 0.06, 7.5), (0.50, 0.05, -6.0), (s_to + 0.05, 0.05, 4.0)]
     elif spec.scheme == "discrete":
         fx += [(0.45, 0.08, -1.0), (s_to + 0.05, 0.05, -1.0)]
     elif spec.scheme == "passive":
@@ -1270,7 +1277,8 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
         _KNEE_STANCE_DAMPING_NMS_PER_RAD + _KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD * max(-spec.slope_deg, 0.0),
         _KNEE_SWING_DAMPING_NMS_PER_RAD,
     )
-    knee_moment = knee_damping * knee_velocity
+    knee_moment = (knee_damping * knee_velocity
+                   + _KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG * spec.slope_deg * mass * np.clip(load, 0.0, None))
     ankle_power = joint_power_W(ankle_moment, ankle_velocity)
     knee_power = joint_power_W(knee_moment, knee_velocity)
     prefix = "R" if side_p == "right" else "L"
@@ -1303,4 +1311,5 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
                        "peak_dorsiflexion_deg": float(np.rad2deg(ankle_angle[in_stance].max()))})
     return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles,
                    "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
-                   "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing"}
+                   "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing, "
+                                        "plus 0.04 N*m/kg per deg slope x vertical GRF / BW"}
