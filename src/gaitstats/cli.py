@@ -21,6 +21,7 @@ _COMMANDS = (
     "toe_off_lyapunov",
     "stats",
     "controller",
+    "impedance",
 )
 
 
