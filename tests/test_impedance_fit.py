@@ -201,3 +201,44 @@ def test_family_controller_gives_the_generating_functions_at_a_new_condition():
     expected = 70.0 * (w_true @ true_basis)
     np.testing.assert_allclose(K, np.interp(t / STANCE_END, u, expected), rtol=1e-6, atol=1e-6)
     np.testing.assert_allclose(D, 0.1 * K, rtol=1e-6, atol=1e-6)
+
+
+# --------------------------------------------------------------------------- command line
+def _write_curves(path, t, theta, omega, tau, *, moment_col="ankle_moment_Nm"):
+    import pandas as pd
+
+    pd.DataFrame({"cycle_pct": 100 * t, "ankle_angle_rad": theta, "ankle_velocity_rad_s": omega,
+                  moment_col: tau}).to_csv(path, index=False)
+
+
+def test_cli_discrete_fit_prints_json(tmp_path, capsys):
+    import json
+
+    from gaitstats.cli import main
+
+    t, theta, omega, tau, *_ = _set_a_case()
+    _write_curves(tmp_path / "curves.csv", t, theta, omega, tau)
+    assert main(["impedance", "fit", str(tmp_path / "curves.csv"), "--scheme", "discrete", "--sets", "A",
+                 "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["scheme"] == "discrete" and doc["torque_rms_error_pct_of_peak"] < 1.0
+    assert len(doc["ref_angles_rad"]) == 4
+
+
+def test_cli_missing_column_is_one_error_line_naming_file_and_column(tmp_path, capsys):
+    from gaitstats.cli import main
+
+    t, theta, omega, tau, *_ = _set_a_case()
+    _write_curves(tmp_path / "c.csv", t, theta, omega, tau, moment_col="ankle_torque")
+    assert main(["impedance", "fit", str(tmp_path / "c.csv"), "--scheme", "discrete"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "c.csv" in err and "ankle_moment_Nm" in err
+
+
+def test_cli_degrees_in_a_rad_column_are_refused(tmp_path, capsys):
+    from gaitstats.cli import main
+
+    t, theta, omega, tau, *_ = _set_a_case()
+    _write_curves(tmp_path / "d.csv", t, np.rad2deg(theta), omega, tau)
+    assert main(["impedance", "fit", str(tmp_path / "d.csv"), "--scheme", "continuous"]) == 1
+    assert "ankle_angle_deg" in capsys.readouterr().err
