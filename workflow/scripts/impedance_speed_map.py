@@ -7,7 +7,6 @@ Snakemake; it only reads the three tables, calls gaitstats.impedance.reference a
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from gaitstats.impedance.reference import speed_map

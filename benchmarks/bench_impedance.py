@@ -1,0 +1,47 @@
+"""Timing of the impedance fits (#20): discrete <= 2 s, continuous <= 10 s, five-condition family <= 30 s, one core.
+
+Run: ``OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_impedance.py``.  Cases are the recovery cases of
+tests/test_impedance_fit.py (table A.1 set A / table 3.2; table A.2 ankle) and the five Schwartz 2008 groups.
+"""
+
+import os
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from test_impedance_fit import _continuous_case, _set_a_case, _widened  # noqa: E402
+
+from gaitstats.impedance.continuous import fit_continuous  # noqa: E402
+from gaitstats.impedance.discrete import fit_discrete  # noqa: E402
+
+
+def _time(label, limit_s, fn):
+    t0 = time.perf_counter()
+    out = fn()
+    elapsed = time.perf_counter() - t0
+    print(f"{label:<40} {elapsed:7.2f} s  (limit {limit_s:g} s) {'ok' if elapsed <= limit_s else 'TOO SLOW'}")
+    return out
+
+
+def main():
+    t, theta, omega, tau, *_ , starts = _set_a_case()
+    _time("discrete fit, set A (eq. 3.2-3.8)", 2.0, lambda: fit_discrete(t, theta, omega, tau, section_starts=starts))
+    t, theta, omega, tau = _continuous_case("ankle")
+    _time("continuous fit, ankle (eq. 3.11-3.20)", 10.0,
+          lambda: fit_continuous(t, theta, omega, tau, joint="ankle", bounds=_widened("ankle")))
+    reference = ROOT / ".." / "shared" / "data" / "reference" / "schwartz2008"
+    if reference.exists():
+        import pandas as pd
+
+        from gaitstats.impedance.reference import speed_map
+
+        tables = [pd.read_csv(reference / f"schwartz2008_{n}.csv") for n in ("curves", "cycle_events", "group_descriptives")]
+        _time("five-condition family, Schwartz ankle", 30.0, lambda: speed_map(*tables, "ankle"))
+
+
+if __name__ == "__main__":
+    main()
