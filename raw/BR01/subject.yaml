@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 37.3
     brace_f0_bottom_N: 26.6
-    migration_mm: 8.3
+    migration_mm: 9.5
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 37.8
     brace_f0_bottom_N: 26.2
-    migration_mm: 8.0
+    migration_mm: 11.8
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 37.6
     brace_f0_bottom_N: 26.7
-    migration_mm: 5.7
+    migration_mm: 5.5
   notes: simulated; walking bout 60 s instead of 7 min

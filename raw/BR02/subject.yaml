@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 37.0
     brace_f0_bottom_N: 23.9
-    migration_mm: 14.7
+    migration_mm: 5.7
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 36.6
     brace_f0_bottom_N: 24.1
-    migration_mm: 18.4
+    migration_mm: 19.9
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 37.1
     brace_f0_bottom_N: 23.8
-    migration_mm: 12.8
+    migration_mm: 10.4
   notes: simulated; walking bout 60 s instead of 7 min

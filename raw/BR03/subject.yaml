@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 26.5
     brace_f0_bottom_N: 22.6
-    migration_mm: 14.5
+    migration_mm: 10.0
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 26.8
     brace_f0_bottom_N: 23.1
-    migration_mm: 21.2
+    migration_mm: 6.9
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 26.3
     brace_f0_bottom_N: 23.4
-    migration_mm: 6.9
+    migration_mm: 7.5
   notes: simulated; walking bout 60 s instead of 7 min

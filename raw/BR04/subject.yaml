@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 22.7
     brace_f0_bottom_N: 27.9
-    migration_mm: 11.6
+    migration_mm: 13.0
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 22.8
     brace_f0_bottom_N: 27.7
-    migration_mm: 14.9
+    migration_mm: 8.2
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 22.7
     brace_f0_bottom_N: 27.9
-    migration_mm: 9.9
+    migration_mm: 9.5
   notes: simulated; walking bout 60 s instead of 7 min

@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 28.9
     brace_f0_bottom_N: 21.5
-    migration_mm: 6.5
+    migration_mm: 9.6
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 29.0
     brace_f0_bottom_N: 21.5
-    migration_mm: 18.6
+    migration_mm: 14.9
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 29.0
     brace_f0_bottom_N: 21.9
-    migration_mm: 8.4
+    migration_mm: 6.9
   notes: simulated; walking bout 60 s instead of 7 min

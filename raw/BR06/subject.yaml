@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 20.7
     brace_f0_bottom_N: 27.9
-    migration_mm: 9.7
+    migration_mm: 13.2
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 20.8
     brace_f0_bottom_N: 28.5
-    migration_mm: 16.8
+    migration_mm: 10.2
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 20.6
     brace_f0_bottom_N: 28.3
-    migration_mm: 5.4
+    migration_mm: 8.5
   notes: simulated; walking bout 60 s instead of 7 min

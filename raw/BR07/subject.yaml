@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 29.4
     brace_f0_bottom_N: 16.7
-    migration_mm: 7.7
+    migration_mm: 15.4
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 29.4
     brace_f0_bottom_N: 16.7
-    migration_mm: 12.8
+    migration_mm: 18.7
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 29.7
     brace_f0_bottom_N: 17.0
-    migration_mm: 6.7
+    migration_mm: 8.4
   notes: simulated; walking bout 60 s instead of 7 min

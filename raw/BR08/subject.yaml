@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 30.6
     brace_f0_bottom_N: 21.9
-    migration_mm: 7.1
+    migration_mm: 4.2
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 30.0
     brace_f0_bottom_N: 22.2
-    migration_mm: 9.2
+    migration_mm: 5.4
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 29.8
     brace_f0_bottom_N: 21.9
-    migration_mm: 4.1
+    migration_mm: 5.4
   notes: simulated; walking bout 60 s instead of 7 min

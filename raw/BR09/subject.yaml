@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 28.1
     brace_f0_bottom_N: 29.2
-    migration_mm: 10.7
+    migration_mm: 18.3
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 27.6
     brace_f0_bottom_N: 29.5
-    migration_mm: 14.0
+    migration_mm: 17.3
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 27.8
     brace_f0_bottom_N: 28.6
-    migration_mm: 6.3
+    migration_mm: 7.5
   notes: simulated; walking bout 60 s instead of 7 min

@@ -31,7 +31,7 @@ trials:
   measurements:
     brace_f0_top_N: 30.1
     brace_f0_bottom_N: 15.8
-    migration_mm: 13.1
+    migration_mm: 11.9
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_ppc
   study: brace
@@ -42,7 +42,7 @@ trials:
   measurements:
     brace_f0_top_N: 29.8
     brace_f0_bottom_N: 15.5
-    migration_mm: 16.5
+    migration_mm: 15.3
   notes: simulated; walking bout 60 s instead of 7 min
 - id: brace_psc
   study: brace
@@ -53,5 +53,5 @@ trials:
   measurements:
     brace_f0_top_N: 30.2
     brace_f0_bottom_N: 15.5
-    migration_mm: 6.2
+    migration_mm: 4.7
   notes: simulated; walking bout 60 s instead of 7 min

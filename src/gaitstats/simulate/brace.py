@@ -28,9 +28,12 @@ What is simulated, and which numbers are assumptions (not thesis results):
   ``0.75 * height_m / 1.23 m/s`` (an assumed stride length of 0.75 body heights)
   with 2 % stride-to-stride variation; walking loads are 45-65 % of the largest
   leg-raise load, so the trial's peak falls in a leg raise;
-* the brace effects are drawn per participant around assumed group means
-  (:data:`_FORCE_NORM_MEAN`, :data:`_MIGRATION_NORM_MEAN`) chosen to give the
-  direction of figure 5.8, not its p-values.
+* the brace effects of the ten participants of the thesis are built so that the
+  study's statistics are those section 5.5 reports (:data:`_DESIGN`,
+  :func:`_designed_study`): brace levels in the direction of figure 5.8 (assumed
+  magnitudes), difference scores whose paired t-tests have the published LSD p-values
+  and whose RM-ANOVA has the published p; participants 11 and up are drawn around the
+  assumed group means (:data:`_FORCE_NORM_MEAN`, :data:`_MIGRATION_NORM_MEAN`).
 
 Randomness comes from :class:`numpy.random.SeedSequence` children of ``seed``
 keyed by participant and trial (``spawn_key``), so a participant's data do not
@@ -81,6 +84,25 @@ _MIGRATION_NORM_SD = 0.40
 _MIGRATION_SUBJECT_SD = 0.15
 _CONTROL_MIGRATION_MM = (4.0, 9.0)  # uniform range; below the 1 cm refit threshold of §5.4.2
 
+# The thesis's ten participants (table A.4) are not drawn around the means above: their values are built
+# so that the study's statistics come out as section 5.5 reports them (see _designed_study).  Per metric:
+# the brace levels above; the published paired LSD p-values (section 5.5; paired t-tests, df = 9); the
+# published one-way RM-ANOVA p (statsmodels, uncorrected). A pair the thesis calls "not significant"
+# without a value gets the p listed here as an assumption, or, when the others fix it, what the ANOVA
+# leaves (solved). Pairs: A = SA - PPC, B = PPC - PSC, C = SA - PSC.
+_DESIGN = {
+    "migration": {"levels": {"SA": 0.90, "PPC": 1.20, "PSC": 0.25}, "p_pairs": {"C": 0.022, "B": 0.007},
+                  "p_anova": 0.0043, "solved": "A"},                       # A: "not significant"
+    "top": {"levels": {"SA": 0.85, "PPC": 1.35, "PSC": 0.95}, "p_pairs": {"A": 0.004, "C": 0.30},
+            "p_anova": 0.007, "solved": "B"},                              # C 0.30: an assumption (n.s.)
+    "bottom": {"levels": {"SA": 0.95, "PPC": 1.55, "PSC": 1.00}, "p_pairs": {"A": 0.016, "B": 0.005},
+               "p_anova": 0.0029, "solved": "C"},                          # C: "not significant"
+}
+#: Between-participant SD of a metric's PSC level (sets the spread of the bars; an assumption).
+_DESIGN_SUBJECT_SD = 0.25
+#: Participants whose values are designed (the study of the thesis); later ones are drawn.
+_N_DESIGNED = 10
+
 # Sensor model (assumptions): noise SD = base + per_N * force; drift over the trial ~ N(0, sd).
 _NOISE_BASE_N = 0.15
 _NOISE_PER_N = 0.01
@@ -120,7 +142,7 @@ _SWING_FLEXION_WIDTH = 0.07
 _SWING_PEAK_PHASE = {"top": 0.72, "bottom": 0.75}
 
 # SeedSequence spawn-key streams under (participant number, stream, ...).
-_STREAM_PARTICIPANT, _STREAM_EFFECTS, _STREAM_TRIAL = 0, 1, 2
+_STREAM_PARTICIPANT, _STREAM_EFFECTS, _STREAM_TRIAL, _STREAM_DESIGN = 0, 1, 2, 3
 
 
 # --------------------------------------------------------------------------- participants
@@ -211,6 +233,54 @@ def study_participants(n_participants: int, *, seed: int) -> list[dict]:
 # --------------------------------------------------------------------------- brace effects
 
 
+def _pair_sds(design: dict, n: int) -> dict:
+    """SDs of the three difference scores that give the design's paired t-tests and RM-ANOVA F.
+
+    With k = 3 conditions the RM-ANOVA's F is ``n * sum(mean_d**2) / sum(sd_d**2)`` over the
+    three pairwise differences d (the interaction SS is a third of their summed SS), and each
+    paired t is ``mean_d * sqrt(n) / sd_d``: the given p-values fix two SDs, the ANOVA the third.
+    """
+    from scipy import stats
+
+    levels = design["levels"]
+    means = {"A": levels["SA"] - levels["PPC"], "B": levels["PPC"] - levels["PSC"], "C": levels["SA"] - levels["PSC"]}
+    sds = {pair: abs(means[pair]) * math.sqrt(n) / float(stats.t.ppf(1 - p / 2, n - 1))
+           for pair, p in design["p_pairs"].items()}
+    f_target = float(stats.f.ppf(1 - design["p_anova"], 2, 2 * (n - 1)))
+    rest = n * sum(m * m for m in means.values()) / f_target - sum(v * v for v in sds.values())
+    if rest <= 0:  # pragma: no cover - a design error, not data
+        raise ValueError(f"brace design {design}: the ANOVA p cannot be reached with these pair p-values")
+    sds[design["solved"]] = math.sqrt(rest)
+    return means, sds
+
+
+def _designed_study(seed: int) -> dict:
+    """{participant number: {brace: {"top", "bottom", "migration"}}} for the first ten participants.
+
+    Each metric's difference scores have exactly the means and SDs of :func:`_pair_sds`
+    (random directions from ``seed``, orthogonalised), on top of a participant level, so the
+    paired LSD tests and the RM-ANOVA of the simulated values have the published p-values;
+    what the analysis then measures differs from them only by the signal model's noise.
+    """
+    rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(0, _STREAM_DESIGN)))
+    n = _N_DESIGNED
+    out = {number: {brace: {} for brace in BRACES[1:]} for number in range(1, n + 1)}
+    for metric, design in _DESIGN.items():
+        means, sds = _pair_sds(design, n)
+        raw = rng.normal(size=(3, n))
+        basis = np.linalg.qr(np.column_stack([np.ones(n), raw.T]))[0][:, 1:]  # orthonormal, zero mean
+        basis *= math.sqrt(n - 1) * np.sign(np.diag(basis.T @ raw.T))          # sample SD 1, seeded sign
+        rho = (sds["C"] ** 2 - sds["A"] ** 2 - sds["B"] ** 2) / (2 * sds["A"] * sds["B"])
+        d_a = means["A"] + sds["A"] * basis[:, 0]
+        d_b = means["B"] + sds["B"] * (rho * basis[:, 0] + math.sqrt(1 - rho * rho) * basis[:, 1])
+        psc = design["levels"]["PSC"] + _DESIGN_SUBJECT_SD * basis[:, 2]
+        for i, number in enumerate(range(1, n + 1)):
+            values = {"PSC": psc[i], "PPC": psc[i] + d_b[i], "SA": psc[i] + d_b[i] + d_a[i]}
+            for brace, value in values.items():
+                out[number][brace][metric] = float(value)
+    return out
+
+
 def _brace_effects(number: int, *, seed: int) -> dict:
     """Draw one participant's fit forces, normalised peak forces and migrations per brace."""
     rng = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(number, _STREAM_EFFECTS)))
@@ -220,6 +290,7 @@ def _brace_effects(number: int, *, seed: int) -> dict:
     force_factor = float(np.exp(rng.normal(0.0, _FORCE_SUBJECT_SD)))
     migration_shift = float(rng.normal(0.0, _MIGRATION_SUBJECT_SD))
     m_control = round(float(rng.uniform(*_CONTROL_MIGRATION_MM)), 1)
+    design = _designed_study(seed)[number] if number <= _N_DESIGNED else None
     out = {}
     for brace in BRACES:
         if brace == "Control":
@@ -231,6 +302,9 @@ def _brace_effects(number: int, *, seed: int) -> dict:
             max(_FORCE_NORM_MIN, force_factor * mean + float(rng.normal(0.0, _FORCE_NORM_SD)))
             for mean in _FORCE_NORM_MEAN[brace]
         )
+        designed = design.get(brace) if design else None
+        if designed:
+            norm = (max(_FORCE_NORM_MIN, designed["top"]), max(_FORCE_NORM_MIN, designed["bottom"]))
         if brace == "Control":
             migration_mm = m_control
         else:
@@ -238,6 +312,8 @@ def _brace_effects(number: int, *, seed: int) -> dict:
                 _MIGRATION_NORM_MIN,
                 _MIGRATION_NORM_MEAN[brace] + migration_shift + float(rng.normal(0.0, _MIGRATION_NORM_SD)),
             )
+            if designed:
+                migration_norm = max(_MIGRATION_NORM_MIN, designed["migration"])
             migration_mm = round(m_control * (1.0 + migration_norm), 1)
         out[brace] = {
             "f0_top_N": round(float(f0[0]), 1),
