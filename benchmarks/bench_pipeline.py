@@ -519,6 +519,27 @@ def versus_script(base: Path, raw: Path, cold_run: dict, opts) -> dict:
             "products_different": same["different"] + same["only_old"] + same["only_new"]}
 
 
+def script_bound(versus: dict, overhead: dict, jobs: int, cores: int = 2) -> dict:
+    """What the per-job fixed cost alone allows: the ratios a workflow of ``jobs`` jobs cannot beat.
+
+    Each job pays at least the measured floor (a Python start with its script's import lines,
+    Snakemake's own cost per script job and the script preamble) on top of the science, which
+    the single process pays once.  CPU floor = script CPU + jobs x floor; wall floor = that
+    spread perfectly over ``cores``, plus Snakemake's start-up (the null workflow's 1-job run).
+    """
+    imports = statistics.fmean(overhead["script_imports_s"].values())
+    floor = imports + overhead["snakemake_cost_per_script_job_s"] + overhead["null_script_preamble_s_median"]
+    script = versus["script"]
+    cpu = script["cpu_s"] + jobs * floor
+    wall = cpu / cores + overhead["null_workflow_1_job_s"]
+    return {"jobs": jobs, "per_job_floor_s": round(floor, 3),
+            "cpu_floor_over_script": round(cpu / script["cpu_s"], 3),
+            "wall_floor_over_script": round(wall / script["wall_s"], 3),
+            "goals_reachable_with_this_job_structure": cpu / script["cpu_s"] <= GOALS["cold_cpu_over_script"]
+            and wall / script["wall_s"] <= GOALS["cold_wall_over_script"],
+            "note": "measured floors; the science itself is assumed to parallelise perfectly"}
+
+
 # --------------------------------------------------------------------------- incremental
 
 def add_subject(raw: Path, source: str, new_id: str) -> None:
@@ -621,6 +642,8 @@ def main() -> None:
             if "script" not in opts.skip:
                 progress("the same analysis in one process (single_process.py)")
                 doc["versus_script"] = versus_script(base, raw, cold_run, opts)
+                doc["versus_script"]["bound"] = script_bound(doc["versus_script"], doc["per_job_overhead"],
+                                                             len(script_of))
             if "incremental" not in opts.skip:
                 progress("incremental run")
                 doc["incremental"] = incremental(base / "cold_2", cold_run, opts)
