@@ -160,6 +160,26 @@ def duplicate_key_problems(path: Path) -> list[str]:
     return problems
 
 
+#: Body fields whose schema bounds suggest a unit when a value falls outside: field -> (unit, bounds).
+_BODY_BOUNDS = {"mass_kg": ("kg", (10.0, 300.0)), "height_m": ("m", (0.5, 2.5))}
+
+
+def _with_causes(problems: list[str], data: Mapping, where: Path) -> list[str]:
+    """Add the likely unit mistake (grams, pounds, cm) to a schema problem of mass_kg or height_m."""
+    from gaitstats.plausibility import likely_cause
+
+    out = []
+    for line in problems:
+        for name, (unit, bounds) in _BODY_BOUNDS.items():
+            value = data.get(name)
+            if line.startswith(f"{where}: field {name}:") and isinstance(value, (int, float)) and value > 0:
+                cause = likely_cause(float(value), float(value), bounds, unit=unit)
+                if cause:
+                    line = f"{line} Likely cause: {cause}."
+        out.append(line)
+    return out
+
+
 def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) -> list[str]:
     """Return every problem of a subject folder's metadata, one message per problem.
 
@@ -185,19 +205,21 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
         return [str(exc)]
     if not isinstance(data, dict):
         return [f"{where}: expected a mapping of fields (id, sex, mass_kg, ..., trials); found {type(data).__name__}."]
-    problems = duplicate_key_problems(where) + schema_problems(data, schema("subject.schema.yaml"), where)
+    problems = duplicate_key_problems(where) + _with_causes(schema_problems(data, schema("subject.schema.yaml"), where),
+                                                            data, where)
     if data.get("id") is not None and data.get("id") != folder.name:
         problems.append(f"{where}: field id: expected the folder name {folder.name!r}; found {data.get('id')!r}.")
     if data.get("group") in _AMPUTEE_GROUPS and not data.get("device_side"):
         problems.append(f"{where}: field device_side: expected left or right for group {data['group']!r}; found none.")
     trials = data.get("trials") if isinstance(data.get("trials"), list) else []
     seen: dict[str, int] = {}
-    listed: dict[str, str] = {}
+    listed: dict[str, tuple[int, str]] = {}
     for i, trial in enumerate(trials):
         if not isinstance(trial, dict):
             continue
         tid = trial.get("id")
-        if tid in seen:
+        repeated_id = tid in seen
+        if repeated_id:
             problems.append(f"{where}: field trials[{i}].id: duplicate trial id {tid!r} (also trials[{seen[tid]}]).")
         else:
             seen[tid] = i
@@ -209,11 +231,13 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
                 problems.append(f"{where}: field trials[{i}].files.{kind}: {rel!r} points outside the subject folder.")
             elif not target.is_file():
                 problems.append(f"{where}: field trials[{i}].files.{kind}: file {rel!r} does not exist in {folder}.")
-            elif str(target) in listed:
+            elif str(target) in listed and listed[str(target)][0] != i and not repeated_id:
                 problems.append(f"{where}: field trials[{i}].files.{kind}: {rel!r} is also listed as "
-                                f"{listed[str(target)]}; expected one file per trial (one recording, one condition).")
+                                f"{listed[str(target)][1]}; expected one file per trial (one recording, one "
+                                "condition).")
+                break
             else:
-                listed[str(target)] = f"trials[{i}].files.{kind}"
+                listed.setdefault(str(target), (i, f"trials[{i}].files.{kind}"))
         if studies is not None:
             problems.extend(_condition_problems(where, i, trial, studies))
         if trial.get("study") == "brace":

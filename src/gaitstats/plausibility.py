@@ -52,6 +52,9 @@ _FACTORS: dict[str, tuple[tuple[float, str], ...]] = {
     "mm": ((0.1, "in cm, not mm (/10)"), (1e-3, "in m, not mm (/1000)"), (10.0, "in tenths of a mm (x10)")),
     "kg/m^2": ((_LB, "mass_kg in pounds, not kg (x2.2)"), (1 / 1e4, "height_m in cm, not m")),
 }
+#: Share of the samples at each end of a signal that is not judged, %: isolated spikes such as the
+#: inverse-dynamics artefacts at the ends of a capture (a unit mistake moves every sample).
+SPIKE_PCT = 0.5
 #: Largest values of 8- to 16-bit converters: a sensor stuck there is clipping.
 _ADC_MAXIMA = (255.0, 1023.0, 2047.0, 4095.0, 16383.0, 32767.0, 65535.0)
 
@@ -90,6 +93,8 @@ def likely_cause(low: float, high: float, band: Sequence[float], *, unit: str) -
     >>> likely_cause(-1.44, 0.19, (-0.5, 3.0), unit="N*m/kg")
     'the sign is flipped (the negated values fit the band)'
     """
+    if _inside(low, high, band):
+        return ""
     if high in _ADC_MAXIMA and high > band[1]:
         return f"{_fmt(high)} is the maximum of an ADC (2^n - 1): the sensor clips or is stuck"
     if _inside(-high, -low, band):
@@ -129,8 +134,10 @@ def range_problem(values, *, band: Sequence[float], column: str, unit: str, sour
     Returns
     -------
     str or None
-        None when the signal is inside the band; else one line with the smallest or
-        largest value (whichever is further out), the band and :func:`likely_cause`.
+        None when the signal is inside the band; else one line with the low or high end
+        (whichever is further out), the band and :func:`likely_cause`.  The ends are the
+        :data:`SPIKE_PCT` and 100 - :data:`SPIKE_PCT` percentiles, so that a few spikes
+        are not judged (a unit mistake moves every sample).
 
     Examples
     --------
@@ -141,7 +148,7 @@ def range_problem(values, *, band: Sequence[float], column: str, unit: str, sour
     finite = np.isfinite(x)
     if not finite.any():
         return None
-    low, high = float(np.min(x[finite])), float(np.max(x[finite]))
+    low, high = (float(v) for v in np.percentile(x[finite], [SPIKE_PCT, 100 - SPIKE_PCT], method="nearest"))
     if _inside(low, high, band):
         return None
     use_high = (high - band[1]) >= (band[0] - low)
@@ -150,13 +157,15 @@ def range_problem(values, *, band: Sequence[float], column: str, unit: str, sour
     if time_s is not None:
         index = int(np.flatnonzero(finite & (x == worst))[0])
         found += f" at t = {float(np.asarray(time_s)[index]):.3f} s"
-    found += f" (values {_fmt(low)} to {_fmt(high)})"
+    found += f" (values {_fmt(low)} to {_fmt(high)}, {SPIKE_PCT:g}-{100 - SPIKE_PCT:g} percentiles)"
     return _message(source, f"column {column}", found, band, unit, setting, likely_cause(low, high, band, unit=unit))
 
 
 def value_problem(value: float, *, band: Sequence[float], field: str, unit: str, source: str,
-                  setting: str) -> str | None:
-    """Check one number (a body mass, a migration) against its band; None when inside.
+                  setting: str, what: str | None = None) -> str | None:
+    """Check one number (a body mass, a migration, a peak force) against its band; None when inside.
+
+    ``what`` replaces ``"field <field>"`` in the message (e.g. for a quantity computed from a file).
 
     Examples
     --------
@@ -166,7 +175,7 @@ def value_problem(value: float, *, band: Sequence[float], field: str, unit: str,
     value = float(value)
     if _inside(value, value, band):
         return None
-    return _message(source, f"field {field}", f"{_fmt(value)} {unit}", band, unit, setting,
+    return _message(source, what or f"field {field}", f"{_fmt(value)} {unit}", band, unit, setting,
                     likely_cause(value, value, band, unit=unit))
 
 
@@ -314,17 +323,21 @@ def fit_scale(x, y) -> tuple[float, float, float]:
 
 
 def dominant_sign_problem(values, *, column: str, unit: str, source: str, positive: str, negative: str,
-                          reference: str) -> str | None:
+                          reference: str, min_peak: float = 0.0) -> str | None:
     """Refuse a signal whose largest excursion has the wrong sign (a flipped sign convention).
 
     In walking the ankle's plantarflexor moment is the large one (Schwartz 2008: peak
     +1.19 +- 0.25 N*m/kg against a dorsiflexor moment above -0.33): a signal whose negative
     extreme exceeds its positive one has its sign flipped.
 
+    ``min_peak`` (same unit): below this largest magnitude the signal has no loaded stance
+    to judge (a foot that never stepped on a plate), and None is returned.  The extremes are
+    the :data:`SPIKE_PCT` percentiles, as in :func:`range_problem`.
+
     Returns
     -------
     str or None
-        None when ``max(values) >= -min(values)``.
+        None when the high end is at least as large as minus the low end.
 
     Examples
     --------
@@ -334,10 +347,13 @@ def dominant_sign_problem(values, *, column: str, unit: str, source: str, positi
     """
     x = np.asarray(values, dtype=float)
     x = x[np.isfinite(x)]
-    if x.size == 0 or float(x.max()) >= -float(x.min()):
+    if x.size == 0:
         return None
-    return (f"{source}: column {column}: the largest {negative} value ({_fmt(float(x.min()))} {unit}) exceeds the "
-            f"largest {positive} value ({_fmt(float(x.max()))} {unit}); expected the {positive} extreme to dominate "
+    low, high = (float(v) for v in np.percentile(x, [SPIKE_PCT, 100 - SPIKE_PCT], method="nearest"))
+    if high >= -low or max(high, -low) < min_peak:
+        return None
+    return (f"{source}: column {column}: the largest {negative} value ({_fmt(low)} {unit}) exceeds the "
+            f"largest {positive} value ({_fmt(high)} {unit}); expected the {positive} extreme to dominate "
             f"({reference}). Likely cause: the sign is flipped (the sign conventions are in docs/raw-data.md).")
 
 

@@ -129,6 +129,9 @@ _JOINTS = ("ankle", "knee")
 #: Which joint moment dominates in walking, and the evidence (plausibility.dominant_sign_problem).
 _DOMINANT_MOMENT = {"ankle": ("plantarflexor", "dorsiflexor",
                               "Schwartz 2008: peak plantarflexor moment 1.19 +- 0.25 N*m/kg, dorsiflexor above -0.33")}
+#: Below this largest ankle moment the foot had no loaded stance to judge the sign by, N*m/kg:
+#: under the smallest peak plantarflexor moment of Schwartz 2008's 368 children (0.41).
+_MIN_STANCE_MOMENT_N_M_PER_KG = 0.3
 
 
 def _raise_first(problems: list[str]) -> None:
@@ -166,9 +169,9 @@ def duplicate_file_problems(subject, trial) -> list[str]:
     problems = []
     for kind, path in trial.files.items():
         digest = _file_hash(path)
-        for other in subject.trials:
+        for other in subject.trials:   # reported once, in the later of the two trials
             if other.id == trial.id:
-                continue
+                break
             for other_path in other.files.values():
                 if Path(other_path).stat().st_size == Path(path).stat().st_size and _file_hash(other_path) == digest:
                     problems.append(
@@ -176,6 +179,7 @@ def duplicate_file_problems(subject, trial) -> list[str]:
                         f"expected one recording per trial ({kind} of trial {trial.id}). Remove the copy or list "
                         "the right file in subject.yaml."
                     )
+                    return problems
     return problems
 
 
@@ -254,7 +258,8 @@ def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mappi
         if moment is not None and joint in _DOMINANT_MOMENT and not problems:
             positive, negative, reference = _DOMINANT_MOMENT[joint]
             problem = dominant_sign_problem(moment / mass_kg, column=file_moment, unit="N*m/kg", source=source,
-                                            positive=positive, negative=negative, reference=reference)
+                                            positive=positive, negative=negative, reference=reference,
+                                            min_peak=_MIN_STANCE_MOMENT_N_M_PER_KG)
             if problem:
                 problems.append(problem)
     return problems
@@ -275,7 +280,7 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
     import numpy as np
 
     from gaitstats.conventions import body_weight_N
-    from gaitstats.plausibility import flat_run_problem, range_problem, ratio_problem
+    from gaitstats.plausibility import flat_run_problem, ratio_problem, value_problem
 
     p = config["plausibility"]
     source = str(grf.path) if grf.path is not None else "force plates"
@@ -287,11 +292,11 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
     peaks = {b.name: float(np.nanmax(b.vertical_N)) for b in grf.belts}
     checked = list(peaks) if continuous else [max(peaks, key=peaks.get)]
     for name in checked:
-        problem = range_problem([peaks[name] / weight], band=p["grf_peak_BW"], column=f"{name} peak vertical force "
-                                f"/ (mass_kg x g = {weight:.0f} N)", unit="BW", source=source, setting="grf_peak_BW")
+        problem = value_problem(peaks[name] / weight, band=p["grf_peak_BW"], field=name, unit="BW", source=source,
+                                setting="grf_peak_BW",
+                                what=f"{name} peak vertical force {peaks[name]:.4g} N / (mass_kg x g = {weight:.0f} N)")
         if problem:
-            problems.append(problem.replace("max ", "").replace(" (values ", " (peak ").replace(
-                f" to {peaks[name] / weight:.4g})", ")"))
+            problems.append(problem)
     if continuous and not problems:
         ratio = float(np.mean(total)) / weight
         problem = ratio_problem(ratio, band=p["plate_body_weight_ratio"], source=source,
