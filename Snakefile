@@ -16,6 +16,7 @@ include: "workflow/rules/subjects.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/report.smk"
+include: "workflow/rules/findings.smk"
 
 
 rule all:

@@ -293,3 +293,62 @@ def test_docs_list_is_generated_from_the_yaml():
     expected = F.findings_markdown(F.load_findings())
     assert (ROOT / "docs" / "thesis-findings.md").read_text(encoding="utf-8") == expected, (
         "docs/thesis-findings.md is stale: regenerate it as its header says")
+
+
+# --- the workflow ---------------------------------------------------------------------------------
+
+DEMO = ROOT / "raw"
+
+
+@pytest.fixture(scope="module")
+def demo_findings(tmp_path_factory):
+    """The whole workflow on a copy of the demo raw/ with the project's own config; its findings table."""
+    import shutil
+
+    from conftest import copy_workflow, run_snakemake
+
+    if not (DEMO / "AMP01" / "subject.yaml").is_file():
+        pytest.skip("raw/ holds no demo data (regenerate with gaitstats simulate --preset demo)")
+    work = copy_workflow(tmp_path_factory.mktemp("demo_run"), DEMO)
+    shutil.copy2(ROOT / "config" / "config.yaml", work / "config" / "config.yaml")   # the thesis's 30 cycles
+    run_snakemake(work, "--cores", "2")
+    return pd.read_csv(work / "results" / "report" / "thesis-findings.csv", keep_default_na=False)
+
+
+def _failing(table: pd.DataFrame) -> list[str]:
+    return [f"{r.id}: thesis {r.thesis} | this run {r.this_run}" for r in table.itertuples() if r.holds == "False"]
+
+
+@pytest.mark.slow
+def test_demo_run_gives_every_measurable_finding_a_verdict(demo_findings):
+    findings = F.load_findings()
+    assert list(demo_findings["id"]) == [f["id"] for f in findings]
+    measurable = {f["id"] for f in findings if f.get("measurable", True)}
+    no_verdict = demo_findings[demo_findings["id"].isin(measurable) & (demo_findings["holds"] == "")]
+    assert no_verdict.empty, no_verdict[["id", "note"]].to_string()
+    held = (demo_findings["holds"] == "True").sum()
+    print(f"\n{held} of {len(measurable)} measurable findings hold on the demo; failing:\n  "
+          + "\n  ".join(_failing(demo_findings)))
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=False, reason="issue #18: the simulator is being calibrated so that every finding holds")
+def test_demo_run_reproduces_every_measurable_finding(demo_findings):
+    failing = _failing(demo_findings)
+    assert failing == [], "\n".join(failing)
+
+
+@pytest.mark.slow
+def test_tiny_run_reports_the_findings_and_gives_no_verdict_without_a_study(tiny_run, tmp_path):
+    """The tiny set has no slopes or sets study: those findings say which table is missing; the report shows it."""
+    from conftest import run_snakemake
+
+    work, _ = tiny_run
+    table = pd.read_csv(work / "results" / "report" / "thesis-findings.csv", keep_default_na=False)
+    slopes = table[table["id"] == "f4_8.power_rises_able_bodied"].iloc[0]
+    assert slopes["holds"] == "" and slopes["note"] == "results/metrics/slopes.csv is not in this run"
+    assert (table[table["id"] == "f3_9.lyapunov_discrete"]["holds"] != "").all()   # its study is in the tiny set
+    report = tmp_path / "report.html"
+    run_snakemake(work, "--report", str(report))
+    html = report.read_text(encoding="utf-8", errors="replace")
+    assert "thesis-findings.csv" in html and "Thesis findings" in html

@@ -66,7 +66,7 @@ def test_dry_run_lists_one_job_per_subject_per_study_and_per_figure(tmp_path):
     studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}
     figures = {f"render_{s}_figures": 1 for s in ("brace", "continuous_vs_discrete", "coefficient")}
     total = jobs.pop("total")
-    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "all": 1}
+    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1, "all": 1}
     assert total == sum(jobs.values())
 
 
@@ -169,6 +169,7 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
                     "analyse_brace": 1,                             # its study's tables and statistics
                     "render_brace_figures": 1,                      # the study's figure
                     "write_provenance": 1,                          # the raw inputs changed
+                    "evaluate_findings": 1,                         # the study's tables changed
                     "all": 1}
 
 

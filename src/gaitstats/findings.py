@@ -71,6 +71,7 @@ __all__ = [
     "p_value_agrees",
     "read_tables",
     "significance_class",
+    "summary",
     "table_key",
 ]
 
@@ -754,6 +755,29 @@ def evaluate_findings(findings: Sequence[Mapping], tables: Mapping[str, pd.DataF
                                         "note"])
     table["holds"] = table["holds"].astype(object)
     return table
+
+
+def summary(table: pd.DataFrame) -> str:
+    """One line counting the verdicts of :func:`evaluate_findings`.
+
+    Parameters
+    ----------
+    table : DataFrame
+        The table of :func:`evaluate_findings`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> summary(pd.DataFrame({"holds": [True, False, None, True]}))
+    'thesis findings: 2 hold, 1 do not, 1 without a verdict (of 4)'
+    """
+    verdicts = [None if v is None or (isinstance(v, float) and math.isnan(v)) else bool(v) for v in table["holds"]]
+    n_true, n_false = verdicts.count(True), verdicts.count(False)
+    n_none = len(verdicts) - n_true - n_false
+    return f"thesis findings: {n_true} hold, {n_false} do not, {n_none} without a verdict (of {len(verdicts)})"
 
 
 # ---------------------------------------------------------------------------------------------

@@ -232,5 +232,6 @@ def all_outputs():
     return (
         [p for paths in step_files().values() for p in paths]
         + ["results/report/methods.txt", "results/provenance.json"]
+        + ["results/report/thesis-findings.csv"]
         + provenance_records()
     )
