@@ -15,6 +15,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/subjects.smk"
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/impedance.smk"
 include: "workflow/rules/report.smk"
 include: "workflow/rules/findings.smk"
 

@@ -1,7 +1,8 @@
 """Timing of the impedance fits (#20): discrete <= 2 s, continuous <= 10 s, five-condition family <= 30 s, one core.
 
 Run: ``OMP_NUM_THREADS=1 .venv/bin/python benchmarks/bench_impedance.py``.  Cases are the recovery cases of
-tests/test_impedance_fit.py (table A.1 set A / table 3.2; table A.2 ankle) and the five Schwartz 2008 groups.
+tests/test_impedance_fit.py (table A.1 set A / table 3.2; table A.2 ankle) and the five Schwartz 2008 groups
+(the bundled reference, children).
 """
 
 import os
@@ -33,14 +34,11 @@ def main():
     t, theta, omega, tau = _continuous_case("ankle")
     _time("continuous fit, ankle (eq. 3.11-3.20)", 10.0,
           lambda: fit_continuous(t, theta, omega, tau, joint="ankle", bounds=_widened("ankle")))
-    reference = ROOT / ".." / "shared" / "data" / "reference" / "schwartz2008"
-    if reference.exists():
-        import pandas as pd
+    from gaitstats.impedance.reference import family_map, read_reference
 
-        from gaitstats.impedance.reference import speed_map
-
-        tables = [pd.read_csv(reference / f"schwartz2008_{n}.csv") for n in ("curves", "cycle_events", "group_descriptives")]
-        _time("five-condition family, Schwartz ankle", 30.0, lambda: speed_map(*tables, "ankle"))
+    table = read_reference("schwartz2008_children")
+    _time("five-condition family, Schwartz ankle", 30.0,
+          lambda: family_map(table, "ankle", theta_ref_deg=(-30.0, 30.0)))
 
 
 if __name__ == "__main__":

@@ -38,6 +38,14 @@ lyapunov:
   fit_window: null                           # all pairs; or [a, b]
 healthy_reference: null                      # null: bundled Schwartz 2008 table (children's data; see its header)
 
+impedance:                                   # K(t), D(t), theta_ref derived from reference curves (docs/impedance.md)
+  reference: schwartz2008_children           # bundled Schwartz 2008 speed groups (CHILDREN); a curves CSV; or null: off
+  mass_kg: 70.0                              # body mass the table 3.4 K, D bounds hold for, kg
+  theta_ref_bounds_deg: {ankle: [-30.0, 30.0], knee: [0.0, 60.0]}   # table 3.4 widened for the children's ankle
+  components: 2                              # PCA basis functions per parameter (ch. 4)
+  weight_form: linear                        # weights as functions of the condition value (table 4.2 forms)
+  discrete_condition: null                   # null: middle condition by value (Free); sets of table 3.1 fitted to it
+  discrete_sets: [A, B, C, D]
 stats:
   alpha: 0.05
   lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)

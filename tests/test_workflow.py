@@ -66,7 +66,8 @@ def test_dry_run_lists_one_job_per_subject_per_study_and_per_figure(tmp_path):
     studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}
     figures = {f"render_{s}_figures": 1 for s in ("brace", "continuous_vs_discrete", "coefficient")}
     total = jobs.pop("total")
-    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1, "all": 1}
+    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1,
+                    "derive_impedance": 1, "all": 1}
     assert total == sum(jobs.values())
 
 

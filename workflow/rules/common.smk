@@ -53,7 +53,7 @@ def subject_output_files(subject_id):
 # The settings each job reads, passed as a param: Snakemake re-runs a job when its params
 # change, so editing config/config.yaml re-runs exactly the jobs whose settings changed.
 # Canonical JSON (sorted keys), so reordering the YAML re-runs nothing.
-_STUDY_KEYS = ("studies", "stats", "healthy_reference")
+_STUDY_KEYS = ("studies", "stats", "healthy_reference", "impedance")
 
 
 def _canonical(settings):
@@ -216,7 +216,7 @@ def step_files():
     """Files each results folder holds, by folder: what its provenance record lists."""
     files = {}
     paths = [p for s in SUBJECTS for p in subject_output_files(s)] + study_files()
-    paths += figure_files()
+    paths += figure_files() + impedance_files()
     for path in paths:
         files.setdefault(path.split("/")[1], []).append(path)
     return files

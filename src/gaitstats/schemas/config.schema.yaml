@@ -369,6 +369,50 @@ properties:
     type: [string, "null"]
     default: null
     description: "CSV of healthy reference values (metric, speed_group, mean, sd); null: the bundled Schwartz 2008 table (children)."
+  impedance:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "Impedance functions derived from a reference family of gait curves (issue #20; results/impedance/, docs/impedance.md)."
+    properties:
+      reference:
+        type: [string, "null"]
+        default: schwartz2008_children
+        description: >-
+          Curves the impedance functions are derived from: schwartz2008_children (bundled: the five Schwartz 2008
+          speed groups, typically developing children; velocity from an assumed leg length of 0.74 m), the path of
+          a curves table of your own (columns condition, condition_value, stance_end_pct, cycle_pct and per joint
+          angle, velocity and moment per kg; docs/impedance.md), or null to build no results/impedance/.
+      mass_kg:
+        type: number
+        exclusiveMinimum: 0
+        default: 70.0
+        description: "Body mass, kg, for which the table 3.4 K and D bounds hold (they are divided by it for per-kg moments); it also scales the per-kg functions drawn over the published ones (N·m/rad)."
+      theta_ref_bounds_deg:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Bounds of theta_ref in the continuous fits, deg (table 3.4: ankle -12..12, knee 0..40; widened because the children's ankle at toe off leaves +-12 deg)."
+        properties:
+          ankle: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-30.0, 30.0],
+                  description: "Lower and upper ankle theta_ref bound, deg (dorsiflexion +)."}
+          knee: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.0, 60.0],
+                 description: "Lower and upper knee theta_ref bound, deg (flexion +)."}
+      components: {type: integer, minimum: 1, maximum: 4, default: 2,
+                   description: "PCA basis functions of K and D per joint (chapter 4: 2); at most the number of conditions."}
+      weight_form: {enum: [constant, linear, quadratic, cubic], default: linear,
+                    description: "Form of each weight function of the condition value (table 4.2 forms)."}
+      discrete_condition:
+        type: [string, "null"]
+        default: null
+        description: "Condition fitted with the discrete sets of table 3.1 (figs 3.1, A.1); null: the middle condition by value (Free for Schwartz 2008)."
+      discrete_sets:
+        type: array
+        items: {enum: [A, B, C, D]}
+        minItems: 1
+        uniqueItems: true
+        default: [A, B, C, D]
+        description: "Table 3.1 reference-angle sets fitted to the discrete condition (section starts scaled to its toe off)."
   stats:
     type: object
     default: {}
