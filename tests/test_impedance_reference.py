@@ -92,6 +92,7 @@ def test_impedance_job_names_its_files_and_none_when_the_reference_is_null():
     config = apply_defaults({"raw_dir": "raw", "studies": {}})
     outputs = job.impedance_outputs(config)
     assert outputs["continuous_fits"] == "results/impedance/continuous_fits.csv"
+    assert outputs["impedance_fit_torque.png"] == "results/impedance/figA_1_impedance_fit_torque.png"
     assert len(outputs) == len(job.TABLES) + 3 * len(job.FIGURE_MODULES)
     assert Path(job.reference_file(config)[0]).is_file()
     config["impedance"]["reference"] = None

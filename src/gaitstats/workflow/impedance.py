@@ -31,7 +31,8 @@ TABLES = {
     "torque_fits": "data and fitted torque per sample (fig. A.1)",
 }
 #: Figure modules drawn from the tables (gaitstats.figures.<module>).
-FIGURE_MODULES: tuple[str, ...] = ()
+FIGURE_MODULES = ("ankle_impedance_by_set_rederived", "continuous_parameter_functions_rederived",
+                  "slope_basis_and_weights_rederived", "impedance_fit_torque")
 _JOINTS = ("ankle", "knee")
 
 
