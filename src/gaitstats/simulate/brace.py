@@ -83,6 +83,7 @@ _MIGRATION_NORM_MEAN = {"SA": 0.90, "PPC": 1.20, "PSC": 0.25}
 _MIGRATION_NORM_SD = 0.40
 _MIGRATION_SUBJECT_SD = 0.15
 _CONTROL_MIGRATION_MM = (4.0, 9.0)  # uniform range; below the 1 cm refit threshold of §5.4.2
+_CONTROL_PEAK_FRACTION_RANGE = (0.60, 0.95)  # Control's peak force / the lowest constrained brace's
 
 # The thesis's ten participants (table A.4) are not drawn around the means above: their values are built
 # so that the study's statistics come out as section 5.5 reports them (see _designed_study).  Per metric:
@@ -322,7 +323,19 @@ def _brace_effects(number: int, *, seed: int) -> dict:
             "force_bottom_norm_target": float(norm[1]),
             "migration_mm": float(migration_mm),
         }
+    _keep_control_lowest(out, rng)
     return out
+
+
+def _keep_control_lowest(effects: dict, rng) -> None:
+    """Control, fitted to comfort without a mechanism, reads the lowest peak force of the four braces
+    at both straps (section 5.4.1): its peak is drawn as a fraction of the lowest constrained brace's."""
+    control = effects["Control"]
+    for strap in ("top", "bottom"):
+        lowest = min(e[f"f0_{strap}_N"] * (1.0 + e[f"force_{strap}_norm_target"])
+                     for brace, e in effects.items() if brace != "Control")
+        peak = float(rng.uniform(*_CONTROL_PEAK_FRACTION_RANGE)) * lowest
+        control[f"force_{strap}_norm_target"] = max(_FORCE_NORM_MIN, peak / control[f"f0_{strap}_N"] - 1.0)
 
 
 # --------------------------------------------------------------------------- signals

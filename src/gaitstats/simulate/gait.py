@@ -162,7 +162,7 @@ _KNEE_SWING_DAMPING_NMS_PER_RAD = 0.4
 # stance knee moment per degree of slope and body weight of load, N*m/kg: extension upslope (pushing the
 # body up), flexion downslope (the yielding knee, section 4.5.1), so the 40-60 % extension moment rises
 # from downslope to upslope as the thesis finds with both devices
-_KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG = 0.04
+_KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG = 0.08
 _MIN_CYCLE_FRAMES = 10  # a cycle in the truth has at least this many point frames ...
 _MAX_CYCLE_START_GAP_S = 0.02  # ... and its first frame within this of the heel strike, s
 
@@ -309,7 +309,10 @@ def _ankle_effects_deg(spec: TrialSpec, s_to: float) -> list:
             "A": [(0.06, 0.03, 2.5), (0.52, 0.04, -2.0), (s_to + 0.05, 0.05, -4.0), (0.85, 0.08, 2.0)],
             "B": [(s_to + 0.05, 0.05, -1.5)],
             "C": [(0.06, 0.03, -3.0), (0.45, 0.08, -3.0), (0.85, 0.08, 3.0)],
-            "D": [(0.06, 0.03, -3.0), (0.45, 0.08, -3.5), (s_to + 0.06, 0.05, 6.0), (0.85, 0.08, -5.0)],
+            # D (section 3.2.4): a plantarflexed reference in swing, so no dorsiflexion there, and a
+            # delayed push-off (the ankle stays dorsiflexed until just before toe-off)
+            "D": [(0.06, 0.03, -3.0), (0.45, 0.08, -3.5), (s_to + 0.06, 0.05, 6.0), (0.83, 0.10, -9.0),
+                  (s_to - 0.03, 0.03, 4.0)],
         }[spec.set_name]
     elif spec.scheme == "continuous":
         # section 3.3.4: the ankle dorsiflexes earlier and further (peak about 33 % instead of 48 %),
@@ -329,7 +332,9 @@ def _knee_effects_deg(spec: TrialSpec) -> list:
     if spec.scheme == "discrete":
         fx.append((0.15, 0.06, 4.0))          # section 3.3.4 (iv): continuous has less
     if spec.scheme == "passive":
-        fx += [(0.35, 0.14, 9.0 + 2.0 * max(-psi, 0.0))]  # yielding knee, heavily flexed downslope
+        # yielding knee, heavily flexed downslope: flexion grows gradually from heel strike to ~70 % (4.5.1)
+        fx += [(0.35, 0.14, 9.0 + 2.0 * max(-psi, 0.0) + 0.4 * abs(psi)),
+               (0.50, 0.09, 4.5 + 1.5 * max(-psi, 0.0) + 0.5 * abs(psi))]
     return fx
 
 
@@ -1312,4 +1317,4 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
     return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles,
                    "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
                    "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing, "
-                                        "plus 0.04 N*m/kg per deg slope x vertical GRF / BW"}
+                                        "plus 0.08 N*m/kg per deg slope x vertical GRF / BW"}
