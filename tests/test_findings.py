@@ -332,8 +332,8 @@ def test_demo_run_gives_every_measurable_finding_a_verdict(demo_findings):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="issue #18: the simulator is being calibrated so that every finding holds")
 def test_demo_run_reproduces_every_measurable_finding(demo_findings):
+    """The simulator is built to the thesis's findings (simulate.gait effects, simulate.brace._DESIGN)."""
     failing = _failing(demo_findings)
     assert failing == [], "\n".join(failing)
 
