@@ -556,7 +556,8 @@ def incremental(work: Path, cold_run: dict, opts) -> dict:
     source, new_id = brace[0], "BR99"
     add_subject(raw, source, new_id)
     run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
-    allowed = {f"process_{new_id}", "analyse_brace", "render_brace_figures", "write_provenance", "all"}
+    allowed = {f"process_{new_id}", "analyse_brace", "render_brace_figures", "evaluate_findings", "write_provenance",
+               "all"}
     ran = [job["rule"] for job in run["log"]]
     unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)

@@ -2,8 +2,8 @@
 
     cd <a copy of the project> && python /path/to/benchmarks/single_process.py
 
-Every subject's steps, every study's tables and statistics, every figure and the
-provenance records, with gaitstats' own functions, in the order a one-core run would take
+Every subject's steps, every study's tables and statistics, every figure, the thesis
+findings and the provenance records (not the impedance fits: a job of their own), with gaitstats' own functions, in the order a one-core run would take
 them, written to ``results/`` exactly where the workflow writes them (same functions:
 ``gaitstats.workflow.jobs``, ``catalog``, ``provenance``), so that the two can be compared
 file by file (``compare_results.py``).  No logs and no per-job benchmarks.  Prints one JSON
@@ -90,6 +90,16 @@ def main(argv=None) -> int:
             figures[spec.name] = round(time.perf_counter() - since, 3)
             figure_paths += list(files.values())
     mark = phase("figures", mark)
+
+    from gaitstats import findings
+    from gaitstats.workflow.products import write_table
+
+    Path("results/report").mkdir(parents=True, exist_ok=True)
+    produced = [str(p) for paths in written.values() for p in paths] + [str(p) for p in study_paths + figure_paths]
+    write_table(findings.evaluate_findings(findings.load_findings(),
+                                           findings.read_tables(findings.input_tables(produced))),
+                "results/report/thesis-findings.csv")
+    mark = phase("findings", mark)
 
     raw_files = [str(f) for s in subjects.values()
                  for f in [s.folder / "subject.yaml", *[p for t in s.trials for p in t.files.values()]]]
