@@ -15,6 +15,12 @@ same QP written in cvxpy gives the same minimiser (tests/test_impedance_fit.py),
 about 7 ms of cvxpy overhead per solve, and the alternation needs hundreds of solves.  After a
 solve every constraint group is re-checked on the returned point; a violation above
 :data:`CONSTRAINT_TOL` is an error, not a silent best effort.
+
+Speed (docs/impedance.md): Clarabel sees a working set of the inequality rows, not all of them
+(most of a 201-point grid and of the 200 Lipschitz rows cannot bind); a row enters when a
+solution violates it and stays for the later solves of the same sub-problem.  The point Clarabel
+returns is then polished to the exact vertex (KKT system of the active rows, a few primal
+active-set steps), so that successive alternations see exact minimisers, not solver noise.
 """
 
 from __future__ import annotations
@@ -63,6 +69,62 @@ def equal(label: str, rows: np.ndarray, values) -> Constraint:
     return Constraint(label, "==", lambda A, f: (M, v))
 
 
+#: A row outside the working set is added when the solution violates it by more than this (relative).
+_ADD_TOL = 1e-10
+
+
+
+def _peaks(r: np.ndarray) -> np.ndarray:
+    """Rows whose value is at least that of both neighbours (a grid constraint's local maxima)."""
+    return (r >= np.concatenate([[-np.inf], r[:-1]])) & (r >= np.concatenate([r[1:], [-np.inf]]))
+
+
+def _polish(R, y, E, e, G, h, start):
+    """The exact minimiser of ``||R y||^2`` s.t. ``E y = e``, ``G y <= h``, by a primal active set from ``start``.
+
+    Clarabel stops within its tolerances (1e-8); the alternation compares consecutive iterates to
+    1e-3 of coefficients that reach 1e4, so that noise can keep it from converging (a 2-cycle).
+    Starting from the rows Clarabel leaves active (``start``, boolean over the rows of ``G``), the
+    equality-constrained problem is solved exactly from its KKT system; a row whose multiplier is
+    negative is released, the most violated row is added, until the point meets every row (to
+    :data:`_ADD_TOL`) with non-negative multipliers: the minimiser of the QP, to rounding error.
+    Returns None when that does not happen within a few steps (Clarabel's point is then kept).
+    """
+    n = R.shape[1]
+    P2 = 2.0 * R.T @ R
+    active = start.copy()
+    tol = _ADD_TOL * (1.0 + np.abs(h))
+    for _ in range(2 * n + 4):
+        C = np.vstack([E, G[active]])
+        k = C.shape[0]
+        if k > n:
+            return None
+        H = np.block([[P2, C.T], [C, np.zeros((k, k))]])
+        try:
+            sol = np.linalg.solve(H, np.concatenate([np.zeros(n), e, h[active]]))
+        except np.linalg.LinAlgError:
+            return None
+        y_new, lam = sol[:n], sol[n + E.shape[0]:]
+        if not np.all(np.isfinite(sol)):
+            return None
+        index = np.flatnonzero(active)
+        if lam.size and lam.min() < -1e-12 * max(1.0, float(np.max(np.abs(lam)))):
+            active[index[np.argmin(lam)]] = False
+            continue
+        r = G @ y_new - h
+        if np.all(r <= tol):
+            return y_new
+        active[np.argmax(r - tol)] = True
+    return None
+
+
+class _Unconstrained:
+    """Stands in for a Clarabel result when no constraint row is in the working set."""
+
+    status = "Solved"
+    iterations = 0
+
+
 def _clarabel(P, q, M, v, n_eq, settings=SOLVER_SETTINGS):
     import clarabel
 
@@ -94,6 +156,7 @@ class QuadraticProgram:
         self.name = name
         self.constraints = list(constraints)
         self._last: dict = {}
+        self._working: np.ndarray | None = None  # inequality rows kept from the last solve (warm start)
 
     def _stack(self, A, f, groups):
         eq = [g.build(A, f) for g in groups if g.kind == "=="]
@@ -103,12 +166,21 @@ class QuadraticProgram:
         v = np.concatenate([b for _, b in eq + ineq]) if eq or ineq else np.zeros(0)
         return M, v, sum(len(b) for _, b in eq)
 
-    def _run(self, A, f, tau, groups, prox=None):
-        """Solve in deviation form from the unconstrained minimiser ``x_ls``.
+    def _run(self, A, f, tau, groups, prox=None, *, keep: bool = False):
+        """Solve in deviation form from the unconstrained minimiser ``x_ls``, on a working set of rows.
 
         With ``x = x_ls + y`` the cost is ``||A y||^2`` plus a constant, so Clarabel's
         tolerances apply to the part of the cost the constraints add, not to ``||tau||^2``
         (which would hide the small cost differences along the K - theta_ref valley).
+
+        Most inequality rows (a 201-point grid of K >= 0, 200 Lipschitz rows) cannot bind at
+        the solution, so Clarabel sees only a working set: the equalities, the rows needed at
+        earlier solves (``keep``: every row once needed stays, so the sub-problem seen by Clarabel
+        changes little from one alternation to the next), and every row the current solution
+        violates, added (the worst of each run of neighbouring rows) until the solution meets all
+        of them.  The minimiser of a convex QP over a subset of
+        its constraints that meets the others is the minimiser over all of them, so the result
+        is that of the full QP; the full set is checked again by :meth:`solve`.
         """
         rows, rhs = A, tau - f
         if prox is not None:  # + sum (w_j (x_j - c_j))^2
@@ -118,8 +190,35 @@ class QuadraticProgram:
         rows = rows / scale
         x_ls = np.linalg.lstsq(rows, rhs / scale, rcond=None)[0]
         M, v, n_eq = self._stack(A, f, groups)
-        result = _clarabel(rows.T @ rows, np.zeros(A.shape[1]), M, v - M @ x_ls, n_eq)
-        return result, x_ls + np.asarray(result.x, dtype=float)
+        b = v - M @ x_ls
+        G, h = M[n_eq:], b[n_eq:]
+        previous = self._working if keep else None
+        work = previous.copy() if previous is not None and previous.size == G.shape[0] else np.zeros(len(G), bool)
+        P = rows.T @ rows
+        while True:
+            Msub = np.vstack([M[:n_eq], G[work]])
+            if Msub.shape[0]:
+                result = _clarabel(P, np.zeros(A.shape[1]), Msub, np.concatenate([b[:n_eq], h[work]]), n_eq)
+                y = np.asarray(result.x, dtype=float)
+                if str(result.status) not in ("Solved", "AlmostSolved"):
+                    return result, x_ls + y
+                z = np.asarray(result.z, dtype=float)[n_eq:]
+                start = np.zeros(len(G), bool)
+                start[np.flatnonzero(work)[z > 1e-6 * max(1e-12, float(np.max(z, initial=0.0)))]] = True
+                polished = _polish(rows, y, M[:n_eq], b[:n_eq], G, h, start)
+                y = y if polished is None else polished
+            else:  # nothing can bind: the unconstrained minimiser
+                result, y = _Unconstrained(), np.zeros(A.shape[1])
+            r = G @ y - h
+            tol = _ADD_TOL * (1.0 + np.abs(h))
+            new = (r > tol) & ~work
+            if not new.any():
+                break
+            peaks = new & _peaks(r)
+            work |= peaks if peaks.any() else new
+        if keep:  # rows once needed stay: the same QP from call to call, so the alternation's path is smooth
+            self._working = work
+        return result, x_ls + y
 
     def solve(self, A: np.ndarray, f: np.ndarray, tau: np.ndarray, *, prox=None) -> np.ndarray:
         """Return the minimiser for design matrix ``A``, fixed torque part ``f`` and data ``tau``.
@@ -136,7 +235,7 @@ class QuadraticProgram:
             :data:`CONSTRAINT_TOL`.
         """
         A, f, tau = (np.asarray(a, dtype=float) for a in (A, f, tau))
-        result, x = self._run(A, f, tau, self.constraints, prox)
+        result, x = self._run(A, f, tau, self.constraints, prox, keep=True)
         status = str(result.status)
         if "Infeasible" in status:
             raise GaitDataError(f"{self.name} is infeasible: {self._culprit(A, f, tau)}. Relax that constraint "

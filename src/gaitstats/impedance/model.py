@@ -12,6 +12,7 @@ the coefficients of ``t`` that the tables list.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -78,12 +79,23 @@ def stance_basis(phase, *, stance_end: float, order: int, swing_constant: bool =
     return basis
 
 
+@functools.lru_cache(maxsize=64)
+def _monomial_matrix(size: int, stance_end: float) -> np.ndarray:
+    """Column j: the coefficients of ``t`` of the j-th :func:`stance_basis` column (the map is linear)."""
+    columns = []
+    for j in range(size):
+        leg = np.polynomial.Legendre(np.eye(size)[j], domain=[0.0, stance_end])
+        c = leg.convert(kind=np.polynomial.Polynomial, domain=[-1.0, 1.0], window=[-1.0, 1.0]).coef
+        columns.append(np.pad(c, (0, size - c.size)))
+    matrix = np.column_stack(columns)
+    matrix.flags.writeable = False
+    return matrix
+
+
 def to_monomial(coeffs_legendre, *, stance_end: float) -> np.ndarray:
     """Coefficients ``c_0..c_m`` of ``t`` from the coefficients of the :func:`stance_basis` columns."""
     a = np.asarray(coeffs_legendre, dtype=float)
-    leg = np.polynomial.Legendre(a, domain=[0.0, float(stance_end)])
-    c = leg.convert(kind=np.polynomial.Polynomial, domain=[-1.0, 1.0], window=[-1.0, 1.0]).coef
-    return np.pad(c, (0, a.size - c.size))
+    return _monomial_matrix(a.size, float(stance_end)) @ a
 
 
 def from_monomial(coeffs, *, stance_end: float) -> np.ndarray:

@@ -94,14 +94,15 @@ def trajectory(ref: Callable, *, joint: str, stance_end: float = 0.63, stride_s:
     return t, angle(t), velocity
 
 
-def meet_discrete_constraints(coeffs, *, stance_end: float = 0.63, grid_points: int = 201) -> np.ndarray:
+def meet_discrete_constraints(coeffs, *, stance_end: float = 0.63) -> np.ndarray:
     """Return stance-polynomial coefficients changed as little as needed to meet eq. 3.5-3.7.
 
     The published table A.1 polynomials end stance far from their swing value (set A:
     ``K(0.63^-) = -50.5`` vs ``k_0 = 2.21`` N*m/rad), so they violate the continuity of eq. 3.7
     and ``K >= 0`` of eq. 3.5 that the discrete fit imposes.  A recovery test needs a truth
     inside the constraint set: this adds the multiple of ``t^4`` that makes ``p(stance_end) =
-    p(0)``, then the constant that lifts the minimum over stance to 0 when it is negative.
+    p(0)``, then the constant that lifts the minimum over stance (exact, from the critical points) to 0 when it
+    is negative.
 
     Parameters
     ----------
@@ -118,6 +119,10 @@ def meet_discrete_constraints(coeffs, *, stance_end: float = 0.63, grid_points: 
     c = np.array(coeffs, dtype=float)
     poly = np.polynomial.polynomial
     c[-1] += (c[0] - poly.polyval(stance_end, c)) / stance_end ** (c.size - 1)
-    low = float(np.min(poly.polyval(np.linspace(0.0, stance_end, grid_points), c)))
+    # the minimum over the whole of stance (end points and real critical points), not over a grid:
+    # between grid points a quartic can dip below its grid minimum (set A damping: by 6e-5 on 201 points)
+    roots = poly.polyroots(poly.polyder(c)) if c.size > 2 else np.array([])
+    real = roots.real[(np.abs(roots.imag) < 1e-12) & (roots.real > 0.0) & (roots.real < stance_end)]
+    low = float(np.min(poly.polyval(np.concatenate([[0.0, stance_end], real]), c)))
     c[0] -= min(low, 0.0)
     return c
