@@ -28,6 +28,8 @@ events:
   min_swing_s: 0.10                          # shorter unloaded gaps are chatter, not swings
   heel_strike_threshold_N: 20.0              # heel strike dated at the last sample below this load
   controller_debounce_s: 0.05                # heel-sensor blips shorter than this are ignored
+  source: force                              # the thesis's rule on the plates; auto: a C3D's own (Nexus) events
+                                             # when they cover the trial (docs/raw-data.md), file: only those
 
 cycles:
   n_points: 101                              # samples per gait cycle, 0-100 % inclusive

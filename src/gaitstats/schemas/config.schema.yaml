@@ -193,6 +193,19 @@ properties:
                                 description: "Heel strike = the last sample at or below this load before a contact, N."}
       controller_debounce_s: {type: number, minimum: 0, default: 0.05,
                               description: "Shortest heel-sensor contact or gap that counts, s."}
+      source:
+        enum: [auto, file, force, controller]
+        default: auto
+        description: >-
+          Where gait events come from: file = the capture file's own events (Nexus Foot Strike / Foot Off,
+          LHS/RTO ...; checked by hand, the best there are); force = detected on the GRF (load onset, toe-off
+          below toe_off_fraction_of_body_weight), the controller's where a trial has no force data;
+          controller = heel sensor and swing state; auto = the file's
+          events when they cover the trial, else force, else controller. The events table says which per event.
+      file_min_strikes: {type: integer, minimum: 2, default: 3,
+                         description: "auto: fewest heel strikes of the device side the file must hold."}
+      file_min_span_fraction: {type: number, minimum: 0, maximum: 1, default: 0.5,
+                               description: "auto: the file's heel strikes must span this fraction of the trial."}
   cycles:
     type: object
     default: {}

@@ -155,7 +155,7 @@ def write_c3d(
     _set_events(c3d, events, subject=subject)
     _set_trial(c3d, point_rate_hz=point_rate_hz, first_frame=first_frame, n_frames=n_frames, subject=subject)
     if body_mass_kg is not None:
-        c3d.add_parameter("PROCESSING", "Bodymass", np.array([float(body_mass_kg)]))
+        c3d.add_parameter("PROCESSING", "Bodymass", np.array([float(body_mass_kg)]), description="Body mass (kg)")
 
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

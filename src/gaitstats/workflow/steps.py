@@ -319,6 +319,11 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
 
     log, c3d, grf = _gait_sources(trial, read, config)
     signals = _joint_signals(subject, trial, log, c3d, report, config)
+    report["device_side"] = subject.device_side
+    if c3d is not None:
+        from gaitstats.signals.events import file_gait_events
+
+        report["file_events"] = file_gait_events(c3d.events)[["side", "kind", "time_s"]].values.tolist()
     validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=signals)
     if grf is None:
         report.update(clock="controller", prosthetic_belt=None, time_offset_s=None)
@@ -384,34 +389,94 @@ def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, conf
 def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping) -> pd.DataFrame:
     """Heel strikes and toe-offs of the prosthetic (and intact) foot, capture clock.
 
-    With GRF: heel strike at load onset and toe-off when the belt's vertical force
-    falls below the configured fraction of body weight (thesis §2.1,
-    :func:`gaitstats.signals.events.belt_events`).  Without GRF (controller log only):
-    heel strike from the heel sensor, toe-off when the controller enters swing
-    (:func:`gaitstats.signals.events.controller_toe_offs`).
+    Config ``events.source``: ``file`` takes the capture file's own events (checked by a
+    clinician in Nexus; :func:`gaitstats.signals.events.file_gait_events`); ``force``
+    detects them on the GRF: heel strike at load onset, toe-off when the belt's vertical
+    force falls below the configured fraction of body weight (thesis §2.1,
+    :func:`gaitstats.signals.events.belt_events`), and a trial without force data falls back
+    to its controller's events; ``controller`` uses the heel sensor and
+    the controller's swing state (:func:`gaitstats.signals.events.controller_toe_offs`);
+    ``auto`` the file's events when they cover the trial
+    (:func:`gaitstats.signals.events.file_events_cover`), else force, else controller.
+    The ``source`` column says which, per event.
     """
-    from gaitstats.signals.events import belt_events, controller_events, controller_toe_offs
-
-    if len(grf):
-        tables = []
-        for foot in ("prosthetic", "intact"):
-            t = belt_events(grf["time_s"].to_numpy(), grf[f"{foot}_vertical_N"].to_numpy(),
-                            body_weight_N=float(report["body_weight_N"]), belt=foot, **_belt_options(config))
-            t = t.rename(columns={"belt": "foot"})
-            t["source"] = "grf"
-            tables.append(t)
-        events = pd.concat(tables, ignore_index=True)
+    source = _event_source(signals, grf, report, config)
+    if source == "file":
+        events = _file_events(signals, grf, report)
+    elif source == "force":
+        events = _force_events(grf, report, config)
     else:
-        time = signals["time_s"].to_numpy()
-        strikes = controller_events(time, signals["heel_contact"].to_numpy(),
-                                    debounce_s=config["events"]["controller_debounce_s"],
-                                    source=f"{report['subject']}/{report['trial']}")
-        offs = controller_toe_offs(time, signals["state"].to_numpy())
-        events = pd.concat([strikes, offs], ignore_index=True).rename(columns={"belt": "foot"})
-        events["foot"] = "prosthetic"
-        events["source"] = "controller"
+        events = _controller_trial_events(signals, report, config)
     return events.sort_values(["foot", "time_s"], kind="stable").reset_index(drop=True)[
         ["foot", "kind", "time_s", "sample", "source"]]
+
+
+def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping) -> str:
+    """Which events a trial uses (config ``events.source``); a source the trial lacks is an error naming it."""
+    from gaitstats.signals.events import file_events_cover
+
+    wanted = config["events"]["source"]
+    name = f"{report['subject']}/{report['trial']}"
+    has = {"file": bool(report.get("file_events")) and report.get("device_side") is not None,
+           "force": len(grf) > 0, "controller": "heel_contact" in signals and "state" in signals}
+    if wanted == "force" and not has["force"] and has["controller"]:
+        return "controller"   # detection: the controller's own events where there are no plates
+    if wanted != "auto":
+        if not has[wanted]:
+            raise GaitDataError(f"{name}: events.source is {wanted!r} but the trial has no "
+                                f"{ {'file': 'C3D events of the device side', 'force': 'force data', 'controller': 'controller log'}[wanted]}; "
+                                "use events.source auto or another source.")
+        return wanted
+    if has["file"]:
+        time = (grf if len(grf) else signals)["time_s"].to_numpy()
+        table = pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"])
+        ev = config["events"]
+        if file_events_cover(table, side=report["device_side"], start_s=float(time[0]), end_s=float(time[-1]),
+                             min_strikes=ev["file_min_strikes"], min_span_fraction=ev["file_min_span_fraction"]):
+            return "file"
+    if has["force"]:
+        return "force"
+    if has["controller"]:
+        return "controller"
+    raise GaitDataError(f"{name}: no gait events: no C3D events of the device side, no force data and no "
+                        "controller log with a heel sensor.")
+
+
+def _file_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping) -> pd.DataFrame:
+    """The file's events as the events table: device side = prosthetic foot, the other = intact."""
+    table = pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"])
+    table["foot"] = np.where(table["side"] == report["device_side"], "prosthetic", "intact")
+    time = (grf if len(grf) else signals)["time_s"].to_numpy()
+    table["sample"] = np.clip(np.searchsorted(time, table["time_s"].to_numpy()), 0, len(time) - 1).astype(np.int64)
+    table["source"] = "file"
+    return table
+
+
+def _force_events(grf: pd.DataFrame, report: Mapping, config: Mapping) -> pd.DataFrame:
+    from gaitstats.signals.events import belt_events
+
+    tables = []
+    for foot in ("prosthetic", "intact"):
+        t = belt_events(grf["time_s"].to_numpy(), grf[f"{foot}_vertical_N"].to_numpy(),
+                        body_weight_N=float(report["body_weight_N"]), belt=foot, **_belt_options(config))
+        t = t.rename(columns={"belt": "foot"})
+        t["source"] = "grf"
+        tables.append(t)
+    return pd.concat(tables, ignore_index=True)
+
+
+def _controller_trial_events(signals: pd.DataFrame, report: Mapping, config: Mapping) -> pd.DataFrame:
+    from gaitstats.signals.events import controller_events, controller_toe_offs
+
+    time = signals["time_s"].to_numpy()
+    strikes = controller_events(time, signals["heel_contact"].to_numpy(),
+                                debounce_s=config["events"]["controller_debounce_s"],
+                                source=f"{report['subject']}/{report['trial']}")
+    offs = controller_toe_offs(time, signals["state"].to_numpy())
+    events = pd.concat([strikes, offs], ignore_index=True).rename(columns={"belt": "foot"})
+    events["foot"] = "prosthetic"
+    events["source"] = "controller"
+    return events
 
 
 # --------------------------------------------------------------------------- cycles
