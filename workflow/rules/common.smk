@@ -10,6 +10,7 @@ from snakemake.utils import validate
 from gaitstats import manifest
 from gaitstats.config import check_config
 from gaitstats.workflow import jobs, provenance
+from gaitstats.workflow import impedance as _impedance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
@@ -199,6 +200,11 @@ def figure_files():
         for spec in specs
         for p in catalog.figure_files(spec).values()
     ]
+
+
+def impedance_files():
+    """Every file the impedance job writes (none when impedance.reference is null)."""
+    return list(_impedance.impedance_outputs(config).values())
 
 
 def study_files():

@@ -1,12 +1,6 @@
 # Impedance functions derived from the configured reference (issue #20): continuous fits per
 # condition, their PCA family, the discrete sets of one condition, their tables and figures under
 # results/impedance/. No job when impedance.reference is null.
-from gaitstats.workflow import impedance as _impedance
-
-
-def impedance_files():
-    """Every file the impedance job writes (gaitstats.workflow.impedance.impedance_outputs)."""
-    return list(_impedance.impedance_outputs(config).values())
 
 
 if impedance_files():
