@@ -111,12 +111,13 @@ def test_continuous_fit_returns_table_A2_functions_within_the_identifiable_accur
     joint, fit = continuous_fit
     K_fit, D_fit, ref_fit = fit.parameters(fit.phase)
     K, D, ref = published.continuous_parameters(joint, fit.phase)
-    # K (theta - theta_ref) and D dtheta/dt trade off along a nearly flat valley: the torque is
-    # met to ~1e-5 of its peak while D may still differ by up to ~10 % of its peak
-    # (docs/impedance.md, "identifiability"); theta_ref is pinned by eq. 3.16-3.17.
-    assert np.max(np.abs(K_fit - K)) < 0.06 * np.max(K)
-    assert np.max(np.abs(D_fit - D)) < 0.10 * np.max(D)
-    assert np.max(np.abs(ref_fit - ref)) < np.deg2rad(1.0)
+    # K (theta - theta_ref) and D dtheta/dt trade off along a nearly flat valley (docs/impedance.md,
+    # "identifiability"); with exact sub-problem solutions the alternation follows it down to the truth
+    # (ankle K 0.01 %, D 0.04 %; knee 0.02 %, 0.05 %), so the 2 % holds with a wide margin;
+    # theta_ref is pinned by eq. 3.16-3.17.
+    assert np.max(np.abs(K_fit - K)) < 0.02 * np.max(K)
+    assert np.max(np.abs(D_fit - D)) < 0.02 * np.max(D)
+    assert np.max(np.abs(ref_fit - ref)) < np.deg2rad(0.1)
 
 
 def test_continuous_fit_meets_eq_3_16_and_3_17(continuous_fit):
