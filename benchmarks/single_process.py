@@ -3,7 +3,7 @@
     cd <a copy of the project> && python /path/to/benchmarks/single_process.py
 
 Every subject's steps, every study's tables and statistics, every figure, the thesis
-findings and the provenance records (not the impedance fits: a job of their own), with gaitstats' own functions, in the order a one-core run would take
+findings, the impedance fits and the provenance records, with gaitstats' own functions, in the order a one-core run would take
 them, written to ``results/`` exactly where the workflow writes them (same functions:
 ``gaitstats.workflow.jobs``, ``catalog``, ``provenance``), so that the two can be compared
 file by file (``compare_results.py``).  No logs and no per-job benchmarks.  Prints one JSON
@@ -101,6 +101,12 @@ def main(argv=None) -> int:
                 "results/report/thesis-findings.csv")
     mark = phase("findings", mark)
 
+    from gaitstats.workflow import impedance
+
+    impedance_paths = impedance.write_impedance(config, impedance.impedance_outputs(config)) \
+        if config["impedance"]["reference"] else []
+    mark = phase("impedance", mark)
+
     raw_files = [str(f) for s in subjects.values()
                  for f in [s.folder / "subject.yaml", *[p for t in s.trials for p in t.files.values()]]]
     Path("results/report").mkdir(parents=True, exist_ok=True)
@@ -108,7 +114,7 @@ def main(argv=None) -> int:
     record = provenance.provenance(config, raw_files)
     write_json(record, "results/provenance.json")
     folders = {}
-    for path in [p for paths in written.values() for p in paths] + study_paths + figure_paths:
+    for path in [p for paths in written.values() for p in paths] + study_paths + figure_paths + impedance_paths:
         folders.setdefault(str(path).split("/")[1], []).append(str(path))
     for step, files in folders.items():
         write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
