@@ -105,7 +105,10 @@ def main(argv=None) -> int:
     finally:
         shutil.rmtree(work, ignore_errors=True)
     median = statistics.median(f["total_s"] for f in figures)
+    # the bound: the same figures with fonts that need no TrueType subsetting (two draw passes remain)
+    bound = statistics.median(f["total_s"] - f["pdf_s"] + f["pdf_no_subsetting_s"] for f in figures)
     print(json.dumps({"goal_median_total_s": GOAL_MEDIAN_S, "median_total_s": round(median, 4),
+                      "median_total_without_font_embedding_s": round(bound, 4),
                       "meets_goal": median <= GOAL_MEDIAN_S, "load_average_1min": round(os.getloadavg()[0], 2),
                       "figures": figures}, indent=1))
     return 0 if median <= GOAL_MEDIAN_S else 1
