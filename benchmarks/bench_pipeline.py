@@ -549,7 +549,7 @@ def add_subject(raw: Path, source: str, new_id: str) -> None:
     manifest.write_text(re.sub(rf"(?m)^id: {re.escape(source)}$", f"id: {new_id}", text, count=1))
 
 
-def incremental(work: Path, cold_run: dict, opts) -> dict:
+def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) -> dict:
     raw = work / "raw"
     brace = sorted(p.parent.name for p in raw.glob("*/subject.yaml")
                    if "study: brace" in p.read_text())
@@ -565,8 +565,14 @@ def incremental(work: Path, cold_run: dict, opts) -> dict:
     alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
     bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
              + GOALS["incremental_over_subject_script_plus_s"])
+    # the least such a re-run can cost: Snakemake's start-up (null workflow) and the per-job floor of each job
+    # that ran, one after the other (each needs the one before), plus the subject's own work
+    ov = overhead or {}
+    per_job = (statistics.fmean(ov["script_imports_s"].values()) + ov["snakemake_cost_per_script_job_s"]
+               + ov["null_script_preamble_s_median"]) if ov else None
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
+            "floor_s": round(ov["null_workflow_1_job_s"] + (len(ran) - 1) * per_job + alone["wall_s"], 2) if ov else None,
             "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": run["wall_s"] <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
@@ -647,7 +653,7 @@ def main() -> None:
                                                              len(script_of))
             if "incremental" not in opts.skip:
                 progress("incremental run")
-                doc["incremental"] = incremental(base / "cold_2", cold_run, opts)
+                doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"])
             if "cores" not in opts.skip:
                 progress("cold run, --cores 1")
                 one_run, one_summary = cold(base / "cold_1", raw, 1, opts)

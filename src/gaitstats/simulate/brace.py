@@ -746,7 +746,8 @@ def _trial_truth(
         "walking_s_thesis": THESIS_WALKING_S,
         "note": (
             f"Walking bout shortened to {walking_s:g} s from the thesis' {THESIS_WALKING_S:g} s (7 min); "
-            "brace effect sizes are assumptions chosen for the direction of figure 5.8."
+            "brace levels are assumptions in the direction of figure 5.8; for participants 1-10 the "
+            "spreads are built to give the p-values of section 5.5 (simulate.brace._DESIGN)."
         ),
         "walking_speed_m_s": WALKING_SPEED_M_S,
         "n_leg_raises_before": N_LEG_RAISES,
