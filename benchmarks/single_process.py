@@ -118,6 +118,9 @@ def main(argv=None) -> int:
         folders.setdefault(str(path).split("/")[1], []).append(str(path))
     for step, files in folders.items():
         write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
+    write_table(provenance.excluded_table(
+        {"subject": s.id, "trial": t.id, "study": t.study, "reason": t.exclude}
+        for s in subjects.values() for t in s.excluded), "results/report/excluded.csv")
     phase("provenance", mark)
 
     return _report(start_wall, start_cpu, phases, figures)

@@ -47,6 +47,7 @@ class Trial:
     files: Mapping[str, Path]
     measurements: Mapping[str, Any] = field(default_factory=dict)
     notes: str = ""
+    exclude: str | None = None
 
 
 @dataclass(frozen=True)
@@ -65,6 +66,7 @@ class Subject:
     simulated: bool
     notes: str
     trials: tuple[Trial, ...]
+    excluded: tuple[Trial, ...] = ()
 
     def trial(self, trial_id: str) -> Trial:
         """Return the trial called ``trial_id``; GaitDataError if there is none."""
@@ -270,6 +272,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
             files={kind: folder / rel for kind, rel in t["files"].items()},
             measurements=dict(t.get("measurements") or {}),
             notes=t.get("notes") or "",
+            exclude=t.get("exclude"),
         )
         for t in data["trials"]
     )
@@ -285,7 +288,8 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
         knee_width_m=data.get("knee_width_m"),
         simulated=bool(data.get("simulated", False)),
         notes=data.get("notes") or "",
-        trials=trials,
+        trials=tuple(t for t in trials if t.exclude is None),
+        excluded=tuple(t for t in trials if t.exclude is not None),
     )
 
 

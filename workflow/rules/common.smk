@@ -41,6 +41,15 @@ def subject_raw_files(subject_id):
     return [str(f) for f in files]
 
 
+def excluded_trials():
+    """Trials that subject.yaml excludes, with the reason (results/report/excluded.csv)."""
+    return [
+        {"subject": s, "trial": t.id, "study": t.study, "reason": t.exclude}
+        for s in SUBJECTS
+        for t in SUBJECT_INFO[s].excluded
+    ]
+
+
 def all_raw_files():
     """Every subject.yaml and data file the run reads (for the provenance record)."""
     return [f for s in SUBJECTS for f in subject_raw_files(s)]

@@ -17,6 +17,11 @@ rule write_provenance:
             category="Methods",
         ),
         folders=provenance_records(),
+        excluded=report(
+            "results/report/excluded.csv",
+            caption="../report/excluded.rst",
+            category="Methods",
+        ),
     log:
         "results/logs/write_provenance/provenance.log",
     benchmark:
@@ -25,5 +30,6 @@ rule write_provenance:
         folders=step_files(),
         config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
+        excluded=excluded_trials(),
     script:
         "../scripts/write_provenance.py"

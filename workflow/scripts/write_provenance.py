@@ -1,9 +1,9 @@
-"""The methods text, the run's provenance record and one record per results folder."""
+"""The methods text, the run's provenance record, one record per results folder, the excluded trials."""
 
 from pathlib import Path
 
 from gaitstats.workflow import provenance
-from gaitstats.workflow.products import write_json
+from gaitstats.workflow.products import write_json, write_table
 from gaitstats.workflow.joblog import job_log
 
 with job_log(snakemake.log[0]):
@@ -13,3 +13,4 @@ with job_log(snakemake.log[0]):
     write_json(record, snakemake.output.provenance)
     for step, files in snakemake.params.folders.items():
         write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
+    write_table(provenance.excluded_table(snakemake.params.excluded), snakemake.output.excluded)

@@ -92,5 +92,12 @@ $defs:
           brace_f0_bottom_N: {type: number, exclusiveMinimum: 0, description: "Fit force, bottom strap, N."}
           migration_mm: {type: number, minimum: 0, description: "Brace migration after the trial, mm."}
           n_cycles_expected: {type: integer, minimum: 1}
+      exclude:
+        type: [string, "null"]
+        minLength: 1
+        description: >-
+          Why the trial is left out of the analysis (e.g. "marker dropout in cycles 3-9"). Its files are
+          not read; the studies, statistics and figures go on without it; results/report/excluded.csv
+          lists it with the reason.
       notes:
         type: [string, "null"]

@@ -13,7 +13,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Iterable, Mapping
 
-__all__ = ["config_hash", "file_checksums", "file_sha256", "methods_text", "provenance", "software_versions",
+__all__ = ["config_hash", "excluded_table", "file_checksums", "file_sha256", "methods_text", "provenance", "software_versions",
            "with_outputs"]
 
 _PACKAGES = ("gaitstats", "numpy", "pandas", "pyarrow", "scipy", "statsmodels", "nolds", "ezc3d", "matplotlib", "snakemake")
@@ -126,3 +126,14 @@ def methods_text(config: Mapping) -> str:
         "against cycle number (per gait cycle), with its standard error and 95 % confidence interval.",
         methods_paragraph(config["stats"]),
     ])
+
+
+def excluded_table(rows) -> "pd.DataFrame":
+    """The trials ``subject.yaml`` excludes: ``subject, trial, study, reason`` (no rows when none is).
+
+    >>> excluded_table([{"subject": "S1", "trial": "t2", "study": "slopes", "reason": "marker dropout"}]).shape
+    (1, 4)
+    """
+    import pandas as pd
+
+    return pd.DataFrame(list(rows), columns=["subject", "trial", "study", "reason"])
