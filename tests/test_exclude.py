@@ -30,3 +30,20 @@ def test_the_workflow_plans_nothing_for_an_excluded_trial_and_lists_it(tmp_path)
     assert "results/report/excluded.csv" in planned
     assert "results/cycles/AMP01/cont_01.csv.gz" in planned
     assert "disc_01" not in planned
+
+
+def test_excluded_cycles_are_left_out_of_the_analysis_and_keep_their_reason():
+    import pandas as pd
+
+    from gaitstats.metrics.gait import analysed_cycles
+    from gaitstats.workflow.steps import _mark_excluded_cycles
+
+    table = pd.DataFrame({"cycle": range(6), "outlier": [False] * 6, "stance_pct": [60.0] * 6})
+    report = {"excluded_cycles": [[2, "heel marker lost"], [9, "typo"]], "warnings": []}
+    marked = _mark_excluded_cycles(table, report, "S1/t1")
+    assert marked.loc[marked["cycle"] == 2, "excluded"].item() == "heel marker lost"
+    assert (marked.loc[marked["cycle"] != 2, "excluded"] == "").all()
+    assert report["warnings"] == ["S1/t1: exclude_cycles names cycle(s) [9], which the trial does not have "
+                                  "(cycles 0..5); ignored."]
+    chosen = analysed_cycles(marked, first=0, count=4)
+    assert list(chosen["cycle"]) == [0, 1, 3, 4]      # the next usable cycle takes its place

@@ -48,6 +48,7 @@ class Trial:
     measurements: Mapping[str, Any] = field(default_factory=dict)
     notes: str = ""
     exclude: str | None = None
+    exclude_cycles: tuple = ()   # ((cycle number, reason), ...)
 
 
 @dataclass(frozen=True)
@@ -273,6 +274,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
             measurements=dict(t.get("measurements") or {}),
             notes=t.get("notes") or "",
             exclude=t.get("exclude"),
+            exclude_cycles=tuple((int(c["cycle"]), str(c["reason"])) for c in t.get("exclude_cycles") or ()),
         )
         for t in data["trials"]
     )

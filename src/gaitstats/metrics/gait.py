@@ -359,8 +359,9 @@ def analysed_cycles(cycle_table: pd.DataFrame, *, first: int = 0, count: int | N
                     source: str = "trial") -> pd.DataFrame:
     """The cycles a study analyses: ``count`` consecutive usable cycles from index ``first``.
 
-    A cycle is usable when the cycle stage did not flag it as a duration outlier and
-    its toe-off (``stance_pct``) is known; see :func:`select_cycles` for the rest.
+    A cycle is usable when the cycle stage did not flag it as a duration outlier, its
+    toe-off (``stance_pct``) is known and ``subject.yaml`` does not exclude it (a non-empty
+    ``excluded`` reason); see :func:`select_cycles` for the rest.
 
     Parameters
     ----------
@@ -378,6 +379,8 @@ def analysed_cycles(cycle_table: pd.DataFrame, *, first: int = 0, count: int | N
         The chosen rows of ``cycle_table``, in cycle order.
     """
     usable = cycle_table[~cycle_table["outlier"].astype(bool) & cycle_table["stance_pct"].notna()]
+    if "excluded" in cycle_table.columns:   # cycles subject.yaml excludes (exclude_cycles), with a reason
+        usable = usable[usable["excluded"].fillna("").astype(str) == ""]
     excluded = sorted(set(cycle_table["cycle"]) - set(usable["cycle"]))
     return select_cycles(cycle_table, first=first, count=count, exclude=excluded, source=source)
 

@@ -92,6 +92,19 @@ $defs:
           brace_f0_bottom_N: {type: number, exclusiveMinimum: 0, description: "Fit force, bottom strap, N."}
           migration_mm: {type: number, minimum: 0, description: "Brace migration after the trial, mm."}
           n_cycles_expected: {type: integer, minimum: 1}
+      exclude_cycles:
+        type: array
+        description: >-
+          Gait cycles of the trial left out of every metric, curve and statistic, by number (0 = the first
+          cycle of the trial's cycle table), each with the reason; the cycle table keeps them with the reason
+          in its excluded column.
+        items:
+          type: object
+          additionalProperties: false
+          required: [cycle, reason]
+          properties:
+            cycle: {type: integer, minimum: 0}
+            reason: {type: string, minLength: 1}
       exclude:
         type: [string, "null"]
         minLength: 1

@@ -128,7 +128,7 @@ def methods_text(config: Mapping) -> str:
     ])
 
 
-def excluded_table(rows) -> "pd.DataFrame":
+def excluded_table(rows):
     """The trials ``subject.yaml`` excludes: ``subject, trial, study, reason`` (no rows when none is).
 
     >>> excluded_table([{"subject": "S1", "trial": "t2", "study": "slopes", "reason": "marker dropout"}]).shape

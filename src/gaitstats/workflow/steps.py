@@ -130,6 +130,7 @@ def _new_report(subject: Subject, trial: Trial) -> dict[str, Any]:
             "conditions": dict(trial.conditions), "side": subject.device_side,
             "kind": trial_kind(trial), "warnings": [],
             "n_cycles_expected": trial.measurements.get("n_cycles_expected"),
+            "excluded_cycles": [list(c) for c in trial.exclude_cycles],
             "inputs_sha256": {kind: _sha256(path) for kind, path in trial.files.items()}}
 
 
@@ -514,6 +515,7 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
         long = long.merge(g[["cycle", "cycle_pct", "grf_vertical_N"]], on=["cycle", "cycle_pct"], how="inner")
     keep = set(long["cycle"].unique())
     table = table[table["cycle"].isin(keep)].reset_index(drop=True)
+    table = _mark_excluded_cycles(table, report, source)
     from gaitstats.plausibility import cycle_count_warning
 
     expected = report.get("n_cycles_expected")
@@ -522,6 +524,16 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
     if note and note not in report["warnings"]:
         report["warnings"].append(note)
     return _report_labels(report, long), _report_labels(report, table)
+
+
+def _mark_excluded_cycles(table: pd.DataFrame, report: Mapping, source: str) -> pd.DataFrame:
+    """The cycle table with an ``excluded`` column: the reason subject.yaml gives, or empty."""
+    reasons = {int(c): str(r) for c, r in report.get("excluded_cycles") or ()}
+    unknown = sorted(set(reasons) - set(table["cycle"]))
+    if unknown:
+        report["warnings"].append(f"{source}: exclude_cycles names cycle(s) {unknown}, which the trial does not "
+                                  f"have (cycles {table['cycle'].min()}..{table['cycle'].max()}); ignored.")
+    return table.assign(excluded=[reasons.get(int(c), "") for c in table["cycle"]])
 
 
 # --------------------------------------------------------------------------- metrics
