@@ -17,6 +17,17 @@ SNAKEMAKE = Path(sys.executable).with_name("snakemake")
 NOT_COMPARED = ("logs", "benchmarks")   # under results/: they hold times, hosts and job ids
 
 
+def load_script(path: Path, name: str):
+    """Import a script of the repository (a corpus or data generator) by its path, as module ``name``."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, path)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules.setdefault(name, module)   # dataclasses look their module up there
+    spec.loader.exec_module(module)
+    return module
+
+
 def copy_workflow(dest: Path, raw: Path = TINY) -> Path:
     """What a user's clone holds: Snakefile, workflow/, profiles/, config/, schemas, and `raw` as raw/.
 

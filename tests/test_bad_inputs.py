@@ -10,7 +10,6 @@ and flip to XPASS (a failure) once the reader says what the case expects.
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
 import subprocess
@@ -21,16 +20,14 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import load_script
 
 from gaitstats.cli import main
 from gaitstats.errors import GaitDataError, GaitDataWarning
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "config" / "config.yaml")
-_spec = importlib.util.spec_from_file_location("make_bad_corpus", ROOT / "tests/data/bad/make_bad_corpus.py")
-corpus_module = importlib.util.module_from_spec(_spec)
-sys.modules.setdefault("make_bad_corpus", corpus_module)  # dataclasses look their module up there
-_spec.loader.exec_module(corpus_module)
+corpus_module = load_script(ROOT / "tests/data/bad/make_bad_corpus.py", "make_bad_corpus")
 CASES = corpus_module.CASES
 
 

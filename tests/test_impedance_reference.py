@@ -1,11 +1,11 @@
 """Tests for the reference family fits (gaitstats.impedance.reference) and the impedance job's file list."""
 
-import importlib.util
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import load_script
 from numpy.testing import assert_allclose
 
 from gaitstats.config import apply_defaults
@@ -31,9 +31,7 @@ def test_bundled_reference_holds_five_childrens_speed_groups_slowest_first():
 @pytest.mark.skipif(not SCHWARTZ.is_dir(), reason=f"Schwartz 2008 reference data not found at {SCHWARTZ}")
 def test_bundled_reference_is_what_its_generator_makes_from_the_shared_tables():
     path = ROOT / "src" / "gaitstats" / "data" / "make_impedance_reference.py"
-    spec = importlib.util.spec_from_file_location("make_impedance_reference", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script(path, "make_impedance_reference")
     assert module.main(str(SCHWARTZ)) == (path.parent / "impedance_reference_schwartz2008.csv").read_text()
 
 

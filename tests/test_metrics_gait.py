@@ -139,12 +139,10 @@ SCHWARTZ = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "ref
 
 @pytest.mark.skipif(not SCHWARTZ.is_dir(), reason=f"Schwartz 2008 reference data not found at {SCHWARTZ}")
 def test_bundled_healthy_reference_is_what_its_generator_makes_from_the_schwartz_curves():
-    import importlib.util
+    from conftest import load_script
 
-    spec = importlib.util.spec_from_file_location(
-        "make_healthy_reference", Path(gait.__file__).parent.parent / "data" / "make_healthy_reference.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
+    module = load_script(Path(gait.__file__).parent.parent / "data" / "make_healthy_reference.py",
+                         "make_healthy_reference")
     made = module.mean_curve_metrics(pd.read_csv(SCHWARTZ / "schwartz2008_curves.csv"),
                                      pd.read_csv(SCHWARTZ / "schwartz2008_cycle_events.csv"),
                                      pd.read_csv(SCHWARTZ / "schwartz2008_group_descriptives.csv"))

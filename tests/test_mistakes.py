@@ -10,15 +10,14 @@ legitimate variants pass and give the numbers of the unchanged trial.
 
 from __future__ import annotations
 
-import importlib.util
 import re
-import sys
 import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from conftest import load_script
 from numpy.testing import assert_allclose
 
 from gaitstats.cli import main
@@ -27,10 +26,7 @@ from gaitstats.errors import GaitDataError, GaitDataWarning
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = str(ROOT / "config" / "config.yaml")
-_spec = importlib.util.spec_from_file_location("make_mistakes", ROOT / "tests/data/mistakes/make_mistakes.py")
-mistakes = importlib.util.module_from_spec(_spec)
-sys.modules.setdefault("make_mistakes", mistakes)   # dataclasses look their module up there
-_spec.loader.exec_module(mistakes)
+mistakes = load_script(ROOT / "tests/data/mistakes/make_mistakes.py", "make_mistakes")
 MISTAKES = [c for c in mistakes.CASES if c.expect]
 VARIANTS = [c for c in mistakes.CASES if not c.expect]
 

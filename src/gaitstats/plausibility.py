@@ -21,6 +21,8 @@ from typing import Sequence
 
 import numpy as np
 
+from gaitstats.conventions import STANDARD_GRAVITY_M_S2
+
 __all__ = [
     "body_problems",
     "cycle_count_warning",
@@ -35,7 +37,7 @@ __all__ = [
 ]
 
 _DEG = 180.0 / math.pi
-_G = 9.80665
+_G = STANDARD_GRAVITY_M_S2
 _LB = 2.20462
 
 #: Known mistakes per unit: (factor, what): observed = true value x factor.

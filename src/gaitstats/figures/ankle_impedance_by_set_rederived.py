@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats.figures._rederived import REDERIVED_STYLE, coeffs, stance_curve
+from gaitstats.figures._rederived import REDERIVED_STYLE, coeffs
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 from gaitstats.impedance import published
 
@@ -64,7 +64,7 @@ def figure_data(inputs, *, mass_kg: float = 70.0, n_points: int = 101) -> pd.Dat
             frames.append(pd.DataFrame({
                 "figure_panel": panel, "parameter": parameter, "set": name, "source": "re-derived",
                 "condition": str(row["condition"]), "cycle_pct": 100.0 * t_fit,
-                "value": mass_kg * stance_curve(coeffs(row, prefix, per_kg), t_fit, stance_end=phi), "unit": unit,
+                "value": mass_kg * published.stance_polynomial(coeffs(row, prefix, per_kg), t_fit, stance_end=phi), "unit": unit,
                 "toe_off_pct": 100.0 * phi}))
     return pd.concat(frames, ignore_index=True)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from gaitstats.figures._rederived import REDERIVED_STYLE, coeffs, stance_curve
+from gaitstats.figures._rederived import REDERIVED_STYLE, coeffs
 from gaitstats.figures._style import COLORS, figure_style, new_figure
 from gaitstats.impedance import published
 
@@ -65,7 +65,7 @@ def figure_data(inputs, *, mass_kg: float = 70.0, n_points: int = 101) -> pd.Dat
         phi = float(row["stance_end"])
         t = np.union1d(base[base < phi], [np.nextafter(phi, 0.0)])
         for parameter, (_, _, prefix, unit, factor) in _PANELS.items():
-            values = stance_curve(coeffs(row, prefix, unit), t, stance_end=phi)
+            values = published.stance_polynomial(coeffs(row, prefix, unit), t, stance_end=phi)
             values = mass_kg * values if factor == "mass" else np.rad2deg(values)
             add(parameter, row["joint"], "re-derived", str(row["condition"]), float(row["condition_value"]), t, values)
     return pd.concat(frames, ignore_index=True)

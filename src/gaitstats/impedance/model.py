@@ -18,33 +18,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gaitstats.errors import GaitDataError
+from gaitstats.impedance.published import polynomial, stance_polynomial
 
 __all__ = [
     "FitResult",
     "check_curve",
     "polynomial",
-    "polynomial_derivative",
     "from_monomial",
     "stance_basis",
     "to_monomial",
 ]
-
-
-def polynomial(coeffs, t) -> np.ndarray:
-    """Evaluate ``sum_i coeffs[i] t**i`` (constant term first, as the thesis tables list them).
-
-    Examples
-    --------
-    >>> float(polynomial([1.0, 2.0, 3.0], 2.0))
-    17.0
-    """
-    return np.polynomial.polynomial.polyval(np.asarray(t, dtype=float), np.asarray(coeffs, dtype=float))
-
-
-def polynomial_derivative(coeffs, t) -> np.ndarray:
-    """Evaluate d/dt of ``sum_i coeffs[i] t**i``."""
-    c = np.asarray(coeffs, dtype=float)
-    return np.polynomial.polynomial.polyval(np.asarray(t, dtype=float), np.polynomial.polynomial.polyder(c))
 
 
 def stance_basis(phase, *, stance_end: float, order: int, swing_constant: bool = True) -> np.ndarray:
@@ -196,8 +179,8 @@ class FitResult:
         """
         t = np.asarray(phase, dtype=float)
         stance = t < self.stance_end
-        K = np.where(stance, polynomial(self.stiffness_coeffs, t), self.stiffness_coeffs[0])
-        D = np.where(stance, polynomial(self.damping_coeffs, t), self.damping_coeffs[0])
+        K = stance_polynomial(self.stiffness_coeffs, t, stance_end=self.stance_end)
+        D = stance_polynomial(self.damping_coeffs, t, stance_end=self.stance_end)
         if self.scheme == "discrete":
             index = np.searchsorted(self.section_starts, t, side="right") - 1
             ref = np.asarray(self.ref_angles_rad)[np.clip(index, 0, len(self.ref_angles_rad) - 1)]

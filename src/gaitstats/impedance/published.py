@@ -107,6 +107,7 @@ __all__ = [
     "level_set_state",
     "polynomial",
     "reference_angles_deg",
+    "stance_polynomial",
     "slope_parameters",
     "slope_state",
     "slope_state_bounds",
@@ -165,6 +166,16 @@ def polynomial(coeffs, t):
     17.0
     """
     return np.polynomial.polynomial.polyval(np.asarray(t, dtype=float), np.asarray(coeffs, dtype=float))
+
+
+def stance_polynomial(coeffs, t, *, stance_end: float):
+    """The polynomial in stance (``t < stance_end``) and its constant term in swing (eq. 3.2-3.3, 4.1-4.2).
+
+    >>> stance_polynomial([1.0, 2.0], [0.25, 0.75], stance_end=0.5).tolist()
+    [1.5, 1.0]
+    """
+    t = np.asarray(t, dtype=float)
+    return np.where(t < stance_end, polynomial(coeffs, t), coeffs[0])
 
 
 def _polynomial_derivative(coeffs, t):
@@ -300,8 +311,8 @@ def level_set_parameters(set_name: str, phase, *, tuned: bool = True):
     ls = c["level_sets"]
     stance_end = c["stance_end"]
     kc, dc = ls["stiffness_coeffs_Nm_per_rad"][set_name], ls["damping_coeffs_Nms_per_rad"][set_name]
-    K = np.where(t < stance_end, polynomial(kc, t), kc[0])
-    D = np.where(t < stance_end, polynomial(dc, t), dc[0])
+    K = stance_polynomial(kc, t, stance_end=stance_end)
+    D = stance_polynomial(dc, t, stance_end=stance_end)
     refs = ls["theta_ref_tuned_rad" if tuned else "theta_ref_optimized_rad"][set_name]
     starts = np.asarray([lo for lo, _ in ls["sections"][set_name]])
     theta_ref = np.asarray(refs)[np.searchsorted(starts, t, side="right") - 1]
@@ -337,8 +348,8 @@ def continuous_parameters(joint: str, phase, *, swing_trajectory=None):
     p = c["continuous"][joint]
     kc, dc, rc = p["stiffness_coeffs_Nm_per_rad"], p["damping_coeffs_Nms_per_rad"], p["theta_ref_coeffs_rad"]
     stance = t < stance_end
-    K = np.where(stance, polynomial(kc, t), kc[0])
-    D = np.where(stance, polynomial(dc, t), dc[0])
+    K = stance_polynomial(kc, t, stance_end=stance_end)
+    D = stance_polynomial(dc, t, stance_end=stance_end)
     swing = swing_bridge(
         t, stance_end=stance_end,
         start_rad=float(polynomial(rc, stance_end)), start_slope_rad=float(_polynomial_derivative(rc, stance_end)),

@@ -50,12 +50,6 @@ GRF_COLUMNS = ("time_s", "prosthetic_vertical_N", "intact_vertical_N",
                "prosthetic_ap_N", "intact_ap_N")
 
 
-def _sha256(path) -> str:
-    from gaitstats.workflow.provenance import file_sha256
-
-    return file_sha256(path)
-
-
 def _prepend_labels(table: pd.DataFrame, labels: Mapping[str, Any]) -> pd.DataFrame:
     """Prepend one constant column per label (subject, trial, study, conditions...) to a table."""
     front = pd.DataFrame({k: [v] * len(table) for k, v in labels.items()})
@@ -126,12 +120,14 @@ def _refine_offset_by_ankle_angle(log, c3d, subject: Subject, initial_offset_s: 
 
 
 def _new_report(subject: Subject, trial: Trial) -> dict[str, Any]:
+    from gaitstats.workflow.provenance import file_sha256
+
     return {"subject": subject.id, "trial": trial.id, "study": trial.study,
             "conditions": dict(trial.conditions), "side": subject.device_side,
             "kind": trial_kind(trial), "warnings": [],
             "n_cycles_expected": trial.measurements.get("n_cycles_expected"),
             "excluded_cycles": [list(c) for c in trial.exclude_cycles],
-            "inputs_sha256": {kind: _sha256(path) for kind, path in trial.files.items()}}
+            "inputs_sha256": {kind: file_sha256(path) for kind, path in trial.files.items()}}
 
 
 def _reader(trial: Trial, report: dict, config: Mapping):

@@ -13,6 +13,7 @@ import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
+from gaitstats.conventions import STANDARD_GRAVITY_M_S2
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.manifest import _subject_folders, load_subject, subject_problems
 
@@ -148,32 +149,21 @@ def subject_plausibility_problems(subject, config: Mapping[str, Any]) -> list[st
                          bmi_band=p["bmi_kg_per_m2"], source=f"{subject.folder / 'subject.yaml'}")
 
 
-_HASHES: dict[tuple[str, int, int], str] = {}
-
-
-def _file_hash(path: Path) -> str:
-    from gaitstats.workflow.provenance import file_sha256
-
-    stat = Path(path).stat()
-    key = (str(path), stat.st_size, stat.st_mtime_ns)
-    if key not in _HASHES:
-        _HASHES[key] = file_sha256(path)
-    return _HASHES[key]
-
-
 def duplicate_file_problems(subject, trial) -> list[str]:
     """Files of ``trial`` whose bytes equal a file of another trial of the subject (SHA-256).
 
     The same recording listed under two conditions would enter the statistics twice.
     """
+    from gaitstats.workflow.provenance import file_sha256
+
     problems = []
     for kind, path in trial.files.items():
-        digest = _file_hash(path)
+        digest = file_sha256(path)
         for other in subject.trials:   # reported once, in the later of the two trials
             if other.id == trial.id:
                 break
             for other_path in other.files.values():
-                if Path(other_path).stat().st_size == Path(path).stat().st_size and _file_hash(other_path) == digest:
+                if Path(other_path).stat().st_size == Path(path).stat().st_size and file_sha256(other_path) == digest:
                     problems.append(
                         f"{path}: the same bytes (SHA-256 {digest[:12]}) as {other_path} of trial {other.id}; "
                         f"expected one recording per trial ({kind} of trial {trial.id}). Remove the copy or list "
@@ -304,7 +294,7 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
                                 what=f"body weight from the plates (mean total vertical force {np.mean(total):.0f} N) "
                                      f"/ mass_kg x g ({mass_kg:g} kg: {weight:.0f} N)",
                                 causes=[(1 / 2.20462, "mass_kg is in pounds, not kg"),
-                                        (1e-3, "the forces are in kN, not N"), (1 / 9.80665, "the forces are in kgf"),
+                                        (1e-3, "the forces are in kN, not N"), (1 / STANDARD_GRAVITY_M_S2, "the forces are in kgf"),
                                         (0.5, "only one of two belts is connected")])
         if problem:
             problems.append(problem)
@@ -343,8 +333,8 @@ def brace_problems(log, trial, config: Mapping[str, Any]) -> list[str]:
                                     setting="strap_fit_force_ratio",
                                     what=f"column {column}: median of the first 2 s ({start:.4g} N) / "
                                          f"measurements.{key} ({float(fit):g} N)",
-                                    causes=[(1 / 9.80665, f"{column} is in kgf, not N (/9.81)"),
-                                            (9.80665, f"measurements.{key} is in kgf, not N"),
+                                    causes=[(1 / STANDARD_GRAVITY_M_S2, f"{column} is in kgf, not N (/9.81)"),
+                                            (STANDARD_GRAVITY_M_S2, f"measurements.{key} is in kgf, not N"),
                                             (-1.0, f"the sign of {column} is flipped"),
                                             (1e-3, f"{column} is in kN, not N")])
             if problem:

@@ -748,10 +748,14 @@ case("md_condition_wrong_type", "metadata", "conditions.speed_m_s: 'slow' where 
 # --------------------------------------------------------------------------- driver
 def make_corpus(out_dir: Path, names=None) -> dict[str, Path]:
     """Write every case (or those in ``names``) under ``out_dir``; return {name: case folder}."""
-    src = Sources()
+    return build_cases(CASES, Sources(), out_dir, names)
+
+
+def build_cases(cases, src, out_dir: Path, names=None) -> dict[str, Path]:
+    """Write each case of ``cases`` (or those in ``names``) from the sources ``src``; {name: case folder}."""
     out_dir = Path(out_dir)
     made = {}
-    for c in CASES:
+    for c in cases:
         if names is not None and c.name not in names:
             continue
         folder = out_dir / c.name

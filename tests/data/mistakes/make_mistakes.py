@@ -528,17 +528,7 @@ case("ok_c3d_lower", "variant", "the same C3D-only trial as .c3d (reference numb
 # --------------------------------------------------------------------------- driver
 def make_cases(out_dir: Path, names=None) -> dict[str, Path]:
     """Write every case (or those in ``names``) under ``out_dir``; return {name: case folder}."""
-    src = Sources()
-    out_dir = Path(out_dir)
-    made = {}
-    for c in CASES:
-        if names is not None and c.name not in names:
-            continue
-        folder = out_dir / c.name
-        folder.mkdir(parents=True, exist_ok=False)
-        c.build(folder, src)
-        made[c.name] = folder
-    return made
+    return _bad.build_cases(CASES, Sources(), out_dir, names)
 
 
 def main(argv=None) -> int:
