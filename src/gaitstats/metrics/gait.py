@@ -248,6 +248,7 @@ def load_healthy_reference(path: Path | None = None) -> pd.DataFrame:
     missing = {"metric", "speed_group", "mean"} - set(table.columns)
     if missing:
         raise GaitDataError(f"{source}: missing column(s) {sorted(missing)}; found {list(table.columns)}.")
+    table.attrs["source"] = source   # named in the messages of normalize_to_healthy
     return table
 
 
@@ -270,10 +271,15 @@ def dimensionless_speed(speed_m_s: float, height_m: float) -> float:
     return float(speed_m_s / np.sqrt(STANDARD_GRAVITY_M_S2 * LEG_LENGTH_PER_HEIGHT * height_m))
 
 
+def _reference_name(reference: pd.DataFrame) -> str:
+    """The healthy-reference file a table came from (:func:`load_healthy_reference`), for messages."""
+    return f"healthy reference {reference.attrs['source']}" if "source" in reference.attrs else "healthy reference"
+
+
 def _healthy_at_speed(reference: pd.DataFrame, speed: float) -> tuple[pd.Series, str]:
     """Reference means interpolated linearly in dimensionless speed (nearest group outside the range)."""
     if "dimensionless_speed" not in reference.columns:
-        raise GaitDataError("healthy reference: no dimensionless_speed column, so it cannot follow the "
+        raise GaitDataError(f"{_reference_name(reference)}: no dimensionless_speed column, so it cannot follow the "
                             "subject's speed; name a healthy_speed_group for the study.")
     groups = reference.groupby("speed_group")["dimensionless_speed"].first().sort_values()
     low = groups[groups <= speed]
@@ -324,12 +330,12 @@ def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, spee
         ``speed_group``; a reference value used is 0.
     """
     if (speed_group is None) == (dimensionless_speed is None):
-        raise GaitDataError("healthy reference: give either a speed group or the dimensionless speed.")
+        raise GaitDataError(f"{_reference_name(reference)}: give either a speed group or the dimensionless speed.")
     if speed_group is not None:
         ref = reference[reference["speed_group"] == speed_group].set_index("metric")["mean"]
         if ref.empty:
             raise GaitDataError(
-                f"healthy reference: no rows for speed group {speed_group!r}; "
+                f"{_reference_name(reference)}: no rows for speed group {speed_group!r}; "
                 f"found {sorted(reference['speed_group'].unique())}."
             )
         lookups = {None: (ref, speed_group)}
@@ -345,7 +351,7 @@ def normalize_to_healthy(summary: pd.DataFrame, reference: pd.DataFrame, *, spee
         rows = summary.index if value is None else summary.index[key == value]
         zero = sorted(set(summary.loc[rows, "metric"]) & set(ref.index[ref == 0]))
         if zero:
-            raise GaitDataError(f"healthy reference: {zero} is 0 for {label}; cannot normalise.")
+            raise GaitDataError(f"{_reference_name(reference)}: {zero} is 0 for {label}; cannot normalise.")
         hit = rows[summary.loc[rows, "metric"].isin(ref.index)]
         healthy = summary.loc[hit, "metric"].map(ref)
         out.loc[hit, "healthy_mean"] = healthy
