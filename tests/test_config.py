@@ -32,7 +32,7 @@ def test_a_minimal_config_gets_every_setting_the_steps_read():
     assert cfg["filter"]["kinematics"] == {"cutoff_hz": 20.0, "order": 2}
     assert cfg["filter"]["brace_force"] == {"cutoff_hz": 10.0, "order": 2}
     assert cfg["events"]["toe_off_fraction_of_body_weight"] == 0.1   # thesis §2.1
-    assert cfg["cycles"] == {"n_points": 101, "outlier_max_robust_z": 3.5}
+    assert cfg["cycles"] == {"n_points": 101, "outlier_max_robust_z": 3.5, "stance_pct_band": [45.0, 75.0]}
     assert cfg["alignment"]["joint_angle"]["search_s"] == 0.02
     assert cfg["brace_force"] == {"rate_hz": 90.0, "rate_tolerance_pct": 2.0, "rename": {}, "scale": {},
                                   "saturation_min_s": 0.5}

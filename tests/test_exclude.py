@@ -38,8 +38,10 @@ def test_excluded_cycles_are_left_out_of_the_analysis_and_keep_their_reason():
     from gaitstats.metrics.gait import analysed_cycles
     from gaitstats.workflow.steps import _mark_excluded_cycles
 
-    table = pd.DataFrame({"cycle": range(6), "outlier": [False] * 6, "stance_pct": [60.0] * 6})
-    report = {"excluded_cycles": [[2, "heel marker lost"], [9, "typo"]], "warnings": []}
+    table = pd.DataFrame({"side": "right", "cycle": range(6), "outlier": [False] * 6, "stance_pct": [60.0] * 6,
+                          "excluded": ""})
+    report = {"excluded_cycles": [[2, "heel marker lost", None], [9, "typo", None]], "warnings": [],
+              "sides": ["right"]}
     marked = _mark_excluded_cycles(table, report, "S1/t1")
     assert marked.loc[marked["cycle"] == 2, "excluded"].item() == "heel marker lost"
     assert (marked.loc[marked["cycle"] != 2, "excluded"] == "").all()

@@ -65,10 +65,11 @@ def _trial(source, *, file_events=True, grf=True, controller=True):
     signals = pd.DataFrame({"time_s": time, "heel_contact": (phase < 0.6).astype(int),
                             "state": np.where(phase < 0.6, 1, 3)}) if controller else pd.DataFrame({"time_s": time})
     fz = np.where(phase < 0.62, 600.0 * np.sin(np.pi * phase / 0.62), 0.0)
-    grf_table = pd.DataFrame({"time_s": time, "prosthetic_vertical_N": fz, "intact_vertical_N": fz[::-1].copy()}) \
+    grf_table = pd.DataFrame({"time_s": time, "right_vertical_N": fz, "left_vertical_N": fz[::-1].copy()}) \
         if grf else pd.DataFrame()
     events = [("Right", "Foot Strike", t + 0.003) for t in range(6)] + [("Right", "Foot Off", t + 0.62) for t in range(6)]
-    report = {"subject": "S1", "trial": "t1", "device_side": "right", "body_weight_N": 650.0,
+    report = {"subject": "S1", "trial": "t1", "device_side": "right", "body_weight_N": 650.0, "sides": ["right"],
+              "belt_sides": {"belt1": "right", "belt2": "left"},
               "file_events": file_gait_events(events)[["side", "kind", "time_s"]].values.tolist() if file_events else []}
     return signals, grf_table, report, config
 
@@ -84,8 +85,10 @@ def test_events_come_from_the_configured_source_and_say_so(source, kwargs, expec
     signals, grf, report, config = _trial(source, **kwargs)
     events = detect_trial_events(signals, grf, report, config)
     assert set(events["source"]) == {expected}
+    assert set(events["limb"]) <= {"prosthetic", "intact"}
+    assert (events.loc[events["side"] == "right", "limb"] == "prosthetic").all()
     if expected == "file":   # the file's own times, the device side as the prosthetic foot
-        strikes = events[(events["foot"] == "prosthetic") & (events["kind"] == "heel_strike")]["time_s"]
+        strikes = events[(events["limb"] == "prosthetic") & (events["kind"] == "heel_strike")]["time_s"]
         np.testing.assert_allclose(strikes, np.arange(6) + 0.003)
 
 

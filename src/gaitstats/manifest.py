@@ -48,7 +48,8 @@ class Trial:
     measurements: Mapping[str, Any] = field(default_factory=dict)
     notes: str = ""
     exclude: str | None = None
-    exclude_cycles: tuple = ()   # ((cycle number, reason), ...)
+    exclude_cycles: tuple = ()   # ((cycle number, reason, side or None), ...)
+    belt_sides: Mapping[str, str] = field(default_factory=dict)   # belt1 -> left, ... (declared)
 
 
 @dataclass(frozen=True)
@@ -68,6 +69,13 @@ class Subject:
     notes: str
     trials: tuple[Trial, ...]
     excluded: tuple[Trial, ...] = ()
+    analysed_side: str | None = None   # left, right, both; None: the device side, else both
+
+    @property
+    def sides(self) -> tuple[str, ...]:
+        """The sides whose cycles are analysed: ``analysed_side``, else the device side, else both."""
+        chosen = self.analysed_side or self.device_side or "both"
+        return ("left", "right") if chosen == "both" else (chosen,)
 
     def trial(self, trial_id: str) -> Trial:
         """Return the trial called ``trial_id``; GaitDataError if there is none."""
@@ -84,10 +92,10 @@ def trial_kind(trial: Trial) -> str:
     """Return ``"brace"`` or ``"gait"`` for a trial, from its file kinds."""
     if "brace_force" in trial.files:
         return "brace"
-    if "controller_log" in trial.files or "c3d" in trial.files:
+    if "controller_log" in trial.files or "c3d" in trial.files or "treadmill" in trial.files:
         return "gait"
     raise GaitDataError(
-        f"trial {trial.subject}/{trial.id}: expected a controller_log, c3d or brace_force file; "
+        f"trial {trial.subject}/{trial.id}: expected a controller_log, c3d, treadmill or brace_force file; "
         f"found {sorted(trial.files)}."
     )
 
@@ -274,7 +282,9 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
             measurements=dict(t.get("measurements") or {}),
             notes=t.get("notes") or "",
             exclude=t.get("exclude"),
-            exclude_cycles=tuple((int(c["cycle"]), str(c["reason"])) for c in t.get("exclude_cycles") or ()),
+            exclude_cycles=tuple((int(c["cycle"]), str(c["reason"]), c.get("side"))
+                                 for c in t.get("exclude_cycles") or ()),
+            belt_sides=dict(t.get("belt_sides") or {}),
         )
         for t in data["trials"]
     )
@@ -292,6 +302,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
         notes=data.get("notes") or "",
         trials=tuple(t for t in trials if t.exclude is None),
         excluded=tuple(t for t in trials if t.exclude is not None),
+        analysed_side=data.get("analysed_side"),
     )
 
 

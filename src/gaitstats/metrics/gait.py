@@ -157,6 +157,8 @@ def gait_cycle_metrics(cycles: pd.DataFrame, cycle_table: pd.DataFrame, *, mass_
     if "stance_pct" not in cycle_table.columns:
         raise GaitDataError(f"{source}: per-cycle table has no 'stance_pct' column.")
     stance = cycle_table.set_index("cycle")["stance_pct"]
+    no_kinetics = (set(cycle_table.loc[cycle_table["kinetics_excluded"].fillna("").astype(str) != "", "cycle"])
+                   if "kinetics_excluded" in cycle_table.columns else set())
     metrics = [m for m in GAIT_METRICS if m.column in cycles.columns]
     rows = []
     for cycle, group in cycles.groupby("cycle", sort=True):
@@ -166,7 +168,13 @@ def gait_cycle_metrics(cycles: pd.DataFrame, cycle_table: pd.DataFrame, *, mass_
         row = {"cycle": int(cycle)}
         for m in metrics:
             start, end = m.window(float(stance[cycle]))
-            value = _window_peak(pct, group[m.column].to_numpy(dtype=float), start, end, m.mode)
+            column = group[m.column].to_numpy(dtype=float)
+            if cycle in no_kinetics and np.isnan(column).all():   # no clean plate strike: not measured
+                row[m.name] = float("nan")
+                if m.convert not in ("deg", "per_kg"):
+                    row[m.name.replace("_N", "_BW")] = float("nan")
+                continue
+            value = _window_peak(pct, column, start, end, m.mode)
             if not np.isfinite(value):
                 raise GaitDataError(
                     f"{source}: cycle {cycle}: no finite {m.column} between {start:.0f} and {end:.0f} % "
@@ -217,12 +225,20 @@ def select_cycles(per_cycle: pd.DataFrame, *, first: int = 0, count: int | None 
 
 
 def summarize_trial_metrics(per_cycle: pd.DataFrame) -> pd.DataFrame:
-    """Return mean, SD and n of every metric column: one row per metric."""
+    """Return mean, SD and n of every metric column: one row per metric.
+
+    A metric not measured in some cycles (NaN: kinetics of a cycle without a clean plate
+    strike) is summarised over the cycles that have it (``n_cycles``); a metric measured
+    in none has no row.
+    """
     rows = []
     for col in per_cycle.columns:
-        if col == "cycle":
+        if col in ("cycle", "side"):
             continue
         values = per_cycle[col].to_numpy(dtype=float)
+        values = values[np.isfinite(values)]
+        if values.size == 0:
+            continue
         rows.append({
             "metric": col,
             "mean": float(np.mean(values)),

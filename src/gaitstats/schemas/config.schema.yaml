@@ -180,6 +180,31 @@ properties:
       kinetics: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 20.0}, description: "Joint torques and moments (thesis ch. 4: 20 Hz)."}
       grf: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 20.0}, description: "Ground reaction forces (thesis ch. 4: 20 Hz)."}
       brace_force: {$ref: "#/$defs/lowpass", default: {cutoff_hz: 10.0}, description: "Brace strap forces (thesis ch. 5: 10 Hz)."}
+      max_gap_s:
+        type: number
+        minimum: 0
+        default: 0.1
+        description: >-
+          Gaps (NaN runs) inside a C3D file's model outputs up to this long are filled by linear
+          interpolation before filtering, with a warning; a longer gap stays missing and the cycles it
+          touches are excluded (kinematics) or lose their kinetics, with the reason in the cycle table.
+          The NaN frames Nexus leaves at the ends of a trial are trimmed, s.
+  plates:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: >-
+      Which foot is on which force plate (gaitstats.signals.foot_placement): a C3D file's foot markers against
+      FORCE_PLATFORM:CORNERS during each foot's stance. A plate contact is clean when one foot, and only it,
+      stands on the plate for its whole stance; cycles without a clean contact lose their kinetics and GRF
+      (events from the file or the markers) or are excluded (events from that plate's force).
+    properties:
+      foot_margin_m: {type: number, minimum: 0, default: 0.01,
+                      description: "A sole marker (heel, toe, metatarsal heads) this close to a plate's outline counts as the foot touching the plate, m."}
+      match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.1,
+                          description: "Largest difference between a plate contact's start or end and the foot's heel strike or toe-off, s."}
+      min_belt_contacts: {type: integer, minimum: 2, default: 3,
+                          description: "A plate with at least this many contacts, all of one foot, is that foot's treadmill belt."}
   events:
     type: object
     default: {}
@@ -194,14 +219,15 @@ properties:
       controller_debounce_s: {type: number, minimum: 0, default: 0.05,
                               description: "Shortest heel-sensor contact or gap that counts, s."}
       source:
-        enum: [auto, file, force, controller]
+        enum: [auto, file, force, controller, markers]
         default: auto
         description: >-
           Where gait events come from: file = the capture file's own events (Nexus Foot Strike / Foot Off,
           LHS/RTO ...; checked by hand, the best there are); force = detected on the GRF (load onset, toe-off
           below toe_off_fraction_of_body_weight), the controller's where a trial has no force data;
-          controller = heel sensor and swing state; auto = the file's
-          events when they cover the trial, else force, else controller. The events table says which per event.
+          controller = heel sensor and swing state; markers = heel and toe markers against the pelvis (Zeni et
+          al. 2008); auto = the file's events when they cover the trial, else force (a treadmill belt per
+          foot), else controller, else markers. The events table says which per event.
       file_min_strikes: {type: integer, minimum: 2, default: 3,
                          description: "auto: fewest heel strikes of the device side the file must hold."}
       file_min_span_fraction: {type: number, minimum: 0, maximum: 1, default: 0.5,
@@ -214,6 +240,15 @@ properties:
       n_points: {type: integer, minimum: 11, maximum: 1001, default: 101, description: "Samples per cycle, 0-100 % inclusive."}
       outlier_max_robust_z: {type: number, exclusiveMinimum: 0, default: 3.5,
                              description: "Cycle-duration outlier rule: |duration - median| / (1.4826 MAD) above this flags a cycle."}
+      stance_pct_band:
+        type: array
+        items: {type: number, minimum: 0, maximum: 100}
+        minItems: 2
+        maxItems: 2
+        default: [45.0, 75.0]
+        description: >-
+          Plausible stance (toe-off) in % of the cycle; a cycle outside is excluded with the reason (a toe-off
+          dated wrongly, e.g. by a foot on the other belt). Able-bodied walking: about 58-65 %.
   lyapunov:
     type: object
     default: {}

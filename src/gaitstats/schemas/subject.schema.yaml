@@ -41,6 +41,11 @@ properties:
   device_side:
     enum: [left, right, null]
     description: Side of the prosthesis, L-shape simulator or brace.
+  analysed_side:
+    enum: [left, right, both, null]
+    description: >-
+      Which side's gait cycles are analysed. Default: the device side when there is a device, else both
+      (every table then has a side column; the statistics average a subject's sides).
   knee_width_m:
     type: [number, "null"]
     exclusiveMinimum: 0.03
@@ -105,6 +110,15 @@ $defs:
           properties:
             cycle: {type: integer, minimum: 0}
             reason: {type: string, minLength: 1}
+            side: {enum: [left, right], description: "Whose cycle (needed when both sides are analysed)."}
+      belt_sides:
+        type: object
+        description: >-
+          Which foot walks on each belt (belt1, belt2 ... as the treadmill file or the C3D's plates number
+          them), for trials whose files do not say (no controller log, no C3D events, no foot markers).
+        additionalProperties: false
+        patternProperties:
+          "^belt[0-9]+$": {enum: [left, right]}
       exclude:
         type: [string, "null"]
         minLength: 1

@@ -27,6 +27,7 @@ __all__ = [
     "cycle_signal_columns",
     "cycle_table",
     "label_samples_by_cycle",
+    "missing_in_cycles",
     "normalize_to_cycles",
     "robust_z",
 ]
@@ -144,6 +145,38 @@ def cycle_table(heel_strikes_s, *, toe_offs_s=(), outlier_max_robust_z: float = 
                                     f"{time_s.shape} like time_s.")
             table[f"{name}_at_toe_off"] = _value_at(time_s, values, toe_off)
     return table
+
+
+def missing_in_cycles(time_s, signals: Mapping[str, np.ndarray], starts_s, ends_s) -> dict[str, np.ndarray]:
+    """Which cycles have a missing sample (NaN) of each signal between their start and end.
+
+    Parameters
+    ----------
+    time_s : array_like, shape (m,)
+        Sample times, s, increasing.
+    signals : mapping of str to array_like, shape (m,)
+    starts_s, ends_s : array_like, shape (n,)
+        The cycles' heel strikes, s.
+
+    Returns
+    -------
+    dict of str to ndarray of bool, shape (n,)
+
+    Examples
+    --------
+    >>> t = np.arange(10.0); x = np.ones(10); x[6] = np.nan
+    >>> missing_in_cycles(t, {"x": x}, [0.0, 4.0], [4.0, 8.0])["x"].tolist()
+    [False, True]
+    """
+    time_s = np.asarray(time_s, dtype=float)
+    starts, ends = np.asarray(starts_s, dtype=float), np.asarray(ends_s, dtype=float)
+    first = np.maximum(np.searchsorted(time_s, starts, side="right") - 1, 0)
+    last = np.minimum(np.searchsorted(time_s, ends, side="left") + 1, time_s.size)
+    out = {}
+    for name, values in signals.items():
+        count = np.concatenate(([0], np.cumsum(np.isnan(np.asarray(values, dtype=float)))))
+        out[name] = (count[last] - count[first]) > 0 if starts.size else np.zeros(0, dtype=bool)
+    return out
 
 
 def normalize_to_cycles(time_s, signals: Mapping[str, np.ndarray], heel_strikes_s, *,

@@ -16,7 +16,7 @@ from scipy import interpolate, signal
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io._table import nan_runs
 
-__all__ = ["FILTER_KINDS", "butterworth_lowpass", "fill_short_gaps", "filter_kind", "sosfiltfilt_padlen"]
+__all__ = ["FILTER_KINDS", "butterworth_lowpass", "butterworth_lowpass_with_gaps", "fill_short_gaps", "filter_kind", "sosfiltfilt_padlen"]
 
 #: The signal kinds with a cut-off of their own (config ``filter.<kind>``).
 FILTER_KINDS = ("kinematics", "kinetics", "grf", "brace_force")
@@ -27,7 +27,7 @@ def filter_kind(column: str) -> str | None:
 
     Joint angles and velocities are ``kinematics``, joint moments (and a joint power read
     from a file, e.g. a C3D model output) ``kinetics``, per-foot
-    forces (``prosthetic_*_N``, ``intact_*_N``) ``grf`` and strap forces ``brace_force``
+    forces (``left_*_N``, ``right_*_N``) ``grf`` and strap forces ``brace_force``
     (thesis ch. 4: 20 Hz; ch. 5: 10 Hz).  Controller parameters (stiffness, damping,
     reference angle), phase, state and sensor columns are exact values: not filtered.
 
@@ -40,7 +40,7 @@ def filter_kind(column: str) -> str | None:
         return "kinematics"
     if column.endswith(("_moment_Nm", "_power_W")):
         return "kinetics"
-    if column.endswith("_N") and column.startswith(("prosthetic_", "intact_")):
+    if column.endswith("_N") and column.startswith(("left_", "right_")):
         return "grf"
     if column.startswith("strap_"):
         return "brace_force"
@@ -217,3 +217,65 @@ def fill_short_gaps(x, *, sampling_rate_hz: float, max_gap_s: float, method: str
         warnings.warn(f"filled {len(filled)} gap(s) by {method} interpolation: "
                       + "; ".join(filled), GaitDataWarning, stacklevel=2)
     return columns.reshape(x.shape)
+
+
+def butterworth_lowpass_with_gaps(x, *, sampling_rate_hz: float, cutoff_hz: float, order: int = 2,
+                                  max_gap_s: float, name: str = "signal") -> tuple[np.ndarray, list[str]]:
+    """Zero-lag low-pass filter a signal with missing samples (NaN), as Nexus model outputs have.
+
+    Gaps up to ``max_gap_s`` are filled by linear interpolation and filtered through.  A
+    longer gap, and a missing stretch at either end, is bridged linearly (nearest value at
+    an end) only so the filter can run, and is NaN again in the result: it stays
+    missing, and the cycles it touches lose that signal.
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        Uniformly sampled signal, NaN where missing.
+    sampling_rate_hz, cutoff_hz, order
+        As :func:`butterworth_lowpass`.
+    max_gap_s : float
+        Longest gap filled, s (config ``filter.max_gap_s``).
+    name : str
+        File and column for the notes.
+
+    Returns
+    -------
+    filtered : ndarray, shape (n,)
+        NaN on the gaps left missing.
+    notes : list of str
+        One line per gap: filled, or left missing.
+
+    Examples
+    --------
+    >>> x = np.sin(np.linspace(0, 6, 200)); x[50:52] = np.nan; x[120:160] = np.nan
+    >>> y, notes = butterworth_lowpass_with_gaps(x, sampling_rate_hz=100, cutoff_hz=10, max_gap_s=0.05)
+    >>> bool(np.isfinite(y[50:52]).all()), bool(np.isnan(y[120:160]).all()), len(notes)
+    (True, True, 2)
+    """
+    x = np.asarray(x, dtype=float).copy()
+    runs = nan_runs(x)
+    if not runs:
+        return butterworth_lowpass(x, sampling_rate_hz=sampling_rate_hz, cutoff_hz=cutoff_hz, order=order,
+                                   name=name), []
+    valid = np.flatnonzero(np.isfinite(x))
+    if valid.size < 2:
+        raise GaitDataError(f"{name}: fewer than 2 samples with a value; expected a recorded signal.")
+    missing = np.zeros(x.size, dtype=bool)
+    notes = []
+    for first, length in runs:
+        seconds = length / sampling_rate_hz
+        edge = first == 0 or first + length == x.size
+        if edge or seconds > max_gap_s + 1e-12:
+            missing[first:first + length] = True
+            notes.append(f"{name}: samples {first}-{first + length - 1} ({seconds:.3g} s) missing"
+                         f"{' at the end of the signal' if edge else f', longer than filter.max_gap_s {max_gap_s:g} s'}"
+                         "; left missing")
+        else:
+            notes.append(f"{name}: samples {first}-{first + length - 1} ({seconds:.3g} s) missing; filled by linear "
+                         "interpolation")
+    gaps = np.flatnonzero(np.isnan(x))
+    x[gaps] = np.interp(gaps, valid, x[valid])
+    y = butterworth_lowpass(x, sampling_rate_hz=sampling_rate_hz, cutoff_hz=cutoff_hz, order=order, name=name)
+    y[missing] = np.nan
+    return y, notes

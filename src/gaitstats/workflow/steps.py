@@ -26,6 +26,7 @@ import pandas as pd
 from gaitstats.conventions import body_weight_N, joint_power_W
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.manifest import Subject, Trial, trial_kind
+from gaitstats.workflow.ingest import GRF_COLUMNS, SIDES, empty_grf, other_side
 
 __all__ = [
     "GRF_COLUMNS",
@@ -45,9 +46,6 @@ __all__ = [
 ]
 
 _JOINTS = ("ankle", "knee")
-#: Columns of the ingested / filtered GRF table (capture clock).
-GRF_COLUMNS = ("time_s", "prosthetic_vertical_N", "intact_vertical_N",
-               "prosthetic_ap_N", "intact_ap_N")
 
 
 def _prepend_labels(table: pd.DataFrame, labels: Mapping[str, Any]) -> pd.DataFrame:
@@ -59,7 +57,7 @@ def _prepend_labels(table: pd.DataFrame, labels: Mapping[str, Any]) -> pd.DataFr
 def _report_labels(report: Mapping, table: pd.DataFrame) -> pd.DataFrame:
     """Prepend subject, trial, study, condition labels and side columns to a per-trial table."""
     return _prepend_labels(table, {"subject": report["subject"], "trial": report["trial"], "study": report["study"],
-                                   **report.get("conditions", {}), "side": report.get("side")})
+                                   **report.get("conditions", {})})
 
 
 def _source(subject: Subject, trial: Trial) -> str:
@@ -123,10 +121,11 @@ def _new_report(subject: Subject, trial: Trial) -> dict[str, Any]:
     from gaitstats.workflow.provenance import file_sha256
 
     return {"subject": subject.id, "trial": trial.id, "study": trial.study,
-            "conditions": dict(trial.conditions), "side": subject.device_side,
+            "conditions": dict(trial.conditions),
             "kind": trial_kind(trial), "warnings": [],
             "n_cycles_expected": trial.measurements.get("n_cycles_expected"),
             "excluded_cycles": [list(c) for c in trial.exclude_cycles],
+            "sides": list(subject.sides),
             "inputs_sha256": {kind: file_sha256(path) for kind, path in trial.files.items()}}
 
 
@@ -147,10 +146,6 @@ def _reader(trial: Trial, report: dict, config: Mapping):
     return read
 
 
-def _empty_grf() -> pd.DataFrame:
-    return pd.DataFrame({c: pd.Series(dtype=float) for c in GRF_COLUMNS})
-
-
 def _ingest_brace(subject: Subject, trial: Trial, read, report: dict, config: Mapping,
                   ) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     from gaitstats.workflow.validation import check_brace_sources
@@ -160,48 +155,7 @@ def _ingest_brace(subject: Subject, trial: Trial, read, report: dict, config: Ma
     report.update(clock="logger", rate_hz=float(log.rate_hz))
     signals = pd.DataFrame({"time_s": log.time_s, "strap_top_N": log.strap_top_N,
                             "strap_bottom_N": log.strap_bottom_N})
-    return signals, _empty_grf(), report
-
-
-def _gait_sources(trial: Trial, read, config: Mapping):
-    """The controller log, the C3D file and the GRF recording of a gait trial (None where absent)."""
-    log = read("controller_log") if "controller_log" in trial.files else None
-    c3d = read("c3d") if "c3d" in trial.files else None
-    grf = None
-    if "treadmill" in trial.files:
-        grf = read("treadmill")
-    elif c3d is not None and c3d.force_plates:
-        from gaitstats.io.treadmill import belts_from_c3d
-
-        grf = belts_from_c3d(c3d, offset=config["treadmill"]["offset"])
-    return log, c3d, grf
-
-
-def _device_side(subject: Subject, trial: Trial) -> str:
-    if subject.device_side not in ("left", "right"):
-        raise GaitDataError(
-            f"{subject.folder / 'subject.yaml'}: field device_side: trial {trial.id} has C3D model outputs "
-            "only, so the side of the device must be known (left or right); found none."
-        )
-    return subject.device_side
-
-
-def _joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config: Mapping) -> pd.DataFrame:
-    """The joint signals of the trial: the controller log's, else the C3D model outputs of the device side."""
-    from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
-
-    if log is not None:
-        report["rate_hz"] = float(log.rate_hz_measured)
-        report["joints"] = list(log.joints)
-        return log.signals()
-    signals = sagittal_model_outputs(c3d, _device_side(subject, trial),
-                                     body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
-                                     label_suffix=config["model_outputs"]["label_suffix"])
-    report["rate_hz"] = float(c3d.point_rate_hz)
-    report["joints"] = [j for j in _JOINTS if f"{j}_angle_rad" in signals]
-    report["model_outputs"] = {"units": dict(c3d.model_output_units), "body_mass_kg_in_file": c3d.body_mass_kg,
-                               "power": "file" if any(c.endswith("_power_W") for c in signals) else "moment x velocity"}
-    return signals
+    return signals, empty_grf(), report
 
 
 def _sync_offset_s(trial: Trial, c3d, controller_strikes: np.ndarray, source: str, config: Mapping) -> float:
@@ -249,48 +203,6 @@ def _align_controller_log(subject: Subject, trial: Trial, log, c3d, strikes, rep
     return float(offset)
 
 
-def _belt_of_device_from_file_events(subject: Subject, trial: Trial, c3d, strikes, config: Mapping) -> str:
-    """The plate under the device foot of a C3D-only trial, from the file's own Foot Strike events."""
-    from gaitstats.signals.events import belt_matching_file_events
-
-    context = (subject.device_side or "").capitalize()
-    file_strikes = [t for ctx, label, t in c3d.events if ctx == context and label == "Foot Strike"]
-    belt = belt_matching_file_events(file_strikes, strikes, **config["alignment"]["file_events"])
-    for factor in (2.0, 0.5) if belt is None and file_strikes else ():   # a time base off by 2 is a rate, not events
-        if belt_matching_file_events([t * factor for t in file_strikes], strikes,
-                                     **config["alignment"]["file_events"]) is not None:
-            raise GaitDataError(
-                f"{trial.files['c3d']}: the file's {context} Foot Strike events match a plate's load onsets only "
-                f"when their times are multiplied by {factor:g}; expected the events and the plates on one time "
-                f"base. Likely cause: POINT:RATE and ANALOG:RATE are {'half' if factor == 2 else 'twice'} the "
-                f"rates of the capture ({c3d.point_rate_hz:g} Hz, {c3d.analog_rate_hz:g} Hz written)."
-            )
-    if belt is None:
-        raise GaitDataError(
-            f"{trial.files['c3d']}: cannot tell which force plate carries the {subject.device_side} "
-            "(device) foot: no controller log, and fewer than 2 of the file's "
-            f"{(subject.device_side or '?').capitalize()} Foot Strike events match a plate's load onset. "
-            "Add Foot Strike events for that side in Nexus."
-        )
-    return belt
-
-
-def _grf_table(grf, prosthetic_belt: str, source: str) -> pd.DataFrame:
-    """The two belts' forces as :data:`GRF_COLUMNS`: prosthetic and intact foot."""
-    names = [b.name for b in grf.belts]
-    if len(names) != 2:
-        raise GaitDataError(f"{source}: expected two belts (one per foot); found {names}.")
-    intact = [n for n in names if n != prosthetic_belt][0]
-    pros_belt, intact_belt = grf.belt(prosthetic_belt), grf.belt(intact)
-    return pd.DataFrame({
-        "time_s": grf.time_s,
-        "prosthetic_vertical_N": pros_belt.vertical_N,
-        "intact_vertical_N": intact_belt.vertical_N,
-        "prosthetic_ap_N": pros_belt.force_N[:, 0],
-        "intact_ap_N": intact_belt.force_N[:, 0],
-    })
-
-
 def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     """Read every raw file of a trial and put them on one clock, in SI units.
 
@@ -314,98 +226,167 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         return _ingest_brace(subject, trial, read, report, config)
     from gaitstats.workflow import validation
 
-    log, c3d, grf = _gait_sources(trial, read, config)
-    signals = _joint_signals(subject, trial, log, c3d, report, config)
-    report["device_side"] = subject.device_side
-    if c3d is not None:
-        from gaitstats.signals.events import file_gait_events
+    from gaitstats.workflow import ingest
 
-        report["file_events"] = file_gait_events(c3d.events)[["side", "kind", "time_s"]].values.tolist()
-    validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=signals)
+    log, c3d, grf = ingest.gait_sources(trial, read, config)
+    signals = ingest.joint_signals(subject, trial, log, c3d, report, config)
+    report["device_side"] = subject.device_side
+    file_events = _file_event_table(c3d)
+    report["file_events"] = file_events[["side", "kind", "time_s"]].values.tolist()
+    if c3d is not None and c3d.markers:
+        from gaitstats.signals.foot_placement import marker_gait_events
+
+        report["marker_events"] = marker_gait_events(c3d.point_time_s, c3d.markers,
+                                                     vertical_axis=c3d.vertical_axis or 2).values.tolist()
+    for _, block in signals.groupby("side", sort=False):
+        validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf,
+                                      signals=block.drop(columns="side"))
+    if not len(signals):
+        validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None)
     if grf is None:
-        report.update(clock="controller", prosthetic_belt=None, time_offset_s=None)
-        return signals, _empty_grf(), report
+        report.update(clock="controller", belt_sides={}, time_offset_s=None)
+        return signals, empty_grf(), report
     weight_N = body_weight_N(subject.mass_kg)
     strikes = _belt_strikes(grf, body_weight_N=weight_N, config=config)
+    plates = None
+    if "treadmill" not in trial.files:
+        plates = ingest.plate_strikes(c3d, grf, body_weight_N=weight_N, file_events=file_events, config=config,
+                                      report=report)
+    report["plate_strikes"] = None if plates is None else plates.values.tolist()
     if log is not None:
         offset = _align_controller_log(subject, trial, log, c3d, strikes, report, config)
         signals["time_s"] = signals["time_s"] - offset   # controller clock -> capture clock
+        belt = report["prosthetic_belt"]
+        sides = {belt: subject.device_side}
+        sides.update({b.name: other_side(subject.device_side) for b in grf.belts if b.name != belt})
+        report["belt_sides_from"] = "controller heel strikes"
         if c3d is not None:   # cross-checks: the controller's angle and the C3D's events against the capture
             validation._raise_first(validation.angle_agreement_problems(log, c3d, subject.device_side, offset, config))
             report["warnings"].extend(validation.event_side_problems(
-                c3d, subject.device_side, report["prosthetic_belt"], strikes[report["prosthetic_belt"]],
-                what="the controller's heel strikes chose"))
+                c3d, subject.device_side, belt, strikes[belt], what="the controller's heel strikes chose"))
     else:
-        belt = _belt_of_device_from_file_events(subject, trial, c3d, strikes, config)
-        validation._raise_first(validation.event_side_problems(c3d, subject.device_side, belt, strikes[belt],
-                                                               what="the file's Foot Strike events chose"))
-        report.update(time_offset_s=0.0, prosthetic_belt=belt, offset_method="same clock (C3D)")
+        sides = ingest.sides_of_belts(subject, trial, c3d, grf, strikes, plates, config, report)
+        _check_device_belt(subject, trial, c3d, sides, strikes)
+        report.update(time_offset_s=0.0, offset_method="same clock (C3D)" if c3d is not None else "one file")
+    report["belt_sides"] = sides
     report["clock"] = "capture"
     report["grf_rate_hz"] = float(grf.rate_hz_measured)
-    grf_table = _grf_table(grf, report["prosthetic_belt"], _source(subject, trial))
     report["body_weight_N"] = weight_N
-    return signals, grf_table, report
+    return signals, ingest.grf_table(grf, sides, plates), report
+
+
+def _file_event_table(c3d) -> pd.DataFrame:
+    from gaitstats.signals.events import file_gait_events
+
+    if c3d is None:
+        return pd.DataFrame({"side": [], "kind": [], "time_s": []})
+    return file_gait_events(c3d.events)
+
+
+def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, str], strikes) -> None:
+    """A device trial without a controller log: the device foot must have a belt, on the side of its heel marker."""
+    from gaitstats.workflow import validation
+
+    if subject.device_side not in SIDES:
+        return
+    belts = [b for b, s in sides.items() if s == subject.device_side]
+    if not belts and len(strikes) == 2:
+        raise GaitDataError(
+            f"{trial.files.get('c3d', trial.files.get('treadmill'))}: cannot tell which force plate carries the "
+            f"{subject.device_side} (device) foot: no controller log, and fewer than 2 of the file's "
+            f"{subject.device_side.capitalize()} Foot Strike events match a plate's load onset. "
+            "Add Foot Strike events for that side in Nexus."
+        )
+    if belts and c3d is not None:
+        validation._raise_first(validation.event_side_problems(c3d, subject.device_side, belts[0], strikes[belts[0]],
+                                                               what="the file's Foot Strike events chose"))
 
 
 # --------------------------------------------------------------------------- filter
 def filter_trial(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping,
                  ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Zero-lag low-pass filter every measured signal with the cut-off of its kind.
+    """Zero-lag low-pass filter every measured signal with the cut-off of its kind, side by side.
 
     Which cut-off a column gets: :func:`gaitstats.signals.filtering.filter_kind`.  Joint
     power is derived here, from the filtered moment and angular velocity
-    (:func:`gaitstats.conventions.joint_power_W`).
+    (:func:`gaitstats.conventions.joint_power_W`), unless the file has its own.  C3D model
+    outputs may have gaps: :func:`gaitstats.signals.filtering.butterworth_lowpass_with_gaps`
+    (config ``filter.max_gap_s``; each gap is noted in the report's warnings).
     """
-    from gaitstats.signals.filtering import butterworth_lowpass, filter_kind
-
     source = f"{report['subject']}/{report['trial']}"
-
-    def run(table, rate):
-        out = table.copy()
-        for col in table.columns:
-            kind = filter_kind(col)
-            if kind is None or len(table) == 0:
-                continue
-            spec = config["filter"][kind]
-            out[col] = butterworth_lowpass(table[col].to_numpy(dtype=float), sampling_rate_hz=rate,
-                                           cutoff_hz=spec["cutoff_hz"], order=spec["order"],
-                                           name=f"{source} {col}")
-        return out
-
-    filtered = run(signals, float(report["rate_hz"]))
+    gaps = "model_outputs" in report
+    blocks = [_filter_table(block, float(report["rate_hz"]), config, f"{source} {side}", report, gaps=gaps)
+              for side, block in signals.groupby("side", sort=False)] if len(signals) and "side" in signals \
+        else [_filter_table(signals, float(report["rate_hz"]), config, source, report)] if len(signals) \
+        else [signals.copy()]
+    filtered = pd.concat(blocks, ignore_index=True) if len(blocks) > 1 else blocks[0]
     for joint in _JOINTS:  # a power the file has (C3D model outputs) is kept, filtered as a moment
         if (f"{joint}_power_W" not in filtered and f"{joint}_moment_Nm" in filtered
                 and f"{joint}_velocity_rad_s" in filtered):
             filtered[f"{joint}_power_W"] = joint_power_W(filtered[f"{joint}_moment_Nm"],
                                                          filtered[f"{joint}_velocity_rad_s"])
-    filtered_grf = run(grf, float(report["grf_rate_hz"])) if len(grf) else grf
+    filtered_grf = _filter_table(grf, float(report["grf_rate_hz"]), config, source, report) if len(grf) else grf
     return filtered, filtered_grf
+
+
+def _filter_table(table: pd.DataFrame, rate: float, config: Mapping, source: str, report: Mapping, *,
+                  gaps: bool = False) -> pd.DataFrame:
+    from gaitstats.signals.filtering import butterworth_lowpass, butterworth_lowpass_with_gaps, filter_kind
+
+    out = table.copy()
+    for col in table.columns:
+        kind = filter_kind(col)
+        if kind is None or len(table) == 0:
+            continue
+        spec = config["filter"][kind]
+        values = table[col].to_numpy(dtype=float)
+        if gaps:
+            out[col], notes = butterworth_lowpass_with_gaps(values, sampling_rate_hz=rate, cutoff_hz=spec["cutoff_hz"],
+                                                            order=spec["order"], max_gap_s=config["filter"]["max_gap_s"],
+                                                            name=f"{source} {col}")
+            report["warnings"].extend(notes)
+        else:
+            out[col] = butterworth_lowpass(values, sampling_rate_hz=rate, cutoff_hz=spec["cutoff_hz"],
+                                           order=spec["order"], name=f"{source} {col}")
+    return out
 
 
 # --------------------------------------------------------------------------- events
 def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping) -> pd.DataFrame:
-    """Heel strikes and toe-offs of the prosthetic (and intact) foot, capture clock.
+    """Heel strikes and toe-offs of both feet (the controller's: the device foot), capture clock.
 
     Config ``events.source``: ``file`` takes the capture file's own events (checked by a
     clinician in Nexus; :func:`gaitstats.signals.events.file_gait_events`); ``force``
-    detects them on the GRF: heel strike at load onset, toe-off when the belt's vertical
-    force falls below the configured fraction of body weight (thesis §2.1,
+    detects them on each foot's treadmill belt: heel strike at load onset, toe-off when the
+    belt's vertical force falls below the configured fraction of body weight (thesis §2.1,
     :func:`gaitstats.signals.events.belt_events`), and a trial without force data falls back
-    to its controller's events; ``controller`` uses the heel sensor and
-    the controller's swing state (:func:`gaitstats.signals.events.controller_toe_offs`);
-    ``auto`` the file's events when they cover the trial
-    (:func:`gaitstats.signals.events.file_events_cover`), else force, else controller.
-    The ``source`` column says which, per event.
+    to its controller's events; ``controller`` uses the heel sensor and the controller's
+    swing state (:func:`gaitstats.signals.events.controller_toe_offs`); ``markers`` the
+    foot and pelvis markers (Zeni et al. 2008,
+    :func:`gaitstats.signals.foot_placement.marker_gait_events`); ``auto`` the file's events
+    when they cover the trial (:func:`gaitstats.signals.events.file_events_cover`), else
+    force, else controller, else markers.  Columns: ``side`` (left/right), ``limb``
+    (prosthetic/intact for a device subject, else empty), ``kind``, ``time_s``, ``sample``,
+    ``source`` (which, per event).
     """
     source = _event_source(signals, grf, report, config)
     if source == "file":
         events = _file_events(signals, grf, report)
     elif source == "force":
         events = _force_events(grf, report, config)
+    elif source == "markers":
+        events = _marker_events(signals, grf, report)
     else:
         events = _controller_trial_events(signals, report, config)
-    return events.sort_values(["foot", "time_s"], kind="stable").reset_index(drop=True)[
-        ["foot", "kind", "time_s", "sample", "source"]]
+    device = report.get("device_side")
+    events["limb"] = ["" if device not in SIDES else ("prosthetic" if s == device else "intact")
+                      for s in events["side"]]
+    return events.sort_values(["side", "time_s"], kind="stable").reset_index(drop=True)[
+        ["side", "limb", "kind", "time_s", "sample", "source"]]
+
+
+def _belted_sides(report: Mapping) -> set:
+    return set((report.get("belt_sides") or {}).values())
 
 
 def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping) -> str:
@@ -414,49 +395,63 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
 
     wanted = config["events"]["source"]
     name = f"{report['subject']}/{report['trial']}"
-    has = {"file": bool(report.get("file_events")) and report.get("device_side") is not None,
-           "force": len(grf) > 0, "controller": "heel_contact" in signals and "state" in signals}
-    if wanted == "force" and not has["force"] and has["controller"]:
+    sides = list(report["sides"])
+    has = {"file": bool(report.get("file_events")),
+           "force": len(grf) > 0 and set(sides) <= _belted_sides(report),
+           "controller": "heel_contact" in signals and "state" in signals,
+           "markers": bool(report.get("marker_events"))}
+    if wanted == "force" and not len(grf) and has["controller"]:
         return "controller"   # detection: the controller's own events where there are no plates
     if wanted != "auto":
         if not has[wanted]:
-            raise GaitDataError(f"{name}: events.source is {wanted!r} but the trial has no "
-                                f"{ {'file': 'C3D events of the device side', 'force': 'force data', 'controller': 'controller log'}[wanted]}; "
+            lacks = {"file": "C3D events", "controller": "controller log", "markers": "pelvis and foot markers",
+                     "force": (f"treadmill belt for each analysed side {sides} (plates: {report.get('belt_sides')}, "
+                               f"found from {report.get('belt_sides_from')}); overground plates do not give every "
+                               "event" if len(grf) else "force data")}[wanted]
+            raise GaitDataError(f"{name}: events.source is {wanted!r} but the trial has no {lacks}; "
                                 "use events.source auto or another source.")
         return wanted
     if has["file"]:
         time = (grf if len(grf) else signals)["time_s"].to_numpy()
         table = pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"])
         ev = config["events"]
-        if file_events_cover(table, side=report["device_side"], start_s=float(time[0]), end_s=float(time[-1]),
-                             min_strikes=ev["file_min_strikes"], min_span_fraction=ev["file_min_span_fraction"]):
+        if all(file_events_cover(table, side=side, start_s=float(time[0]), end_s=float(time[-1]),
+                                 min_strikes=ev["file_min_strikes"], min_span_fraction=ev["file_min_span_fraction"])
+               for side in sides):
             return "file"
-    if has["force"]:
-        return "force"
-    if has["controller"]:
-        return "controller"
-    raise GaitDataError(f"{name}: no gait events: no C3D events of the device side, no force data and no "
-                        "controller log with a heel sensor.")
+    for option in ("force", "controller", "markers"):
+        if has[option]:
+            return option
+    raise GaitDataError(f"{name}: no gait events: no C3D events covering the trial for {sides}, no treadmill belt "
+                        "per foot, no controller log with a heel sensor and no pelvis and foot markers.")
+
+
+def _sampled(table: pd.DataFrame, signals: pd.DataFrame, grf: pd.DataFrame, source: str) -> pd.DataFrame:
+    time = (grf if len(grf) else signals)["time_s"].to_numpy()
+    table["sample"] = np.clip(np.searchsorted(time, table["time_s"].to_numpy()), 0, len(time) - 1).astype(np.int64)
+    table["source"] = source
+    return table
 
 
 def _file_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping) -> pd.DataFrame:
-    """The file's events as the events table: device side = prosthetic foot, the other = intact."""
-    table = pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"])
-    table["foot"] = np.where(table["side"] == report["device_side"], "prosthetic", "intact")
-    time = (grf if len(grf) else signals)["time_s"].to_numpy()
-    table["sample"] = np.clip(np.searchsorted(time, table["time_s"].to_numpy()), 0, len(time) - 1).astype(np.int64)
-    table["source"] = "file"
-    return table
+    """The file's own events (both sides) as the events table."""
+    return _sampled(pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"]), signals, grf, "file")
+
+
+def _marker_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping) -> pd.DataFrame:
+    """Events from the markers (Zeni et al. 2008), found at ingest."""
+    return _sampled(pd.DataFrame(report["marker_events"], columns=["side", "kind", "time_s"]), signals, grf,
+                    "markers")
 
 
 def _force_events(grf: pd.DataFrame, report: Mapping, config: Mapping) -> pd.DataFrame:
     from gaitstats.signals.events import belt_events
 
     tables = []
-    for foot in ("prosthetic", "intact"):
-        t = belt_events(grf["time_s"].to_numpy(), grf[f"{foot}_vertical_N"].to_numpy(),
-                        body_weight_N=float(report["body_weight_N"]), belt=foot, **_belt_options(config))
-        t = t.rename(columns={"belt": "foot"})
+    for side in sorted(_belted_sides(report)):
+        t = belt_events(grf["time_s"].to_numpy(), grf[f"{side}_vertical_N"].to_numpy(),
+                        body_weight_N=float(report["body_weight_N"]), belt=side, **_belt_options(config))
+        t = t.rename(columns={"belt": "side"})
         t["source"] = "grf"
         tables.append(t)
     return pd.concat(tables, ignore_index=True)
@@ -470,8 +465,8 @@ def _controller_trial_events(signals: pd.DataFrame, report: Mapping, config: Map
                                 debounce_s=config["events"]["controller_debounce_s"],
                                 source=f"{report['subject']}/{report['trial']}")
     offs = controller_toe_offs(time, signals["state"].to_numpy())
-    events = pd.concat([strikes, offs], ignore_index=True).rename(columns={"belt": "foot"})
-    events["foot"] = "prosthetic"
+    events = pd.concat([strikes, offs], ignore_index=True).rename(columns={"belt": "side"})
+    events["side"] = report["device_side"]
     events["source"] = "controller"
     return events
 
@@ -479,57 +474,148 @@ def _controller_trial_events(signals: pd.DataFrame, report: Mapping, config: Map
 # --------------------------------------------------------------------------- cycles
 def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.DataFrame, report: Mapping,
                            config: Mapping) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Cycles of the prosthetic foot, heel strike to heel strike, at ``cycles.n_points`` points.
+    """Cycles of each analysed side, heel strike to heel strike, at ``cycles.n_points`` points.
 
     Returns
     -------
     cycles : DataFrame
-        Long table: ``cycle, cycle_pct`` and the joint signals (SI) plus, where the trial
-        has force data, ``grf_vertical_N`` (the prosthetic belt).
+        Long table: ``side, cycle, cycle_pct`` and the joint signals (SI) plus, where the
+        trial has force data, ``grf_vertical_N`` (that foot's belt or plate).  Kinetics and
+        GRF are NaN in a cycle whose ``kinetics_excluded`` says why.
     cycle_table : DataFrame
-        One row per cycle: times, ``stance_pct``, outlier flag and the toe-off state
-        (``ankle_angle_rad_at_toe_off``, ``ankle_velocity_rad_s_at_toe_off``).
+        One row per cycle: ``side``, times, ``stance_pct``, outlier flag, the toe-off state
+        (``ankle_angle_rad_at_toe_off``, ``ankle_velocity_rad_s_at_toe_off``), ``excluded``
+        (why the cycle is left out of everything: subject.yaml, a stance % outside
+        ``cycles.stance_pct_band``, a cross-over step dating its events, missing angles) and
+        ``kinetics_excluded`` (why its kinetics and GRF are not used: no clean plate strike,
+        missing moments).
     """
-    from gaitstats.signals.cycles import cycle_signal_columns, cycle_table, normalize_to_cycles
-
-    cfg = config["cycles"]
-    n_points = int(cfg["n_points"])
-    source = f"{report['subject']}/{report['trial']}"
-    mine = events[events["foot"] == "prosthetic"]
-    strikes = mine.loc[mine["kind"] == "heel_strike", "time_s"].to_numpy()
-    offs = mine.loc[mine["kind"] == "toe_off", "time_s"].to_numpy()
-    time = signals["time_s"].to_numpy()
-    columns = cycle_signal_columns(list(signals.columns))
-    state = {c: signals[c].to_numpy() for c in ("ankle_angle_rad", "ankle_velocity_rad_s") if c in signals}
-    table = cycle_table(strikes, toe_offs_s=offs, outlier_max_robust_z=cfg["outlier_max_robust_z"],
-                        time_s=time, signals=state)
-    long = normalize_to_cycles(time, {c: signals[c].to_numpy() for c in columns}, strikes,
-                               n_points=n_points, source=source)
-    if len(grf):
-        g = normalize_to_cycles(grf["time_s"].to_numpy(), {"grf_vertical_N": grf["prosthetic_vertical_N"].to_numpy()},
-                                strikes, n_points=n_points, source=source)
-        long = long.merge(g[["cycle", "cycle_pct", "grf_vertical_N"]], on=["cycle", "cycle_pct"], how="inner")
-    keep = set(long["cycle"].unique())
-    table = table[table["cycle"].isin(keep)].reset_index(drop=True)
-    table = _mark_excluded_cycles(table, report, source)
     from gaitstats.plausibility import cycle_count_warning
 
+    source = f"{report['subject']}/{report['trial']}"
+    longs, tables = [], []
+    for side in report["sides"]:
+        block = signals[signals["side"] == side].drop(columns="side").reset_index(drop=True)
+        long, table = _side_cycles(block, grf, events[events["side"] == side], side, report, config,
+                                   f"{source} {side}")
+        longs.append(long)
+        tables.append(table)
+    long = pd.concat(longs, ignore_index=True)
+    table = _mark_excluded_cycles(pd.concat(tables, ignore_index=True), report, source)
     expected = report.get("n_cycles_expected")
-    note = cycle_count_warning(len(table), expected, tolerance=config["plausibility"]["n_cycles_tolerance"],
-                               source=source)
+    note = cycle_count_warning(int((table["side"] == report["sides"][0]).sum()), expected,
+                               tolerance=config["plausibility"]["n_cycles_tolerance"], source=source)
     if note and note not in report["warnings"]:
         report["warnings"].append(note)
     return _report_labels(report, long), _report_labels(report, table)
 
 
+def _kinetic_columns(columns, report: Mapping) -> list[str]:
+    """Columns that need a clean plate strike: the GRF, and inverse-dynamics kinetics of a C3D file."""
+    inverse_dynamics = "model_outputs" in report
+    return [c for c in columns if c == "grf_vertical_N"
+            or (inverse_dynamics and c.endswith(("_moment_Nm", "_power_W")))]
+
+
+def _side_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.DataFrame, side: str, report: Mapping,
+                 config: Mapping, source: str) -> tuple[pd.DataFrame, pd.DataFrame]:
+    from gaitstats.signals.cycles import cycle_signal_columns, cycle_table, missing_in_cycles, normalize_to_cycles
+
+    cfg = config["cycles"]
+    strikes = events.loc[events["kind"] == "heel_strike", "time_s"].to_numpy()
+    offs = events.loc[events["kind"] == "toe_off", "time_s"].to_numpy()
+    if strikes.size < 2:
+        raise GaitDataError(f"{source}: {strikes.size} heel strike(s) of the {side} foot; a gait cycle needs two "
+                            f"(events from {', '.join(sorted(set(events['source']))) or 'nowhere'}).")
+    time = signals["time_s"].to_numpy()
+    arrays = {c: signals[c].to_numpy(dtype=float) for c in cycle_signal_columns(list(signals.columns))}
+    state = {c: signals[c].to_numpy() for c in ("ankle_angle_rad", "ankle_velocity_rad_s") if c in signals}
+    table = cycle_table(strikes, toe_offs_s=offs, outlier_max_robust_z=cfg["outlier_max_robust_z"],
+                        time_s=time, signals=state)
+    table = table[(table["start_s"] >= time[0]) & (table["end_s"] <= time[-1])].reset_index(drop=True)
+    bounds = np.append(table["start_s"].to_numpy(), table["end_s"].to_numpy()[-1:]) if len(table) else strikes
+    kinetic = _kinetic_columns([*arrays, "grf_vertical_N"] if len(grf) else arrays, report)
+    missing = missing_in_cycles(time, arrays, table["start_s"].to_numpy(), table["end_s"].to_numpy())
+    excluded, kinetics = _cycle_verdicts(table, side, missing, kinetic, report, config,
+                                         events_from_plates=bool(len(events)) and (events["source"] == "grf").all())
+    long = normalize_to_cycles(time, {c: _bridge(v) for c, v in arrays.items()}, bounds,
+                               n_points=int(cfg["n_points"]), source=source)
+    if len(grf):   # on the GRF's own clock (its rate is higher than the joint signals')
+        g = normalize_to_cycles(grf["time_s"].to_numpy(), {"grf_vertical_N": grf[f"{side}_vertical_N"].to_numpy()},
+                                bounds, n_points=int(cfg["n_points"]), source=source)
+        long = long.merge(g[["cycle", "cycle_pct", "grf_vertical_N"]], on=["cycle", "cycle_pct"], how="inner")
+    if len(table):
+        long["cycle"] = table["cycle"].to_numpy()[long["cycle"].to_numpy()]
+    kinematics_gone = {c for k, c in enumerate(table["cycle"])
+                       if any(m[k] for col, m in missing.items() if col not in kinetic)}
+    long = long[~long["cycle"].isin(kinematics_gone)].copy()
+    no_kinetics = {c for c, why in zip(table["cycle"], kinetics) if why}
+    long.loc[long["cycle"].isin(no_kinetics), kinetic] = np.nan
+    table = table.assign(excluded=excluded, kinetics_excluded=kinetics)
+    table.insert(0, "side", side)
+    long.insert(0, "side", side)
+    return long.reset_index(drop=True), table
+
+
+def _bridge(values: np.ndarray) -> np.ndarray:
+    """Missing samples bridged linearly, only so a cycle can be resampled; its verdict says it is missing."""
+    ok = np.isfinite(values)
+    if ok.all() or ok.sum() < 2:
+        return values
+    out = values.copy()
+    out[~ok] = np.interp(np.flatnonzero(~ok), np.flatnonzero(ok), values[ok])
+    return out
+
+
+def _cycle_verdicts(table: pd.DataFrame, side: str, missing: Mapping[str, np.ndarray], kinetic: list[str],
+                    report: Mapping, config: Mapping, *, events_from_plates: bool) -> tuple[list[str], list[str]]:
+    """Per cycle: why it is excluded, and why its kinetics are (empty strings where not)."""
+    from gaitstats.signals.foot_placement import cycle_plate_reasons
+
+    low, high = config["cycles"]["stance_pct_band"]
+    plates = report.get("plate_strikes")
+    starts = table["start_s"].to_numpy()
+    if plates is not None:
+        strikes = pd.DataFrame(plates, columns=["plate", "start_s", "end_s", "side", "clean", "reason"])
+        plate = cycle_plate_reasons(starts, side=side, strikes=strikes,
+                                    tolerance_s=config["plates"]["match_tolerance_s"])
+    elif "grf_vertical_N" in kinetic and side not in _belted_sides(report):
+        plate = [f"no force plate is assigned to the {side} foot"] * len(table)
+    else:
+        plate = [""] * len(table)
+    excluded, kinetics = [], []
+    for k, stance in enumerate(table["stance_pct"].to_numpy(dtype=float)):
+        gone = [c for c, m in missing.items() if m[k] and c not in kinetic]
+        lost = [c for c, m in missing.items() if m[k] and c in kinetic]
+        why = ""
+        if gone:
+            why = f"missing {', '.join(gone)} inside the cycle (a gap longer than filter.max_gap_s)"
+        elif np.isfinite(stance) and not low <= stance <= high:
+            why = f"stance {stance:.1f} % outside cycles.stance_pct_band [{low:g}, {high:g}] %"
+        elif plate[k] and events_from_plates and side in _belted_sides(report):
+            why = f"events dated by a plate that is not this foot's alone: {plate[k]}"
+        excluded.append(why)
+        kinetics.append(plate[k] or (f"missing {', '.join(lost)} inside the cycle" if lost else ""))
+    return excluded, kinetics
+
+
 def _mark_excluded_cycles(table: pd.DataFrame, report: Mapping, source: str) -> pd.DataFrame:
-    """The cycle table with an ``excluded`` column: the reason subject.yaml gives, or empty."""
-    reasons = {int(c): str(r) for c, r in report.get("excluded_cycles") or ()}
-    unknown = sorted(set(reasons) - set(table["cycle"]))
+    """Add subject.yaml's ``exclude_cycles`` reasons to the cycle table's ``excluded`` column."""
+    sides = list(report["sides"])
+    reasons = {}
+    for cycle, reason, side in report.get("excluded_cycles") or ():
+        if side is None and len(sides) > 1:
+            raise GaitDataError(f"{source}: exclude_cycles names cycle {cycle} without a side, but both sides are "
+                                "analysed; add side: left or side: right.")
+        reasons[(side or sides[0], int(cycle))] = str(reason)
+    have = set(zip(table["side"], table["cycle"]))
+    unknown = sorted(set(reasons) - have)
     if unknown:
-        report["warnings"].append(f"{source}: exclude_cycles names cycle(s) {unknown}, which the trial does not "
-                                  f"have (cycles {table['cycle'].min()}..{table['cycle'].max()}); ignored.")
-    return table.assign(excluded=[reasons.get(int(c), "") for c in table["cycle"]])
+        report["warnings"].append(f"{source}: exclude_cycles names cycle(s) {[c for _, c in unknown]}, which the "
+                                  f"trial does not have (cycles {table['cycle'].min()}..{table['cycle'].max()}); "
+                                  "ignored.")
+    mine = [reasons.get((s, int(c)), "") for s, c in zip(table["side"], table["cycle"])]
+    return table.assign(excluded=[m or e for m, e in zip(mine, table["excluded"])])
 
 
 # --------------------------------------------------------------------------- metrics
@@ -571,18 +657,22 @@ def compute_trial_metrics(subject: Subject, trial: Trial, config: Mapping, *, cy
         return _brace_trial_metrics(subject, trial, config, signals, report)
     from gaitstats.metrics.gait import gait_cycle_metrics, summarize_trial_metrics
 
-    source = _source(subject, trial)
-    chosen = _analysed(cycle_table, config["studies"][trial.study], source)
-    per_cycle = gait_cycle_metrics(cycles[cycles["cycle"].isin(chosen["cycle"])], chosen,
-                                   mass_kg=subject.mass_kg, source=source)
-    per_cycle = per_cycle.merge(chosen[["cycle", "stance_pct"]], on="cycle")
-    summary = summarize_trial_metrics(per_cycle)
-    return _label(summary, subject, trial)
+    out = []
+    for side in cycle_table["side"].unique():
+        source = f"{_source(subject, trial)} {side}"
+        table = cycle_table[cycle_table["side"] == side]
+        chosen = _analysed(table, config["studies"][trial.study], source)
+        mine = cycles[(cycles["side"] == side) & cycles["cycle"].isin(chosen["cycle"])]
+        per_cycle = gait_cycle_metrics(mine, chosen, mass_kg=subject.mass_kg, source=source)
+        per_cycle = per_cycle.merge(chosen[["cycle", "stance_pct"]], on="cycle")
+        out.append(_label(summarize_trial_metrics(per_cycle), subject, trial, side=side))
+    return pd.concat(out, ignore_index=True)
 
 
-def _label(table: pd.DataFrame, subject: Subject, trial: Trial) -> pd.DataFrame:
+def _label(table: pd.DataFrame, subject: Subject, trial: Trial, side: str | None = None) -> pd.DataFrame:
+    extra = {} if side is None else {"side": side}
     return _prepend_labels(table, {"subject": subject.id, "trial": trial.id, "study": trial.study,
-                                   **trial.conditions})
+                                   **trial.conditions, **extra})
 
 
 # --------------------------------------------------------------------------- Lyapunov
@@ -637,7 +727,10 @@ def estimate_trial_lyapunov(subject: Subject, trial: Trial, config: Mapping, *, 
     from gaitstats.signals.cycles import label_samples_by_cycle
 
     lcfg = config["lyapunov"]
-    chosen = _analysed(cycle_table, config["studies"][trial.study], _source(subject, trial))
+    side = _lyapunov_side(subject, trial, cycle_table)
+    signals = signals[signals["side"] == side]
+    chosen = _analysed(cycle_table[cycle_table["side"] == side], config["studies"][trial.study],
+                       _source(subject, trial))
     points = chosen[["ankle_angle_rad_at_toe_off", "ankle_velocity_rad_s_at_toe_off"]].to_numpy(dtype=float)
     time = signals["time_s"].to_numpy()
     labels = label_samples_by_cycle(time, chosen)
@@ -656,6 +749,18 @@ def estimate_trial_lyapunov(subject: Subject, trial: Trial, config: Mapping, *, 
                           min_tsep=settings["min_tsep_samples"], trajectory_len=settings["trajectory_len"])
     summary = _lyapunov_summary(subject, trial, result, chosen, axis_sd, stride_s, lyap_r, settings)
     return summary, _label(_toe_off_portrait(time, angle, velocity, chosen, labels), subject, trial)
+
+
+def _lyapunov_side(subject: Subject, trial: Trial, cycle_table: pd.DataFrame) -> str:
+    """The side whose toe-off exponent is estimated: the device side, or the one analysed side."""
+    sides = list(cycle_table["side"].unique())
+    if subject.device_side in sides:
+        return subject.device_side
+    if len(sides) == 1:
+        return sides[0]
+    raise GaitDataError(f"{subject.folder / 'subject.yaml'}: trial {trial.id}: study {trial.study} asks for the "
+                        f"toe-off Lyapunov exponent of one leg, but sides {sides} are analysed and there is no "
+                        "device side; set analysed_side: left or right.")
 
 
 # --------------------------------------------------------------------------- study tables
@@ -730,14 +835,19 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
 
     out = []
     for subject, trial, cycles, table in items:
-        chosen = _analysed(table, config["studies"][study], _source(subject, trial))
-        sel = cycles[cycles["cycle"].isin(chosen["cycle"])].copy()
-        signals = curve_signals(sel, mass_kg=subject.mass_kg)
-        frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(), **signals})
-        stats = cycle_mean_sd(frame, list(signals))
-        rows = [pd.DataFrame({"signal": name, "cycle_pct": stats["cycle_pct"], "mean": stats[f"{name}_mean"],
-                              "sd": stats[f"{name}_sd"], "n_cycles": stats["n_cycles"]}) for name in signals]
-        out.append(_label(pd.concat(rows, ignore_index=True), subject, trial))
+        for side in table["side"].unique():
+            chosen = _analysed(table[table["side"] == side], config["studies"][study],
+                               f"{_source(subject, trial)} {side}")
+            sel = cycles[(cycles["side"] == side) & cycles["cycle"].isin(chosen["cycle"])]
+            signals = curve_signals(sel, mass_kg=subject.mass_kg)
+            frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
+                                  **signals})
+            stats = cycle_mean_sd(frame, list(signals))
+            counts = frame.groupby("cycle_pct", sort=True)[list(signals)].count()   # kinetics: clean strikes only
+            rows = [pd.DataFrame({"signal": name, "cycle_pct": stats["cycle_pct"], "mean": stats[f"{name}_mean"],
+                                  "sd": stats[f"{name}_sd"], "n_cycles": counts[name].to_numpy()})
+                    for name in signals if counts[name].max() > 0]
+            out.append(_label(pd.concat(rows, ignore_index=True), subject, trial, side=side))
     if not out:
         raise GaitDataError(f"study {study!r}: no gait trials.")
     return pd.concat(out, ignore_index=True)
