@@ -153,3 +153,81 @@ def test_cutoff_must_be_positive_in_config():
     bad = dict(CONFIG, filter={"kinematics": {"cutoff_hz": 0}})
     with pytest.raises(GaitDataError, match=r"field filter\.kinematics\.cutoff_hz: expected a number > 0"):
         check_config(bad)
+
+
+# --------------------------------------------------------------------------- per-trial sampling rates (#15.6)
+def _treadmill_subject(tmp_path, rate_hz=None):
+    """A subject with one treadmill trial recorded at 300 Hz (config declares 1000 Hz)."""
+    import numpy as np
+
+    t = np.arange(3000) / 300.0
+    columns, data = ["time_s"], [t]
+    for belt, shift in (("belt1", 0.1), ("belt2", 0.6)):
+        phase = (t - shift) % 1.0
+        fz = np.where(phase < 0.62, 770.0 * np.sin(np.pi * phase / 0.62), 0.0)
+        for name, values in zip(("Fx_N", "Fy_N", "Fz_N", "Mx_Nm", "My_Nm", "Mz_Nm"),
+                                (0.2 * fz, 0.05 * fz, fz, 0.01 * fz, 0.1 * fz, 0.001 * fz)):
+            columns.append(f"{belt}_{name}")
+            data.append(values)
+    trial = {"id": "walk_01", "study": "slopes", "conditions": {"slope_deg": 0},
+             "files": {"treadmill": "treadmill/walk_01.csv"}}
+    if rate_hz is not None:
+        trial["rate_hz"] = rate_hz
+    data_yaml = _subject(trials=[trial])
+    sub = tmp_path / "S01"
+    (sub / "treadmill").mkdir(parents=True)
+    np.savetxt(sub / "treadmill" / "walk_01.csv", np.column_stack(data), delimiter=",", header=",".join(columns),
+               comments="", fmt="%.6f")
+    (sub / "subject.yaml").write_text(yaml.safe_dump(data_yaml, sort_keys=False))
+    return sub
+
+
+def test_trial_rate_overrides_the_config_rate_for_its_kind(tmp_path):
+    from gaitstats.workflow.validation import read_trial_file
+
+    _treadmill_subject(tmp_path / "global")
+    trial = load_subject(tmp_path / "global", "S01").trial("walk_01")
+    assert trial.rate_hz == {}
+    with pytest.raises(GaitDataError, match=r"sampling rate 300(\.0\d*)? Hz.*declared 1000 Hz.*rate_hz\.treadmill"):
+        read_trial_file("treadmill", trial.files["treadmill"], CONFIG, rate_hz=trial.rate_hz.get("treadmill"))
+
+    _treadmill_subject(tmp_path / "own", rate_hz={"treadmill": 300})
+    trial = load_subject(tmp_path / "own", "S01").trial("walk_01")
+    assert trial.rate_hz == {"treadmill": 300.0}
+    grf = read_trial_file("treadmill", trial.files["treadmill"], CONFIG, rate_hz=trial.rate_hz.get("treadmill"))
+    assert grf.rate_hz_measured == pytest.approx(300.0, rel=1e-6)   # 2999 steps over 2999/300 s, 6 decimals
+    assert CONFIG["treadmill"]["rate_hz"] == 1000.0                 # the config is left as it was
+
+
+def test_trial_rate_is_still_checked_against_the_tolerance(tmp_path):
+    from gaitstats.workflow.validation import read_trial_file
+
+    _treadmill_subject(tmp_path, rate_hz={"treadmill": 310.0})   # 3.3 % off; tolerance 1 %
+    trial = load_subject(tmp_path, "S01").trial("walk_01")
+    with pytest.raises(GaitDataError, match=r"declared 310 Hz.*tolerance 1 %"):
+        read_trial_file("treadmill", trial.files["treadmill"], CONFIG, rate_hz=trial.rate_hz["treadmill"])
+
+
+@pytest.mark.parametrize(
+    ("rate_hz", "message"),
+    [
+        ({"c3d": 100.0}, r"field trials\[0\]\.rate_hz: Additional properties are not allowed \('c3d' was "
+                         r"unexpected\); expected some of \['brace_force', 'controller_log', 'treadmill'\]"),
+        ({"treadmil": 300.0}, r"\('treadmil' was unexpected\)"),
+        ({"treadmill": 0}, r"field trials\[0\]\.rate_hz\.treadmill: expected a number > 0 .*found 0"),
+        ({"treadmill": "300 Hz"}, r"field trials\[0\]\.rate_hz\.treadmill: expected type number; found '300 Hz'"),
+    ],
+)
+def test_trial_rate_with_an_unknown_kind_or_a_bad_value_is_refused(tmp_path, rate_hz, message):
+    _treadmill_subject(tmp_path, rate_hz=rate_hz)
+    with pytest.raises(GaitDataError, match=message):
+        load_subject(tmp_path, "S01")
+
+
+def test_validate_reads_each_file_at_its_trial_rate(tmp_path):
+    from gaitstats.workflow.validation import validate_subject
+
+    problems, _ = validate_subject(_treadmill_subject(tmp_path / "global"), config=CONFIG)
+    assert any("declared 1000 Hz" in p for p in problems)
+    problems, _ = validate_subject(_treadmill_subject(tmp_path / "own", rate_hz={"treadmill": 300.0}), config=CONFIG)
+    assert not any("sampling rate" in p for p in problems)

@@ -51,7 +51,7 @@ def test_validate_and_readers_leave_raw_untouched(raw_copy, capsys):
         subject = load_subject(raw_copy, subject_id, studies=config["studies"])
         for trial in subject.trials:
             for kind, path in trial.files.items():
-                read_trial_file(kind, path, config)
+                read_trial_file(kind, path, config, rate_hz=trial.rate_hz.get(kind))
                 n_read += 1
                 if kind != "c3d":
                     assert main(["inspect", str(path), "--json"]) == 0

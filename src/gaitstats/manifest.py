@@ -49,6 +49,7 @@ class Trial:
     notes: str = ""
     exclude: str | None = None
     exclude_cycles: tuple = ()   # ((cycle number, reason), ...)
+    rate_hz: Mapping[str, float] = field(default_factory=dict)   # file kind -> declared rate, Hz
 
 
 @dataclass(frozen=True)
@@ -275,6 +276,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
             notes=t.get("notes") or "",
             exclude=t.get("exclude"),
             exclude_cycles=tuple((int(c["cycle"]), str(c["reason"])) for c in t.get("exclude_cycles") or ()),
+            rate_hz={kind: float(rate) for kind, rate in (t.get("rate_hz") or {}).items()},
         )
         for t in data["trials"]
     )

@@ -70,7 +70,9 @@ def schema_problems(data: Any, schema: dict, where: Path, *, label: str = "") ->
             missing = error.message.split("'")[1] if "'" in error.message else error.message
             problems.append(f"{where}: field {_field_path(error)}: missing required field {missing!r}.")
         elif error.validator == "additionalProperties":
-            problems.append(f"{where}: field {_field_path(error)}: {error.message}.")
+            allowed = sorted(error.schema.get("properties") or {})
+            expected = f"; expected some of {allowed}" if allowed and error.schema.get("additionalProperties") is False else ""
+            problems.append(f"{where}: field {_field_path(error)}: {error.message}{expected}.")
         else:
             expected = _describe_expected(error)
             problems.append(f"{where}: field {_field_path(error)}: expected {expected}; found {shown}.")

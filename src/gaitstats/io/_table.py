@@ -573,7 +573,7 @@ def _measured_rate(path: Path, time: np.ndarray, step: np.ndarray, *, kind: str,
         raise GaitDataError(
             f"{path}: sampling rate {rate_measured:.6g} Hz (measured from time_s: {n_steps} "
             f"steps over {span:.6g} s), declared {rate_hz:g} Hz ({kind}.rate_hz in "
-            f"config/config.yaml), off by {deviation_pct:.3g} % (tolerance {rate_tolerance_pct:g} %, "
+            f"config/config.yaml, or the trial's rate_hz.{kind} in subject.yaml), off by {deviation_pct:.3g} % (tolerance {rate_tolerance_pct:g} %, "
             f"{kind}.rate_tolerance_pct). Check the time unit (s) and the declared rate; a clock in "
             f"ms needs {kind}.scale: {{time_s: 0.001}}."
         )

@@ -82,6 +82,17 @@ $defs:
           treadmill: {$ref: "#/$defs/path"}
           controller_log: {$ref: "#/$defs/path"}
           brace_force: {$ref: "#/$defs/path"}
+      rate_hz:
+        type: object
+        additionalProperties: false
+        description: >-
+          Declared sampling rate of this trial's file of a kind, Hz, overriding the config's `<kind>.rate_hz` for
+          this trial (another lab's export at its own rate); the measured rate is checked against it with the
+          config's `rate_tolerance_pct`. Keys: the file kinds that have a declared rate.
+        properties:
+          treadmill: {type: number, exclusiveMinimum: 0, description: "Treadmill export rate, Hz."}
+          controller_log: {type: number, exclusiveMinimum: 0, description: "Controller log rate, Hz."}
+          brace_force: {type: number, exclusiveMinimum: 0, description: "Brace strap-force log rate, Hz."}
       measurements:
         type: object
         additionalProperties: false

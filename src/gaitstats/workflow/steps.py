@@ -137,7 +137,7 @@ def _reader(trial: Trial, report: dict, config: Mapping):
     def read(kind):
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", GaitDataWarning)
-            obj = read_trial_file(kind, trial.files[kind], config)
+            obj = read_trial_file(kind, trial.files[kind], config, rate_hz=trial.rate_hz.get(kind))
         report["warnings"].extend(str(w.message) for w in caught if issubclass(w.category, GaitDataWarning))
         for w in caught:
             if not issubclass(w.category, GaitDataWarning):

@@ -28,8 +28,16 @@ _READERS = {
 }
 
 
-def read_trial_file(kind: str, path: Path, config: Mapping[str, Any] | None = None):
+def read_trial_file(kind: str, path: Path, config: Mapping[str, Any] | None = None, *,
+                    rate_hz: float | None = None):
     """Read one raw file with the reader of its kind and the reader settings of ``config``.
+
+    Parameters
+    ----------
+    rate_hz : float, optional
+        Declared sampling rate of this file, Hz: the trial's ``rate_hz.<kind>`` in subject.yaml
+        (:attr:`gaitstats.manifest.Trial.rate_hz`), which overrides config ``<kind>.rate_hz``.
+        None: the config's.
 
     Raises
     ------
@@ -41,6 +49,11 @@ def read_trial_file(kind: str, path: Path, config: Mapping[str, Any] | None = No
     module, function, section = _READERS[kind]
     reader = getattr(importlib.import_module(module), function)
     settings = dict((config or {}).get(section) or {}) if section else {}
+    if rate_hz is not None:
+        if kind == "c3d":
+            raise GaitDataError(f"{path}: a C3D file declares its own rates; rate_hz applies to "
+                                "treadmill, controller_log and brace_force files.")
+        settings["rate_hz"] = float(rate_hz)
     return reader(Path(path), **settings)
 
 
@@ -65,7 +78,7 @@ def validate_subject(folder: Path, *, config: Mapping[str, Any]) -> tuple[list[s
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always", GaitDataWarning)
                 try:
-                    read_trial_file(kind, path, config)
+                    read_trial_file(kind, path, config, rate_hz=trial.rate_hz.get(kind))
                 except GaitDataError as exc:
                     problems.extend(str(exc).splitlines())
             notes.extend(str(w.message) for w in caught if issubclass(w.category, GaitDataWarning))
