@@ -22,7 +22,10 @@ _COMMANDS = (
     "stats",
     "controller",
     "impedance",
+    "import_fukuchi",
 )
+#: Command groups: a module with ``GROUP = "import"`` is ``gaitstats import <NAME>``.
+_GROUPS = {"import": "convert another lab's export into a gaitstats subject folder (docs/raw-data.md)"}
 
 
 def _load_commands():
@@ -34,8 +37,13 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="gaitstats", description=__doc__)
     parser.add_argument("--version", action="version", version=f"gaitstats {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    groups = {}
     for module in _load_commands():
-        p = sub.add_parser(module.NAME, help=module.HELP, description=module.HELP)
+        group = getattr(module, "GROUP", None)
+        if group is not None and group not in groups:
+            g = sub.add_parser(group, help=_GROUPS[group], description=_GROUPS[group])
+            groups[group] = g.add_subparsers(dest=f"{group}_command", required=True, metavar="FORMAT")
+        p = (groups[group] if group else sub).add_parser(module.NAME, help=module.HELP, description=module.HELP)
         module.add_arguments(p)
         p.set_defaults(_run=module.run)
     return parser

@@ -93,6 +93,13 @@ $defs:
           treadmill: {type: number, exclusiveMinimum: 0, description: "Treadmill export rate, Hz."}
           controller_log: {type: number, exclusiveMinimum: 0, description: "Controller log rate, Hz."}
           brace_force: {type: number, exclusiveMinimum: 0, description: "Brace strap-force log rate, Hz."}
+      belt_sides:
+        type: object
+        description: >-
+          Which side's foot walks on each belt, for trials whose files do not say (e.g. {belt1: left, belt2:
+          right}); keys are the belt names of the treadmill file.
+        propertyNames: {pattern: "^belt[0-9]+$"}
+        additionalProperties: {enum: [left, right]}
       measurements:
         type: object
         additionalProperties: false
