@@ -322,3 +322,14 @@ def test_real_mass_estimate_and_peak_forces(real_import):
         grf = read_trial_file("treadmill", trial.files["treadmill"], CONFIG, rate_hz=trial.rate_hz["treadmill"])
         peaks += [float(b.vertical_N.max()) for b in grf.belts]
     assert 660.0 < min(peaks) and max(peaks) < 950.0     # README: peaks of about 730 to 940 N
+
+
+def test_inspect_reads_an_imported_file_at_its_own_rate(tmp_path, capsys):
+    import json
+
+    assert _import([_write(tmp_path / "WBDS01walkT03grf.txt")], tmp_path / "raw", "--mass-kg", "60") == 0
+    capsys.readouterr()
+    assert main(["inspect", str(tmp_path / "raw" / "WBDS01" / "treadmill" / "T03.csv.gz"), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["rate_hz"] == 300.0
+    assert len(summary["detected_events"]["belt1"]["heel_strike"]) >= 8    # 10 s of 1-s strides

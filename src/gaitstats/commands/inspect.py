@@ -255,8 +255,12 @@ def _print_text(summary):
           + ", ".join(f"{e['context']}:{e['label']} {e['time_s']} s" for e in summary["events"]))
 
 
-def _table_events(path, kind, *, body_mass_kg=None):
-    """Detected gait events of a CSV raw file: controller heel strikes / toe-offs, or belt events."""
+def _table_events(path, kind, *, body_mass_kg=None, rate_hz=None):
+    """Detected gait events of a CSV raw file: controller heel strikes / toe-offs, or belt events.
+
+    ``rate_hz`` is the file's measured rate (:func:`gaitstats.manifest.inspect_table`), so a file at a
+    rate other than the reader's default (another lab's export) is described rather than refused.
+    """
     import numpy as np
 
     from gaitstats.signals.events import STANDARD_GRAVITY_M_S2, belt_events, controller_events, estimate_body_weight_N
@@ -264,7 +268,7 @@ def _table_events(path, kind, *, body_mass_kg=None):
     from gaitstats.workflow.validation import read_trial_file
 
     if kind == "controller_log":
-        log = read_trial_file(kind, path)
+        log = read_trial_file(kind, path, rate_hz=rate_hz)
         strikes = controller_events(log.time_s, log.heel_contact, source=str(path))
         state = log.data["state"].to_numpy()
         swing = np.flatnonzero((state[1:] == 0) & (state[:-1] != 0)) + 1
@@ -272,7 +276,7 @@ def _table_events(path, kind, *, body_mass_kg=None):
                 "toe_off_s": [round(float(t), 4) for t in log.time_s[swing]],
                 "rule": "heel strike: heel-sensor rising edge; toe-off: state changes to 0 (swing)"}
     if kind == "treadmill":
-        grf = read_trial_file(kind, path)
+        grf = read_trial_file(kind, path, rate_hz=rate_hz)
         weight = (body_mass_kg * STANDARD_GRAVITY_M_S2 if body_mass_kg
                   else estimate_body_weight_N(grf.time_s, [b.vertical_N for b in grf.belts]))
         out = {"body_weight_N": round(float(weight), 1),
@@ -304,7 +308,8 @@ def run(args):
             _print_text(summary)
         return 0
     result = inspect_table(path)
-    result["detected_events"] = _table_events(path, result["kind"], body_mass_kg=args.body_mass_kg)
+    result["detected_events"] = _table_events(path, result["kind"], body_mass_kg=args.body_mass_kg,
+                                              rate_hz=result["rate_hz"])
     if args.json:
         print(json.dumps(result, indent=2, default=str))
     else:
