@@ -235,7 +235,11 @@ def test_import_refuses_and_writes_nothing(tmp_path, capsys):
     backwards = _write(tmp_path / "WBDS01walkT03grf.txt", walking_sign=-1)
     assert _import([backwards], tmp_path / "raw") == 1
     assert "Pass --walking-axis=-x" in capsys.readouterr().err
-    assert list((tmp_path / "raw").iterdir()) == []
+    assert not (tmp_path / "raw").exists()
+    assert _import([backwards], tmp_path / "raw", "--walking-axis=-x", "--mass-kg", "60", "--height-m", "170") == 1
+    assert re.search(r"raw/WBDS01/subject\.yaml: field height_m: expected a number > 0\.5 and <= 2\.5.*found 170\.0",
+                     capsys.readouterr().err)
+    assert not (tmp_path / "raw").exists()
     assert _import([backwards], tmp_path / "raw", "--walking-axis=-x", "--mass-kg", "60") == 0
     assert _import([backwards], tmp_path / "raw", "--walking-axis=-x", "--mass-kg", "60") == 1
     assert "WBDS01: already exists; expected a new subject folder" in capsys.readouterr().err

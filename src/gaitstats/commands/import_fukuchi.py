@@ -115,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
         raise GaitDataError(f"{target}: already exists; expected a new subject folder. Remove it or choose "
                             "another --out.")
     sides = {"belt1": "left", "belt2": "right"} if args.left_belt == 1 else {"belt1": "right", "belt2": "left"}
+    made_out = not args.out.exists()
     args.out.mkdir(parents=True, exist_ok=True)
     scratch = Path(tempfile.mkdtemp(prefix=f".{subject}.", dir=args.out))   # hidden: not a subject folder
     scratch.chmod(0o777 & ~_umask())
@@ -159,9 +160,11 @@ def run(args: argparse.Namespace) -> int:
                                            encoding="utf-8")
         problems = subject_problems(work)
         if problems:   # the importer's own mistake: say so rather than write a folder validate refuses
-            raise GaitDataError("\n".join(problems))
+            raise GaitDataError("\n".join(line.replace(str(work), str(target)) for line in problems))
         work.rename(target)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+        if made_out and not target.exists():
+            args.out.rmdir()   # made for this import, which failed: leave nothing behind
     print(f"{target}: {len(entries)} trial(s) written; check with `gaitstats validate {target}`")
     return 0
