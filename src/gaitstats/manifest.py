@@ -50,6 +50,7 @@ class Trial:
     exclude: str | None = None
     exclude_cycles: tuple = ()   # ((cycle number, reason, side or None), ...)
     belt_sides: Mapping[str, str] = field(default_factory=dict)   # belt1 -> left, ... (declared)
+    rate_hz: Mapping[str, float] = field(default_factory=dict)   # file kind -> declared rate, Hz
 
 
 @dataclass(frozen=True)
@@ -285,6 +286,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
             exclude_cycles=tuple((int(c["cycle"]), str(c["reason"]), c.get("side"))
                                  for c in t.get("exclude_cycles") or ()),
             belt_sides=dict(t.get("belt_sides") or {}),
+            rate_hz={kind: float(rate) for kind, rate in (t.get("rate_hz") or {}).items()},
         )
         for t in data["trials"]
     )

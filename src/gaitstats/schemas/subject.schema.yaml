@@ -87,6 +87,24 @@ $defs:
           treadmill: {$ref: "#/$defs/path"}
           controller_log: {$ref: "#/$defs/path"}
           brace_force: {$ref: "#/$defs/path"}
+      rate_hz:
+        type: object
+        additionalProperties: false
+        description: >-
+          Declared sampling rate of this trial's file of a kind, Hz, overriding the config's `<kind>.rate_hz` for
+          this trial (another lab's export at its own rate); the measured rate is checked against it with the
+          config's `rate_tolerance_pct`. Keys: the file kinds that have a declared rate.
+        properties:
+          treadmill: {type: number, exclusiveMinimum: 0, description: "Treadmill export rate, Hz."}
+          controller_log: {type: number, exclusiveMinimum: 0, description: "Controller log rate, Hz."}
+          brace_force: {type: number, exclusiveMinimum: 0, description: "Brace strap-force log rate, Hz."}
+      belt_sides:
+        type: object
+        description: >-
+          Which side's foot walks on each belt, for trials whose files do not say (e.g. {belt1: left, belt2:
+          right}); keys are the belt names of the treadmill file.
+        propertyNames: {pattern: "^belt[0-9]+$"}
+        additionalProperties: {enum: [left, right]}
       measurements:
         type: object
         additionalProperties: false
@@ -111,14 +129,6 @@ $defs:
             cycle: {type: integer, minimum: 0}
             reason: {type: string, minLength: 1}
             side: {enum: [left, right], description: "Whose cycle (needed when both sides are analysed)."}
-      belt_sides:
-        type: object
-        description: >-
-          Which foot walks on each belt (belt1, belt2 ... as the treadmill file or the C3D's plates number
-          them), for trials whose files do not say (no controller log, no C3D events, no foot markers).
-        additionalProperties: false
-        patternProperties:
-          "^belt[0-9]+$": {enum: [left, right]}
       exclude:
         type: [string, "null"]
         minLength: 1
