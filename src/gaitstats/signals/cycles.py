@@ -161,6 +161,8 @@ def missing_in_cycles(time_s, signals: Mapping[str, np.ndarray], starts_s, ends_
     Returns
     -------
     dict of str to ndarray of bool, shape (n,)
+        True where a sample the cycle's resampling needs (those from the last one at or
+        before the start to the first one at or after the end) is missing.
 
     Examples
     --------
@@ -170,8 +172,10 @@ def missing_in_cycles(time_s, signals: Mapping[str, np.ndarray], starts_s, ends_
     """
     time_s = np.asarray(time_s, dtype=float)
     starts, ends = np.asarray(starts_s, dtype=float), np.asarray(ends_s, dtype=float)
-    first = np.maximum(np.searchsorted(time_s, starts, side="right") - 1, 0)
-    last = np.minimum(np.searchsorted(time_s, ends, side="left") + 1, time_s.size)
+    # an event a rounding error away from a sample (C3D event times are float32) is on that sample
+    snap = 1e-3 * float(np.median(np.diff(time_s))) if time_s.size > 1 else 0.0
+    first = np.maximum(np.searchsorted(time_s, starts + snap, side="right") - 1, 0)
+    last = np.minimum(np.searchsorted(time_s, ends - snap, side="left") + 1, time_s.size)
     out = {}
     for name, values in signals.items():
         count = np.concatenate(([0], np.cumsum(np.isnan(np.asarray(values, dtype=float)))))

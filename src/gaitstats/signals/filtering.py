@@ -268,9 +268,10 @@ def butterworth_lowpass_with_gaps(x, *, sampling_rate_hz: float, cutoff_hz: floa
         edge = first == 0 or first + length == x.size
         if edge or seconds > max_gap_s + 1e-12:
             missing[first:first + length] = True
-            notes.append(f"{name}: samples {first}-{first + length - 1} ({seconds:.3g} s) missing"
-                         f"{' at the end of the signal' if edge else f', longer than filter.max_gap_s {max_gap_s:g} s'}"
-                         "; left missing")
+            where = (" at the start of the signal" if first == 0 else " at the end of the signal") if edge \
+                else f", longer than filter.max_gap_s {max_gap_s:g} s"
+            notes.append(f"{name}: samples {first}-{first + length - 1} ({seconds:.3g} s) missing{where}; left "
+                         "missing (the cycles it touches lose this signal)")
         else:
             notes.append(f"{name}: samples {first}-{first + length - 1} ({seconds:.3g} s) missing; filled by linear "
                          "interpolation")

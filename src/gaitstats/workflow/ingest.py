@@ -88,6 +88,10 @@ def model_output_signals(subject: Subject, trial: Trial, c3d, side: str, report:
     table = table.drop(columns=empty)
     span = _valid_span(table)
     trimmed = table.iloc[span].reset_index(drop=True)
+    for angle in [c for c in trimmed.columns if c.endswith("_angle_rad")]:   # no NaN neighbour at the new ends
+        if len(trimmed) > 1:
+            trimmed[angle.replace("_angle_rad", "_velocity_rad_s")] = np.gradient(trimmed[angle].to_numpy(dtype=float),
+                                                                              trimmed["time_s"].to_numpy(dtype=float))
     if len(trimmed) < len(table):
         report["warnings"].append(
             f"{c3d.path}: {side} joint angles are missing in {len(table) - len(trimmed)} frame(s) at the ends of the "

@@ -334,6 +334,7 @@ def _filter_table(table: pd.DataFrame, rate: float, config: Mapping, source: str
     from gaitstats.signals.filtering import butterworth_lowpass, butterworth_lowpass_with_gaps, filter_kind
 
     out = table.copy()
+    gap_columns: dict[str, list[str]] = {}
     for col in table.columns:
         kind = filter_kind(col)
         if kind is None or len(table) == 0:
@@ -343,11 +344,15 @@ def _filter_table(table: pd.DataFrame, rate: float, config: Mapping, source: str
         if gaps:
             out[col], notes = butterworth_lowpass_with_gaps(values, sampling_rate_hz=rate, cutoff_hz=spec["cutoff_hz"],
                                                             order=spec["order"], max_gap_s=config["filter"]["max_gap_s"],
-                                                            name=f"{source} {col}")
-            report["warnings"].extend(notes)
+                                                            name=source)
+            for note in notes:
+                gap_columns.setdefault(note, []).append(col)
         else:
             out[col] = butterworth_lowpass(values, sampling_rate_hz=rate, cutoff_hz=spec["cutoff_hz"],
                                            order=spec["order"], name=f"{source} {col}")
+    for note, columns in gap_columns.items():   # one line per gap, naming its columns
+        head, _, rest = note.partition(": ")
+        report["warnings"].append(f"{head} {', '.join(columns)}: {rest}")
     return out
 
 
@@ -419,7 +424,11 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
                                  min_strikes=ev["file_min_strikes"], min_span_fraction=ev["file_min_span_fraction"])
                for side in sides):
             return "file"
-    for option in ("force", "controller", "markers"):
+    if has["force"]:
+        return "force"
+    if has["file"] and all(((table["side"] == side) & (table["kind"] == "heel_strike")).sum() >= 2 for side in sides):
+        return "file"   # overground: the file's events are all the events there are
+    for option in ("controller", "markers"):
         if has[option]:
             return option
     raise GaitDataError(f"{name}: no gait events: no C3D events covering the trial for {sides}, no treadmill belt "
@@ -526,7 +535,10 @@ def _side_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.DataFrame,
     offs = events.loc[events["kind"] == "toe_off", "time_s"].to_numpy()
     if strikes.size < 2:
         raise GaitDataError(f"{source}: {strikes.size} heel strike(s) of the {side} foot; a gait cycle needs two "
-                            f"(events from {', '.join(sorted(set(events['source']))) or 'nowhere'}).")
+                            f"(events from {', '.join(sorted(set(events['source']))) or 'nowhere'}). Add the "
+                            f"events, or analyse the other side only (analysed_side in subject.yaml).")
+    if not len(signals):   # a treadmill-only trial: cycles on the GRF's clock
+        signals = grf[["time_s"]]
     time = signals["time_s"].to_numpy()
     arrays = {c: signals[c].to_numpy(dtype=float) for c in cycle_signal_columns(list(signals.columns))}
     state = {c: signals[c].to_numpy() for c in ("ankle_angle_rad", "ankle_velocity_rad_s") if c in signals}
@@ -590,10 +602,10 @@ def _cycle_verdicts(table: pd.DataFrame, side: str, missing: Mapping[str, np.nda
         why = ""
         if gone:
             why = f"missing {', '.join(gone)} inside the cycle (a gap longer than filter.max_gap_s)"
-        elif np.isfinite(stance) and not low <= stance <= high:
-            why = f"stance {stance:.1f} % outside cycles.stance_pct_band [{low:g}, {high:g}] %"
         elif plate[k] and events_from_plates and side in _belted_sides(report):
             why = f"events dated by a plate that is not this foot's alone: {plate[k]}"
+        elif np.isfinite(stance) and not low <= stance <= high:
+            why = f"stance {stance:.1f} % outside cycles.stance_pct_band [{low:g}, {high:g}] %"
         excluded.append(why)
         kinetics.append(plate[k] or (f"missing {', '.join(lost)} inside the cycle" if lost else ""))
     return excluded, kinetics

@@ -390,8 +390,9 @@ def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, g
                 "never changes, and this trial has no force data to find heel strikes with. Expected 0 (unloaded) "
                 "and 1 (loaded): check the sensor's wiring."
             )
-    problems += joint_signal_problems(signals, source=_signal_source(log, c3d), mass_kg=subject.mass_kg,
-                                      config=config, from_log=log is not None)
+    if signals is not None:   # a treadmill-only trial has no joint signals
+        problems += joint_signal_problems(signals, source=_signal_source(log, c3d), mass_kg=subject.mass_kg,
+                                          config=config, from_log=log is not None)
     if grf is not None:
         problems += grf_problems(grf, mass_kg=subject.mass_kg, config=config,
                                  continuous=True if "treadmill" in trial.files else None)
