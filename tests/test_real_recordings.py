@@ -285,3 +285,42 @@ def test_validate_and_the_jobs_agree_on_every_real_folder(run):
                           capture_output=True, text=True)
     assert done.returncode == 0, done.stderr[-3000:]
     assert "error:" not in done.stderr
+
+
+@pytest.mark.parametrize("subject", list(real_folders.VICON))
+def test_c3d_grf_peaks_of_clean_strikes_within_two_percent_of_ezc3d_plate_forces(run, subject):
+    """The plate whose load onset is the cycle's heel strike, ezc3d's force less its unloaded level, 20-Hz Butterworth."""
+    from scipy.signal import butter, sosfiltfilt
+
+    c = _ezc3d(subject)
+    rate = float(c["header"]["analogs"]["frame_rate"])
+    first = int(c["header"]["points"]["first_frame"]) * int(round(rate / c["header"]["points"]["frame_rate"]))
+    plates = []
+    for plate in c["data"]["platform"]:
+        fz = np.asarray(plate["force"][2], dtype=float)
+        fz = fz if np.max(fz) > -np.min(fz) else -fz          # upwards under load
+        unloaded = fz < np.min(fz) + 0.05 * (np.max(fz) - np.min(fz))
+        fz = fz - np.median(fz[unloaded])
+        plates.append(sosfiltfilt(butter(2, CUTOFF_HZ / (rate / 2), output="sos"), fz))
+    time = (first + np.arange(plates[0].size)) / rate
+    cycles = _table(run, "cycles", subject)
+    metrics = _table(run, "metrics", subject).set_index(["side", "metric"])
+    compared = 0
+    for side in ("left", "right"):
+        used = cycles[(cycles["side"] == side) & (cycles["excluded"] == "") & (cycles["kinetics_excluded"] == "")
+                      & ~cycles["outlier"]]
+        if not len(used):
+            continue
+        peaks = {"grf_peak1_N": [], "grf_peak2_N": []}
+        for r in used.itertuples():
+            def onset_gap(f):
+                rising = time[1:][(f[1:] >= 20.0) & (f[:-1] < 20.0)]
+                return float(np.min(np.abs(rising - r.start_s))) if rising.size else np.inf
+            force = min(plates, key=onset_gap)
+            curve = _resampled(time, force, r.start_s, r.end_s)
+            peaks["grf_peak1_N"].append(_peak(curve, 0.0, r.stance_pct / 2, "max"))
+            peaks["grf_peak2_N"].append(_peak(curve, r.stance_pct / 2, r.stance_pct, "max"))
+        for name, values in peaks.items():
+            assert metrics.loc[(side, name), "mean"] == pytest.approx(np.mean(values), rel=0.02), (subject, side, name)
+            compared += 1
+    assert compared >= 2
