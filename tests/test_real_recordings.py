@@ -287,6 +287,12 @@ def test_validate_and_the_jobs_agree_on_every_real_folder(run):
     assert "error:" not in done.stderr
 
 
+def _onset_gap(time, force, heel_strike_s):
+    """How far a plate's nearest load onset (20 N) is from a heel strike, s."""
+    rising = time[1:][(force[1:] >= 20.0) & (force[:-1] < 20.0)]
+    return float(np.min(np.abs(rising - heel_strike_s))) if rising.size else np.inf
+
+
 @pytest.mark.parametrize("subject", list(real_folders.VICON))
 def test_c3d_grf_peaks_of_clean_strikes_within_two_percent_of_ezc3d_plate_forces(run, subject):
     """The plate whose load onset is the cycle's heel strike, ezc3d's force less its unloaded level, 20-Hz Butterworth."""
@@ -313,10 +319,7 @@ def test_c3d_grf_peaks_of_clean_strikes_within_two_percent_of_ezc3d_plate_forces
             continue
         peaks = {"grf_peak1_N": [], "grf_peak2_N": []}
         for r in used.itertuples():
-            def onset_gap(f):
-                rising = time[1:][(f[1:] >= 20.0) & (f[:-1] < 20.0)]
-                return float(np.min(np.abs(rising - r.start_s))) if rising.size else np.inf
-            force = min(plates, key=onset_gap)
+            force = min(plates, key=lambda f, hs=r.start_s: _onset_gap(time, f, hs))
             curve = _resampled(time, force, r.start_s, r.end_s)
             peaks["grf_peak1_N"].append(_peak(curve, 0.0, r.stance_pct / 2, "max"))
             peaks["grf_peak2_N"].append(_peak(curve, r.stance_pct / 2, r.stance_pct, "max"))

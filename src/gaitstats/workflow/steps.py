@@ -887,13 +887,33 @@ def stats_summary_row(report, tables: Mapping[str, pd.DataFrame]) -> pd.DataFram
     return row
 
 
+def subject_level_values(table: pd.DataFrame, *, within: str, metric: str, source: str) -> pd.DataFrame:
+    """One value per subject and condition of a gait study's long metric table (``metric``, ``mean`` rows).
+
+    A subject's sides (both legs of a subject without a device) and repeated trials of one
+    condition are averaged, so the statistics count each subject once.  A wide table (the
+    brace study's) is returned as it is.
+    """
+    if "metric" not in table.columns:
+        return table
+    rows = table[table["metric"] == metric]
+    if rows.empty:
+        raise GaitDataError(f"{source}: no {metric!r} rows; the study's metrics are {sorted(set(table['metric']))}.")
+    return rows.groupby(["subject", within], as_index=False, sort=False)["mean"].mean().rename(columns={"mean": metric})
+
+
 def compute_study_stats(table: pd.DataFrame, study: str, metric: str, config: Mapping):
-    """Shapiro-Wilk, RM-ANOVA and Fisher LSD of one metric of a study (thesis §5.4.2)."""
+    """Shapiro-Wilk, RM-ANOVA and Fisher LSD of one metric of a study (thesis §5.4.2).
+
+    Gait studies: on each subject's mean over its sides and trials per condition
+    (:func:`subject_level_values`).
+    """
     from gaitstats.stats import StatsSettings, analyze_repeated_measures
 
     scfg = config["stats"]
     settings = StatsSettings(alpha=scfg["alpha"], lsd=scfg["lsd"], correction=scfg["correction"])
     within = config["studies"][study]["within"]
+    table = subject_level_values(table, within=within, metric=metric, source=f"results/metrics/{study}.csv")
     return analyze_repeated_measures(table, subject="subject", within=within, dv=metric, settings=settings,
                                      conditions=stats_conditions(config, study),
                                      source=f"results/metrics/{study}.csv")
