@@ -120,10 +120,13 @@ def methods_text(config: Mapping) -> str:
         "The controller log was put on the motion-capture clock with its recorded sync pulse when there was "
         "one, otherwise by matching its heel-strike detections to the load onsets of the belts; the belt whose "
         "onsets matched was taken as the prosthetic side.",
-        f"Gait cycles ran from heel strike to the next heel strike of the prosthetic foot and were resampled "
-        f"to {cyc['n_points']} points (0-100 %) by linear interpolation; a cycle whose duration lay "
-        f"more than {cyc['outlier_max_robust_z']:g} robust standard deviations from the median was "
-        "flagged and not analysed. " + "; ".join(studies) + ".",
+        f"Gait cycles ran from heel strike to the next heel strike of the prosthetic foot (both feet of a "
+        f"subject without a device) and were resampled to {cyc['n_points']} points (0-100 %) by linear "
+        f"interpolation; a cycle whose duration lay more than {cyc['outlier_max_robust_z']:g} robust standard "
+        f"deviations from the median, or whose toe-off fell outside {cyc['stance_pct_band'][0]:g}-"
+        f"{cyc['stance_pct_band'][1]:g} % of the cycle, was flagged and not analysed; kinetics and ground "
+        "reaction forces were used only from cycles whose stance was one clean strike of that foot alone on a "
+        "force plate. " + "; ".join(studies) + ".",
         "The rate of convergence to the limit cycle was estimated from the toe-off states (ankle angle and "
         "angular velocity) of the analysed cycles: the first and second halves were treated as two "
         "trajectories, each axis was "
