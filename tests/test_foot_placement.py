@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -258,3 +260,69 @@ def test_the_statistics_count_a_subject_once_averaging_its_legs():
                                    "peak_dorsiflexion_deg": [12.0, 8.5]}
     with pytest.raises(GaitDataError, match="no 'grf_peak1_N' rows"):
         subject_level_values(table, within="mode", metric="grf_peak1_N", source="t")
+
+
+# --------------------------------------------------------------------------- a treadmill-only trial, validate = job
+def _treadmill_only(tmp_path, belt_sides):
+    import shutil
+
+    import yaml
+
+    from gaitstats.config import load_config
+
+    root = Path(__file__).resolve().parents[1]
+    folder = tmp_path / "raw" / "TM01"
+    (folder / "treadmill").mkdir(parents=True)
+    shutil.copy2(root / "raw" / "AMP01" / "treadmill" / "ampro_p00.csv.gz", folder / "treadmill" / "walk.csv.gz")
+    trial = {"id": "walk", "study": "walk", "conditions": {"mode": "treadmill"},
+             "files": {"treadmill": "treadmill/walk.csv.gz"}}
+    if belt_sides:
+        trial["belt_sides"] = belt_sides
+    manifest = {"format": "gaitstats-raw/1", "id": "TM01", "sex": "F", "height_m": 1.64, "mass_kg": 66.0,
+                "group": "able-bodied", "device_side": None, "trials": [trial]}
+    (folder / "subject.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False))
+    config = load_config(root / "config" / "config.yaml")
+    config["raw_dir"] = str(tmp_path / "raw")
+    config["studies"] = _config()["studies"]
+    return folder, config
+
+
+def _job_error(folder, config):
+    from gaitstats.manifest import load_subject
+    from gaitstats.workflow.jobs import process_subject
+
+    subject = load_subject(folder.parent, folder.name, studies=config["studies"])
+    try:
+        products = list(process_subject(subject, config))
+    except GaitDataError as err:
+        return str(err), None
+    return None, products
+
+
+@pytest.mark.skipif(not (Path(__file__).resolve().parents[1] / "raw" / "AMP01").is_dir(), reason="demo raw/ absent")
+def test_a_treadmill_only_trial_needs_its_belts_declared_and_validate_says_what_the_job_says(tmp_path):
+    from gaitstats.workflow.validation import validate_subject
+
+    folder, config = _treadmill_only(tmp_path, None)
+    problems, _ = validate_subject(folder, config=config)
+    error, _ = _job_error(folder, config)
+    assert error is not None and "cannot tell which foot walks on which belt" in error
+    assert "belt_sides: {belt1: left, belt2: right}" in error
+    assert problems == error.splitlines()
+
+
+@pytest.mark.skipif(not (Path(__file__).resolve().parents[1] / "raw" / "AMP01").is_dir(), reason="demo raw/ absent")
+def test_a_treadmill_only_trial_with_declared_belts_gives_both_feet_cycles_and_grf_metrics(tmp_path):
+    from gaitstats.workflow.validation import validate_subject
+
+    folder, config = _treadmill_only(tmp_path, {"belt1": "right", "belt2": "left"})
+    problems, _ = validate_subject(folder, config=config)
+    error, products = _job_error(folder, config)
+    assert problems == [] and error is None
+    ((_, out),) = products
+    assert out["ingest_report"]["belt_sides_from"] == "subject.yaml"
+    assert set(out["cycle_table"]["side"]) == {"left", "right"}
+    metrics = out["metrics"]
+    assert {"grf_peak1_N", "grf_peak2_N", "stance_pct"} <= set(metrics["metric"])
+    assert not metrics["metric"].str.contains("ankle").any()    # no joint signals in a force export
+    assert set(out["events"]["source"]) == {"grf"}
