@@ -326,3 +326,16 @@ def test_a_treadmill_only_trial_with_declared_belts_gives_both_feet_cycles_and_g
     assert {"grf_peak1_N", "grf_peak2_N", "stance_pct"} <= set(metrics["metric"])
     assert not metrics["metric"].str.contains("ankle").any()    # no joint signals in a force export
     assert set(out["events"]["source"]) == {"grf"}
+
+
+def test_a_centre_of_pressure_away_from_the_foot_makes_the_strike_unclean():
+    analog = np.arange(0.0, 4.0, 0.001)
+    under_left = np.column_stack([np.full(analog.size, 0.1), np.full(analog.size, 0.1), np.zeros(analog.size)])
+    args = dict(plate_corners_m=[BELT1, BELT2], vertical_axis=2, point_time_s=TIME, markers=_feet(), stances=STANCES,
+                analog_time_s=analog)
+    good = fp.clean_plate_strikes(CONTACTS, plate_cop_m=[under_left, under_left - [0.2, 0, 0]], **args)
+    assert good["clean"].all()
+    far = fp.clean_plate_strikes(CONTACTS, plate_cop_m=[under_left + [0.0, 0.5, 0.0], under_left - [0.2, 0, 0]],
+                                 **args)
+    assert list(far["clean"]) == [False, False, True, True]
+    assert "centre of pressure is 0.40 m from the left foot's heel-toe line" in far["reason"].iloc[0]

@@ -203,6 +203,8 @@ properties:
                       description: "A sole marker (heel, toe, metatarsal heads) this close to a plate's outline counts as the foot touching the plate, m."}
       match_tolerance_s: {type: number, exclusiveMinimum: 0, default: 0.1,
                           description: "Largest difference between a plate contact's start or end and the foot's heel strike or toe-off, s."}
+      cop_max_distance_m: {type: number, exclusiveMinimum: 0, default: 0.1,
+                           description: "A clean strike's centre of pressure lies within this of the foot's heel-toe marker line (median over the contact), m."}
       min_belt_contacts: {type: integer, minimum: 2, default: 3,
                           description: "A plate with at least this many contacts, all of one foot, is that foot's treadmill belt."}
   events:

@@ -40,6 +40,7 @@ __all__ = [
     "STRIKE_COLUMNS",
     "belt_sides_from_strikes",
     "clean_plate_strikes",
+    "cop_foot_distance_m",
     "cycle_plate_reasons",
     "foot_marker_points",
     "foot_plate_distance_m",
@@ -290,10 +291,40 @@ def _contact_verdict(plate_index: int, start: float, end: float, stances: pd.Dat
     return side, True, ""
 
 
+def _segment_distance_m(points: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each point from the segment a-b (row-wise), m."""
+    ab = b - a
+    t = np.clip(np.einsum("ij,ij->i", points - a, ab) / np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12), 0, 1)
+    return np.linalg.norm(points - (a + t[:, None] * ab), axis=1)
+
+
+def cop_foot_distance_m(cop_m: np.ndarray, analog_time_s, point_time_s, markers: Mapping[str, np.ndarray],
+                        side: str, start_s: float, end_s: float, vertical_axis: int) -> float:
+    """Median horizontal distance of a plate's centre of pressure from the foot's heel-toe line, m.
+
+    Sampled at 10 instants over the middle 80 % of the contact; NaN when the heel or toe
+    marker, or the centre of pressure, is missing there.
+    """
+    by_tail = {_label_tail(k): np.asarray(v, dtype=float) for k, v in markers.items()}
+    letter = _LETTER[side]
+    if letter + "HEE" not in by_tail or letter + "TOE" not in by_tail:
+        return float("nan")
+    horizontal = [axis for axis in range(3) if axis != vertical_axis]
+    instants = start_s + (end_s - start_s) * np.linspace(0.1, 0.9, 10)
+    cop = np.column_stack([np.interp(instants, analog_time_s, np.asarray(cop_m, dtype=float)[:, k])
+                           for k in horizontal])
+    heel = np.column_stack([np.interp(instants, point_time_s, by_tail[letter + "HEE"][:, k]) for k in horizontal])
+    toe = np.column_stack([np.interp(instants, point_time_s, by_tail[letter + "TOE"][:, k]) for k in horizontal])
+    distance = _segment_distance_m(cop, heel, toe)
+    distance = distance[np.isfinite(distance)]
+    return float(np.median(distance)) if distance.size else float("nan")
+
+
 def clean_plate_strikes(contacts: Sequence[Sequence[tuple[float, float]]], *, plate_corners_m: Sequence[np.ndarray],
                         vertical_axis: int, point_time_s, markers: Mapping[str, np.ndarray],
                         stances: pd.DataFrame, margin_m: float = 0.01,
-                        match_tolerance_s: float = 0.1) -> pd.DataFrame:
+                        match_tolerance_s: float = 0.1, plate_cop_m: Sequence[np.ndarray] | None = None,
+                        analog_time_s=None, cop_max_distance_m: float = 0.1) -> pd.DataFrame:
     """Assign each plate contact to a foot and say whether it is one clean strike.
 
     Parameters
@@ -317,6 +348,11 @@ def clean_plate_strikes(contacts: Sequence[Sequence[tuple[float, float]]], *, pl
         foot's outline.
     match_tolerance_s : float, optional
         Largest difference between a contact's start / end and the stance's, s.
+    plate_cop_m : sequence of ndarray, shape (m, 3), optional
+        Each plate's centre of pressure (lab frame, m; NaN when unloaded) at ``analog_time_s``.
+        With it, a contact is clean only if the centre of pressure lies under the foot: within
+        ``cop_max_distance_m`` of its heel-toe marker line (:func:`cop_foot_distance_m`).  This
+        catches plate corners or calibrations that do not fit the markers.
 
     Returns
     -------
@@ -348,6 +384,13 @@ def clean_plate_strikes(contacts: Sequence[Sequence[tuple[float, float]]], *, pl
         for start, end in intervals:
             side, clean, reason = _contact_verdict(p, float(start), float(end), stances, touches,
                                                    match_tolerance_s, len(plate_corners_m))
+            if clean and plate_cop_m is not None:
+                gap = cop_foot_distance_m(plate_cop_m[p], analog_time_s, time, markers, side, float(start),
+                                          float(end), vertical_axis)
+                if np.isfinite(gap) and gap > cop_max_distance_m:
+                    clean, reason = False, (f"plate {p + 1}: its centre of pressure is {gap:.2f} m from the {side} "
+                                            f"foot's heel-toe line (at most {cop_max_distance_m:g} m expected); "
+                                            "check FORCE_PLATFORM:CORNERS / ORIGIN")
             rows.append((f"belt{p + 1}", float(start), float(end), side, clean, reason))
     return pd.DataFrame(rows, columns=list(STRIKE_COLUMNS))
 

@@ -202,8 +202,9 @@ reference-angle sets, continuous vs discrete control, sloped walking, knee brace
   heel-off move with the slope.
 * Treadmill CSV and C3D force plates (1000 Hz): one foot per belt (belt 1 = left foot,
   belt 2 = right foot), heel strike where the belt load starts, toe-off where the vertical
-  force falls below 10 % of body weight, 0.2 % belt cross-talk, a constant unloaded
-  offset of a few newtons per channel and white noise.
+  force falls below 10 % of body weight, the centre of pressure starting under the heel
+  marker and rolling 0.18 m forward on the foot, 0.2 % belt cross-talk, a constant
+  unloaded offset of a few newtons per channel and white noise.
 * The controller log runs on its own clock: `time_offset_s` is left `null` in the
   manifests so the pipeline has to find it; some C3D trials record a sync pulse
   (`measurements.sync_channel`: 5 V for 50 ms at each controller heel-strike detection).

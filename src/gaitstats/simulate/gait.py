@@ -81,8 +81,7 @@ _STANCE_SHAPE_END = 0.99  # fraction of the template's foot off the contact ends
 _STANCE_TAPER = 0.07
 _STANCE_RISE = 0.025
 _LATERAL_FORCE_BW = 0.04  # peak medio-lateral force, body weights
-_COP_START_M = 0.20  # CoP at heel strike, m ahead of the belt centre ...
-_COP_TRAVEL_M = 0.18  # ... moving this far forward on the foot during stance (the belt carries it back)
+_COP_TRAVEL_M = 0.18  # CoP moves this far forward on the foot during stance (the belt carries it back)
 
 # Body and timing (assumptions of the simulator, not thesis results).
 _LEG_LENGTH_PER_HEIGHT = 0.53  # leg (hip height) / body height, for the dimensionless speed and the markers
@@ -969,8 +968,14 @@ def _controller_state(spec, phase):
     return published.level_set_state("A", phase)   # continuous / discrete: set-A state bounds (3.3.3)
 
 
-def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m):
-    """Force (n, 3) in the treadmill frame and CoP (n, 2) of one foot, noise free."""
+def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m, heel_ahead_m):
+    """Force (n, 3) in the treadmill frame and CoP (n, 2) of one foot, noise free.
+
+    The CoP starts under the heel marker at heel strike, is carried back with the belt and
+    rolls ``_COP_TRAVEL_M`` forward on the foot during stance (as on real Nexus files, where it
+    stays within a few cm of the heel-toe marker line).
+    """
+    marker_time, heel_x = heel_ahead_m
     force = np.zeros((len(t), 3))
     cop = np.zeros((len(t), 2))
     for strike, _, contact, scale in events:
@@ -981,7 +986,8 @@ def _foot_forces(events, t, bw, u, vert, ant, speed, lateral_m):
         force[in_contact, 2] = scale * np.interp(stance, u, vert) * bw
         force[in_contact, 0] = scale * np.interp(stance, u, ant) * bw
         force[in_contact, 1] = -np.sign(lateral_m) * _LATERAL_FORCE_BW * bw * np.sin(np.pi * stance)
-        cop[in_contact, 0] = _COP_START_M - speed * (t[in_contact] - strike) + _COP_TRAVEL_M * stance
+        start = float(np.interp(strike, marker_time, heel_x))
+        cop[in_contact, 0] = start - speed * (t[in_contact] - strike) + _COP_TRAVEL_M * stance
         cop[in_contact, 1] = lateral_m
     return force, cop
 
@@ -1035,8 +1041,11 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
     time_analog = data_start + np.arange(n_frames * ratio) / ANALOG_RATE_HZ
     time_point = data_start + np.arange(n_frames) / POINT_RATE_HZ
     stance_shape = _capture_stance_shape(spec)
+    markers = _markers(spec, time_point, joints.ankle, joints.knee, joints.hip, joints.other, side_p)
+    heel_ahead_m = {side: (time_point, -markers[f"{side[0].upper()}HEE"][:, 1] / _MM_PER_M)
+                    for side in ("left", "right")}   # the lab walks towards -y
     belts = _belt_recordings(spec, rng, feet, time_analog, side_p=side_p, body_weight=body_weight,
-                             stance_shape=stance_shape)
+                             stance_shape=stance_shape, heel_ahead_m=heel_ahead_m)
     treadmill = _treadmill_table(belts, time_analog - data_start) if "treadmill" in spec.files else None
     c3d = None
     if "c3d" in spec.files:
@@ -1050,7 +1059,7 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
                                                         feet["prosthetic"], side_p, mass, body_weight, u, vert)
         c3d = {
             "first_frame": timing.first_frame, "n_frames": n_frames,
-            "markers_mm": _markers(spec, time_point, joints.ankle, joints.knee, joints.hip, joints.other, side_p),
+            "markers_mm": markers,
             "model_outputs": model, "plate_channels": [_plate_channels(belts[belt], belt) for belt in (1, 2)],
             "extra_analogs": extra, "events": _c3d_events(feet, side_p, data_start=data_start, n_frames=n_frames),
             "body_mass_kg": mass if model is not None else None, "truth": model_truth,
@@ -1070,7 +1079,7 @@ def _capture_stance_shape(spec: TrialSpec) -> tuple:
     return _stance_force_shape(curves["grf_vertical_BW"], curves["grf_anterior_BW"], pct, curves["foot_off"])
 
 
-def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stance_shape) -> dict:
+def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stance_shape, heel_ahead_m) -> dict:
     """Load each belt with its foot and record it with cross-talk, a constant offset and white noise.
 
     Parameters
@@ -1089,6 +1098,9 @@ def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stanc
         N.
     stance_shape : tuple of ndarray
         (u, vertical BW, anterior BW) of :func:`_stance_force_shape`.
+    heel_ahead_m : dict of str to (ndarray, ndarray)
+        Per side, point times and the heel marker's position along the belt, m: the CoP
+        starts under the heel at each heel strike.
 
     Returns
     -------
@@ -1100,7 +1112,7 @@ def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stanc
     true_load = {}
     for foot, side in (("prosthetic", side_p), ("other", side_o)):
         force, cop = _foot_forces(feet[foot], time_analog, body_weight, u, vert, ant, spec.speed_m_s,
-                                  _FOOT_LATERAL_M[side])
+                                  _FOOT_LATERAL_M[side], heel_ahead_m[side])
         true_load[_BELT_OF_SIDE[side]] = (force, cop)
     n_analog = len(time_analog)
     recorded = {}

@@ -168,7 +168,9 @@ def plate_strikes(c3d, grf, *, body_weight_N: float, file_events: pd.DataFrame, 
     return clean_plate_strikes(contacts, plate_corners_m=[plate.corners_m for plate in c3d.force_plates],
                                vertical_axis=c3d.vertical_axis, point_time_s=c3d.point_time_s, markers=c3d.markers,
                                stances=stances_from_events(events), margin_m=p["foot_margin_m"],
-                               match_tolerance_s=p["match_tolerance_s"])
+                               match_tolerance_s=p["match_tolerance_s"],
+                               plate_cop_m=[plate.cop_m for plate in c3d.force_plates], analog_time_s=c3d.analog_time_s,
+                               cop_max_distance_m=p["cop_max_distance_m"])
 
 
 def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str) -> dict:
