@@ -11,7 +11,6 @@ import numbers
 import warnings
 
 import numpy as np
-from scipy import interpolate, signal
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io._table import nan_runs
@@ -126,6 +125,8 @@ def butterworth_lowpass(x, *, sampling_rate_hz: float, cutoff_hz: float, order: 
             "filter.<signal>.cutoff_hz in config/config.yaml."
         )
     x = np.asarray(x, dtype=float)
+    from scipy import signal   # here, not at import: study jobs use filter_kind only (~0.3 s)
+
     sos = signal.butter(order, cutoff_hz, fs=sampling_rate_hz, output="sos")
     padlen = sosfiltfilt_padlen(sos)
     if x.shape[0] <= padlen:
@@ -210,7 +211,9 @@ def fill_short_gaps(x, *, sampling_rate_hz: float, max_gap_s: float, method: str
         if method == "linear":
             column[gaps] = np.interp(gaps, valid, column[valid])
         else:
-            column[gaps] = interpolate.CubicSpline(valid, column[valid])(gaps)
+            from scipy.interpolate import CubicSpline
+
+            column[gaps] = CubicSpline(valid, column[valid])(gaps)
         filled.extend(f"{where} samples {a}-{a + m - 1} ({m / sampling_rate_hz:.4g} s)"
                       for a, m in runs)
     if filled:
