@@ -27,7 +27,6 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError
-from gaitstats.signals.filtering import butterworth_lowpass
 
 __all__ = [
     "BASELINE_BRACE",
@@ -94,6 +93,10 @@ def lowpass_strap_force(force_N, *, sampling_rate_hz, cutoff_hz=10.0, order=2, s
     The filter is the project's one zero-lag Butterworth,
     :func:`gaitstats.signals.filtering.butterworth_lowpass`: gain 0.5 at ``cutoff_hz``.
     """
+    # here, not at the top: scipy.signal costs ~0.7 s to import, and a study's job
+    # (brace_metrics_table) never filters
+    from gaitstats.signals.filtering import butterworth_lowpass
+
     x = np.asarray(force_N, dtype=float)
     if x.ndim != 1:
         raise GaitDataError(f"{source}: expected a 1-D force signal; found shape {x.shape}.")
