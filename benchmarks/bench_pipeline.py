@@ -556,6 +556,7 @@ def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) 
     source, new_id = brace[0], "BR99"
     add_subject(raw, source, new_id)
     run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+    # a study's figures are drawn in its job (analyse_brace); render_brace_figures is the job of older trees
     allowed = {f"process_{new_id}", "analyse_brace", "render_brace_figures", "evaluate_findings", "write_provenance",
                "all"}
     ran = [job["rule"] for job in run["log"]]

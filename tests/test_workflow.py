@@ -57,14 +57,14 @@ def test_lint_is_clean_but_for_the_conda_notice(tmp_path):
     assert problems == [], text
 
 
-def test_dry_run_lists_one_job_per_subject_per_study_and_per_figure(tmp_path):
+def test_dry_run_lists_one_job_per_subject_and_per_study(tmp_path):
     work = _copy_workflow(tmp_path / "wf", TINY)
     out = _snakemake(work, "-n", "--quiet", "rules").stdout
     jobs = {line.split()[0]: int(line.split()[1]) for line in out.splitlines()
             if len(line.split()) == 2 and line.split()[1].isdigit()}
     subjects = {f"process_{s}": 1 for s in ("AMP01", "BR01", "BR02")}
-    studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}
-    figures = {f"render_{s}_figures": 1 for s in ("brace", "continuous_vs_discrete", "coefficient")}
+    studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}   # tables, statistics, figures
+    figures = {"render_coefficient_figures": 1}                                  # no study data
     total = jobs.pop("total")
     assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1,
                     "derive_impedance": 1, "all": 1}
@@ -167,8 +167,7 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
             if len(line.split()) == 2 and line.split()[1].isdigit()}
     jobs.pop("total")
     assert jobs == {"process_BR03": 1,                              # the new subject's one job
-                    "analyse_brace": 1,                             # its study's tables and statistics
-                    "render_brace_figures": 1,                      # the study's figure
+                    "analyse_brace": 1,                             # its study's tables, statistics, figure
                     "write_provenance": 1,                          # the raw inputs changed
                     "evaluate_findings": 1,                         # the study's tables changed
                     "all": 1}

@@ -111,11 +111,6 @@ def subject_priority(subject_id):
     return 1 + size // 1_000_000
 
 
-def figure_set_priority(name):
-    """Study figures as soon as possible; the coefficient figures last."""
-    return 0 if name == catalog.COEFFICIENTS else PRIORITY_STUDY
-
-
 def trials_of(study=None, kind=None):
     """(subject, trial) pairs of a study (all studies when None), in subject then manifest order."""
     out = []
@@ -179,17 +174,65 @@ def study_output_files(study):
 FIGURE_SETS = catalog.figure_sets(STUDIES)
 
 
-def figure_set_inputs(name):
-    """The tables the figures of one job are drawn from."""
-    return sorted(
-        {p for spec in FIGURE_SETS[name] for p in catalog.figure_inputs(spec).values()}
+def study_files_of(study):
+    """Every file a study's tables and statistics fill (gaitstats.workflow.jobs.study_outputs)."""
+    return list(
+        jobs.study_outputs(
+            study, config, [_trial_object(p) for p in trials_of(study)]
+        ).values()
     )
 
 
-def figure_set_outputs(name):
-    """PDF, PNG (in the report, with its caption) and data CSV of each figure of one job."""
+def _drawn_in_study_job(spec):
+    """A study's figure is drawn in the study's job when that job writes every table it reads."""
+    made = set(study_files_of(spec.study))
+    return set(catalog.figure_inputs(spec).values()) <= made
+
+
+def study_figures(study):
+    """Names of the figures drawn in a study's job, from the tables that job writes."""
+    return [
+        spec.name
+        for spec in FIGURE_SETS.get(study, [])
+        if study in STUDIES and _drawn_in_study_job(spec)
+    ]
+
+
+#: The figures drawn by a job of their own, by set: the coefficient figures (no study data),
+#: and a study's figure whose tables its study does not write under this config (e.g. the
+#: phase portrait with lyapunov: false), which then fails for a missing input, as it did
+#: when every figure had its own job.
+OWN_FIGURE_JOBS = {
+    name: [
+        spec for spec in specs if name not in STUDIES or not _drawn_in_study_job(spec)
+    ]
+    for name, specs in FIGURE_SETS.items()
+}
+OWN_FIGURE_JOBS = {name: specs for name, specs in OWN_FIGURE_JOBS.items() if specs}
+
+
+def _study_figure_outputs(study):
+    """PDF, PNG and data CSV of the figures drawn in a study's job."""
+    return figure_outputs(
+        [s for s in FIGURE_SETS.get(study, []) if s.name in study_figures(study)]
+    )
+
+
+def figure_set_inputs(name):
+    """The tables the figures of one figure job are drawn from."""
+    return sorted(
+        {
+            p
+            for spec in OWN_FIGURE_JOBS[name]
+            for p in catalog.figure_inputs(spec).values()
+        }
+    )
+
+
+def figure_outputs(specs):
+    """PDF, PNG (in the report, with its caption) and data CSV of each figure of ``specs``."""
     files = []
-    for spec in FIGURE_SETS[name]:
+    for spec in specs:
         paths = catalog.figure_files(spec)
         png = _report(
             paths["png"],
@@ -217,14 +260,8 @@ def impedance_files():
 
 
 def study_files():
-    """Every file the study jobs write."""
-    return [
-        path
-        for study in STUDIES
-        for path in jobs.study_outputs(
-            study, config, [_trial_object(p) for p in trials_of(study)]
-        ).values()
-    ]
+    """Every table the study jobs write (their figures are in figure_files)."""
+    return [path for study in STUDIES for path in study_files_of(study)]
 
 
 def step_files():

@@ -1,9 +1,11 @@
-# The thesis figures, one job per study (and one for the figures drawn from the published
-# coefficients); each figure still has its own module, PDF, 200-dpi PNG (in the report) and
-# data CSV. gaitstats.figures.catalog lists them; docs/figures.md maps them to the thesis numbers.
+# The thesis figures drawn from the published coefficients alone, in one job; a study's
+# figures are drawn in the study's job (workflow/rules/studies.smk), unless that job does not
+# write a table the figure reads (common.smk, OWN_FIGURE_JOBS). Each figure still has its
+# own module, PDF, 200-dpi PNG (in the report) and data CSV. gaitstats.figures.catalog lists
+# them; docs/figures.md maps them to the thesis numbers.
 
 
-for _set in FIGURE_SETS:
+for _set in OWN_FIGURE_JOBS:
 
     rule:
         name:
@@ -11,14 +13,15 @@ for _set in FIGURE_SETS:
         input:
             figure_set_inputs(_set),
         output:
-            figure_set_outputs(_set),
+            figure_outputs(OWN_FIGURE_JOBS[_set]),
         log:
             f"results/logs/render_figures/{_set}.log",
         benchmark:
             f"results/benchmarks/render_figures/{_set}.tsv"
-        priority: figure_set_priority(_set)
+        # the coefficient figures need no data: last, filling a free core
+        priority: 0 if _set == catalog.COEFFICIENTS else PRIORITY_STUDY
         params:
-            figures=[spec.name for spec in FIGURE_SETS[_set]],
+            figures=[spec.name for spec in OWN_FIGURE_JOBS[_set]],
             software=SOFTWARE,
         script:
             "../scripts/render_figures.py"

@@ -1,4 +1,4 @@
-"""A study's tables and statistics from its trials' files (gaitstats.workflow.jobs.analyse_study)."""
+"""A study's tables and statistics from its trials' files, then its figures (gaitstats.workflow.jobs)."""
 
 from gaitstats.workflow import jobs
 from gaitstats.workflow.products import write_product
@@ -11,4 +11,9 @@ with job_log(snakemake.log[0]):
     outputs = jobs.study_outputs(study, config, [t for _, t, _ in trials])
     for name, path in outputs.items():
         write_product(products[name], path)
-    jobs.check_declared(list(outputs.values()), snakemake.output, job=f"analyse_{study}")
+    written = list(outputs.values())
+    if snakemake.params.figures:
+        from gaitstats.workflow.figures import render_figures
+
+        written += render_figures(snakemake.params.figures)
+    jobs.check_declared(written, snakemake.output, job=f"analyse_{study}")

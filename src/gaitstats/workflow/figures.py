@@ -1,6 +1,8 @@
-"""Render one figure module to PDF, PNG and the CSV of the data behind it.
+"""Render figure modules to PDF, PNG and the CSV of the data behind each.
 
-Used by ``workflow/scripts/render_figures.py``; kept here so the script holds no logic.
+Used by ``workflow/scripts/analyse_study.py`` (a study's figures, drawn in the study's job
+from the tables it has just written) and ``workflow/scripts/render_figures.py`` (the
+figures drawn from the published coefficients); kept here so the scripts hold no logic.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import pandas as pd
 from gaitstats.figures._style import save_figure
 from gaitstats.workflow.products import write_table
 
-__all__ = ["render_figure"]
+__all__ = ["render_figure", "render_figures"]
 
 
 def render_figure(module: str, inputs: Mapping[str, str | Path], *, pdf_path: Path, png_path: Path,
@@ -39,3 +41,27 @@ def render_figure(module: str, inputs: Mapping[str, str | Path], *, pdf_path: Pa
     fig = mod.build(data)
     save_figure(fig, Path(pdf_path), Path(png_path))
     write_table(data, Path(data_path))
+
+
+def render_figures(names) -> list[str]:
+    """Draw the figures of :data:`gaitstats.figures.catalog.FIGURES` named ``names``, in that order.
+
+    Each figure reads its tables from the files :func:`~gaitstats.figures.catalog.figure_inputs`
+    names (so a figure drawn in its study's job is drawn from exactly the bytes a separate
+    job would read) and writes the three files of :func:`~gaitstats.figures.catalog.figure_files`.
+
+    Returns
+    -------
+    list of str
+        The files written, PDF, PNG and CSV of each figure.
+    """
+    from gaitstats.figures import catalog
+
+    specs = {spec.name: spec for spec in catalog.FIGURES}
+    written = []
+    for name in names:
+        spec, files = specs[name], catalog.figure_files(specs[name])
+        render_figure(spec.module, catalog.figure_inputs(spec), pdf_path=files["pdf"], png_path=files["png"],
+                      data_path=files["data"])
+        written += [files["pdf"], files["png"], files["data"]]
+    return written

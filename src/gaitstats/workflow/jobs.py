@@ -3,21 +3,35 @@
 The steps of :mod:`gaitstats.workflow.steps` (read a trial onto one clock, filter it, find its
 events, normalise its cycles, compute its metrics and Lyapunov exponent) are small: on the
 demo data a step's own work is 0.01-0.3 s, while a Python process started by Snakemake
-for it costs 1-1.5 s (interpreter, Snakemake's preamble, numpy/pandas/scipy imports).  So
-the workflow runs
+for it costs 0.5 s before it does anything (interpreter 0.01 s, Snakemake's preamble 0.1 s,
+pandas 0.35-0.4 s) plus what its science imports (``scipy.signal`` ~0.7 s for the filters,
+``scipy.stats`` ~0.6 s for the statistics, matplotlib ~0.45 s for the figures), and Snakemake's
+own bookkeeping of ~0.1 s per job.  So the workflow runs
 
 * one job per **subject** (``process_<subject>``): every step of every trial of that
   subject, writing every intermediate table of every step;
 * one job per **study** (``analyse_<study>``): the study's metric table, mean curves,
-  Lyapunov table and the statistics of each tested metric;
-* one job per study for its **figures** (``render_<study>_figures``, see
-  :mod:`gaitstats.figures.catalog`), one for the coefficient figures, and one for the
-  methods text and the provenance records.
+  Lyapunov table and the statistics of each tested metric, and then the study's thesis
+  figures, drawn from the table files the job has just written (see
+  :mod:`gaitstats.figures.catalog`; each figure keeps its PDF, PNG and data CSV);
+* one job for the figures drawn from the published coefficients alone
+  (``render_coefficient_figures``), one that checks the thesis findings, one for the methods
+  text and the provenance records, and, with an impedance reference, one for the impedance fits.
 
-Adding a subject folder therefore adds one job, and re-runs only its study's jobs and
-figures (benchmarks/README.md has the timings).  This module names the files; the thin
-scripts in ``workflow/scripts/`` write them; the rules in ``workflow/rules/`` declare them
-with the same functions, so the two cannot drift apart.
+Why the figures are in the study's job: every input of a study's figures is an output of that
+study's job, so a separate figure job re-ran whenever the study's job did and never alone; it
+only added a process (0.5 s), a matplotlib import it had to pay anyway, a re-read of the tables
+and one more link to the chain that adding a subject runs one job after the other (subject,
+study, figures, provenance).  The cost: a figure that fails now fails its study's job, and
+``snakemake results/figures/<figure>.pdf`` also rebuilds the study's tables (it needed them before
+too).  The subject jobs are kept one per subject: putting several subjects in one job would pay
+the imports once, but adding a subject would then re-run the other subjects' work.
+
+Adding a subject folder therefore adds one job, and re-runs only its study's job (tables,
+statistics, figures), the findings and the provenance records (benchmarks/README.md has the
+timings).  This module names the files; the thin scripts in ``workflow/scripts/`` write them;
+the rules in ``workflow/rules/`` declare them with the same functions, so the two cannot drift
+apart.
 """
 
 from __future__ import annotations
