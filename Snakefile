@@ -17,7 +17,6 @@ include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/impedance.smk"
 include: "workflow/rules/report.smk"
-include: "workflow/rules/findings.smk"
 
 
 rule all:

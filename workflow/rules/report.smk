@@ -1,4 +1,9 @@
-# The methods text and the provenance records of a run, shown in `snakemake --report`.
+# The methods text and the provenance records of a run, and the dissertation's findings
+# (gaitstats/data/thesis_findings.yaml) checked on this run's result tables
+# (results/report/thesis-findings.csv), all shown in `snakemake --report`. One job: both read
+# every result of the run, and a job of its own for the findings cost a process (0.5 s) and its
+# imports for 0.1 s of work (benchmarks/README.md).
+from gaitstats import findings as _findings
 
 
 rule write_provenance:
@@ -22,6 +27,11 @@ rule write_provenance:
             caption="../report/excluded.rst",
             category="Methods",
         ),
+        findings=report(
+            "results/report/thesis-findings.csv",
+            caption="../report/thesis_findings.rst",
+            category="Thesis findings",
+        ),
     log:
         "results/logs/write_provenance/provenance.log",
     benchmark:
@@ -31,5 +41,6 @@ rule write_provenance:
         config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
         excluded=excluded_trials(),
+        findings_sha256=_findings.findings_sha256(),
     script:
         "../scripts/write_provenance.py"
