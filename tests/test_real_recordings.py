@@ -185,6 +185,8 @@ def test_peaks_equal_those_of_the_files_nexus_outputs_within_one_percent(run, su
             ours = metrics.loc[(side, name)]
             assert int(ours["n_cycles"]) == len(values), (subject, side, name)
             assert ours["mean"] == pytest.approx(np.mean(values), rel=0.01), (subject, side, name)
+            if len(values) > 1:   # the cycles' spread too: each cycle's peak, not only their mean
+                assert ours["sd"] == pytest.approx(np.std(values, ddof=1), abs=0.01 * abs(np.mean(values)))
             checked += 1
     assert checked >= 3
 
