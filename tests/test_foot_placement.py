@@ -339,3 +339,18 @@ def test_a_centre_of_pressure_away_from_the_foot_makes_the_strike_unclean():
                                  **args)
     assert list(far["clean"]) == [False, False, True, True]
     assert "centre of pressure is 0.40 m from the left foot's heel-toe line" in far["reason"].iloc[0]
+
+
+def test_a_device_trial_whose_belt_cannot_be_found_is_refused_naming_the_file_and_the_fixes():
+    from gaitstats.manifest import Subject, Trial
+    from gaitstats.workflow.steps import _check_device_belt
+
+    trial = Trial(subject="S1", id="walk", study="walk", conditions={}, files={"c3d": Path("raw/S1/c3d/walk.c3d")})
+    subject = Subject(id="S1", folder=Path("raw/S1"), sex="X", height_m=1.7, mass_kg=70.0, group="other",
+                      device_side="right", age_years=None, knee_width_m=None, simulated=False, notes="",
+                      trials=(trial,))
+    strikes = {"belt1": np.array([1.0, 2.0]), "belt2": np.array([1.5, 2.5])}
+    with pytest.raises(GaitDataError, match=r"raw/S1/c3d/walk.c3d: cannot tell which force plate carries the right "
+                                            r"\(device\) foot: .* or declare belt_sides"):
+        _check_device_belt(subject, trial, None, {}, strikes)
+    _check_device_belt(subject, trial, None, {}, {"belt1": np.array([1.0])})   # one overground plate: no belt needed

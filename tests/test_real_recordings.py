@@ -149,7 +149,7 @@ def test_cycle_counts_per_side_are_what_the_files_events_imply(run, subject):
         assert (cycles["side"] == side).sum() == expected, (subject, side)
 
 
-def _independent_peaks(c, side: str, start: float, end: float, toe_off: float, body_mass: float):
+def _independent_peaks(c, side: str, start: float, end: float, toe_off: float):
     """Peak dorsiflexion (deg), ankle moment (N·m/kg) and power (W/kg) of one cycle from the Nexus outputs."""
     time, letter = _point_time(c), side[0].upper()
     stance = 100.0 * (toe_off - start) / (end - start)
@@ -174,7 +174,7 @@ def test_peaks_equal_those_of_the_files_nexus_outputs_within_one_percent(run, su
     checked = 0
     for side in ("left", "right"):
         used = cycles[(cycles["side"] == side) & (cycles["excluded"] == "") & ~cycles["outlier"]]
-        per_cycle = [(_independent_peaks(c, side, r.start_s, r.end_s, r.toe_off_s, None), r.kinetics_excluded == "")
+        per_cycle = [(_independent_peaks(c, side, r.start_s, r.end_s, r.toe_off_s), r.kinetics_excluded == "")
                      for r in used.itertuples()]
         for name in ("peak_dorsiflexion_deg", "peak_ankle_moment_Nm_per_kg", "peak_ankle_power_W_per_kg"):
             kinetic = name != "peak_dorsiflexion_deg"

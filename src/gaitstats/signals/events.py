@@ -55,7 +55,10 @@ __all__ = [
     "estimate_body_weight_N",
     "identify_prosthetic_belt",
     "phase_reset_times_s",
+    "belt_contacts_s",
+    "belt_event_tables",
     "belt_heel_strikes_s",
+    "stance_intervals",
     "file_events_cover",
     "file_gait_events",
     "STANDARD_GRAVITY_M_S2",
@@ -267,8 +270,8 @@ def estimate_body_weight_N(time_s, vertical_forces_N) -> float:
     return float(np.mean(total))
 
 
-def belt_heel_strikes_s(grf, *, body_weight_N: float, cutoff_hz: float, order: int, **options) -> dict:
-    """Heel strikes detected on every belt (or plate) of a GRF recording.
+def belt_event_tables(grf, *, body_weight_N: float, cutoff_hz: float, order: int, **options) -> dict:
+    """Heel strikes and toe-offs detected on every belt (or plate) of a GRF recording.
 
     Each belt's vertical force is low-pass filtered with a zero-lag Butterworth
     (config ``filter.grf``) and passed to :func:`belt_events`.
@@ -286,18 +289,53 @@ def belt_heel_strikes_s(grf, *, body_weight_N: float, cutoff_hz: float, order: i
 
     Returns
     -------
-    dict of str to numpy.ndarray
-        Heel-strike times of each belt, s, on the GRF clock.
+    dict of str to DataFrame
+        Each belt's event table (:func:`belt_events`), on the GRF clock.
     """
     from gaitstats.signals.filtering import butterworth_lowpass
 
-    strikes = {}
+    tables = {}
     for belt in grf.belts:
         fz_N = butterworth_lowpass(belt.vertical_N, sampling_rate_hz=grf.rate_hz_measured,
                                    cutoff_hz=cutoff_hz, order=order)
-        table = belt_events(grf.time_s, fz_N, body_weight_N=body_weight_N, belt=belt.name, **options)
-        strikes[belt.name] = table.loc[table["kind"] == "heel_strike", "time_s"].to_numpy()
-    return strikes
+        tables[belt.name] = belt_events(grf.time_s, fz_N, body_weight_N=body_weight_N, belt=belt.name, **options)
+    return tables
+
+
+def belt_heel_strikes_s(grf, **settings) -> dict:
+    """Heel-strike times of every belt, s (:func:`belt_event_tables`, same settings)."""
+    return {belt: table.loc[table["kind"] == "heel_strike", "time_s"].to_numpy()
+            for belt, table in belt_event_tables(grf, **settings).items()}
+
+
+def stance_intervals(heel_strikes_s, toe_offs_s) -> list[tuple[float, float]]:
+    """One foot's stances: each heel strike to the next toe-off before the next heel strike, s.
+
+    A toe-off before the first heel strike closes a stance that began before the recording
+    (start NaN); a heel strike without a later toe-off opens none.
+
+    Examples
+    --------
+    >>> stance_intervals([1.0, 2.0, 3.0], [0.6, 1.6, 2.6])
+    [(nan, 0.6), (1.0, 1.6), (2.0, 2.6)]
+    """
+    strikes = np.sort(np.asarray(heel_strikes_s, dtype=float))
+    offs = np.sort(np.asarray(toe_offs_s, dtype=float))
+    out = [(float("nan"), float(offs[0]))] if offs.size and (not strikes.size or offs[0] < strikes[0]) else []
+    for k, hs in enumerate(strikes):
+        nxt = strikes[k + 1] if k + 1 < strikes.size else np.inf
+        after = offs[(offs > hs) & (offs < nxt)]
+        if after.size:
+            out.append((float(hs), float(after[0])))
+    return out
+
+
+def belt_contacts_s(table: pd.DataFrame, *, start_s: float) -> list[tuple[float, float]]:
+    """The loaded intervals of one belt from its event table (:func:`stance_intervals`); one that
+    began before the recording starts at ``start_s``."""
+    intervals = stance_intervals(table.loc[table["kind"] == "heel_strike", "time_s"],
+                                 table.loc[table["kind"] == "toe_off", "time_s"])
+    return [(float(start_s) if np.isnan(a) else a, b) for a, b in intervals]
 
 
 @dataclass(frozen=True)

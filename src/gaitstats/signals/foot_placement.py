@@ -67,6 +67,11 @@ def _label_tail(label: str) -> str:
     return label.split(":")[-1].upper()
 
 
+def _by_tail(markers: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Marker trajectories by upper-case label without the subject prefix (``A22:LHEE`` -> ``LHEE``)."""
+    return {_label_tail(k): np.asarray(v, dtype=float) for k, v in markers.items()}
+
+
 def foot_marker_points(markers: Mapping[str, np.ndarray], side: str) -> dict[str, np.ndarray]:
     """The foot markers of one side that a file has (:data:`FOOT_MARKER_NAMES`), by label.
 
@@ -153,7 +158,7 @@ def pelvis_frame(markers: Mapping[str, np.ndarray], vertical_axis: int) -> tuple
         ``forward`` is the unit vector from the PSIS (or sacrum) midpoint to the ASIS
         midpoint, projected on the floor.  None when the markers are missing.
     """
-    by_tail = {_label_tail(k): np.asarray(v, dtype=float) for k, v in markers.items()}
+    by_tail = _by_tail(markers)
     front = [by_tail[n] for n in ("LASI", "RASI") if n in by_tail]
     back = [by_tail[n] for n in ("LPSI", "RPSI") if n in by_tail] or [by_tail[n] for n in ("SACR",) if n in by_tail]
     if len(front) < 2 or not back:
@@ -213,7 +218,7 @@ def marker_gait_events(time_s, markers: Mapping[str, np.ndarray], *, vertical_ax
     """
     time = np.asarray(time_s, dtype=float)
     frame = pelvis_frame(markers, vertical_axis)
-    by_tail = {_label_tail(k): np.asarray(v, dtype=float) for k, v in markers.items()}
+    by_tail = _by_tail(markers)
     rows = []
     if frame is not None and time.size > 3:
         centre, forward = frame
@@ -244,17 +249,11 @@ def stances_from_events(events: pd.DataFrame) -> pd.DataFrame:
         not a stance.  A toe-off before the first heel strike opens a stance at the start
         (``start_s`` NaN), so the first step of a trial is tested too.
     """
-    rows = []
-    for side, group in events.groupby("side", sort=True):
-        strikes = np.sort(group.loc[group["kind"] == "heel_strike", "time_s"].to_numpy(dtype=float))
-        offs = np.sort(group.loc[group["kind"] == "toe_off", "time_s"].to_numpy(dtype=float))
-        for k, hs in enumerate(strikes):
-            nxt = strikes[k + 1] if k + 1 < strikes.size else np.inf
-            after = offs[(offs > hs) & (offs < nxt)]
-            if after.size:
-                rows.append((side, float(hs), float(after[0])))
-        if offs.size and (not strikes.size or offs[0] < strikes[0]):
-            rows.append((side, np.nan, float(offs[0])))
+    from gaitstats.signals.events import stance_intervals
+
+    rows = [(side, start, end) for side, group in events.groupby("side", sort=True)
+            for start, end in stance_intervals(group.loc[group["kind"] == "heel_strike", "time_s"],
+                                               group.loc[group["kind"] == "toe_off", "time_s"])]
     return pd.DataFrame(rows, columns=list(STANCE_COLUMNS)).sort_values(["side", "end_s"]).reset_index(drop=True)
 
 
@@ -305,7 +304,7 @@ def cop_foot_distance_m(cop_m: np.ndarray, analog_time_s, point_time_s, markers:
     Sampled at 10 instants over the middle 80 % of the contact; NaN when the heel or toe
     marker, or the centre of pressure, is missing there.
     """
-    by_tail = {_label_tail(k): np.asarray(v, dtype=float) for k, v in markers.items()}
+    by_tail = _by_tail(markers)
     letter = _LETTER[side]
     if letter + "HEE" not in by_tail or letter + "TOE" not in by_tail:
         return float("nan")

@@ -131,39 +131,29 @@ def joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config
 
 
 # --------------------------------------------------------------------------- plates and belts
-def plate_strikes(c3d, grf, *, body_weight_N: float, file_events: pd.DataFrame, config: Mapping,
-                  report: dict) -> pd.DataFrame | None:
+def plate_strikes(c3d, belt_events: Mapping[str, pd.DataFrame], *, start_s: float, file_events: pd.DataFrame,
+                  config: Mapping, report: dict) -> pd.DataFrame | None:
     """Each plate contact with its foot and whether it is a clean strike; None when it cannot be told.
 
-    Needs a C3D with force plates (corners) and foot markers.  The feet's stances come from
-    the file's events when it has them for both sides, else from the markers (Zeni et al.
-    2008); neither depends on the plates.
+    Needs a C3D with force plates (corners) and foot markers.  The contacts are each plate's
+    heel strike to toe-off (``belt_events``, the events the plates give); the feet's stances
+    come from the file's events when it has them for both sides, else from the markers
+    (Zeni et al. 2008, ``report["marker_events"]``); neither depends on the plates.
     """
-    from gaitstats.signals.events import contact_intervals
-    from gaitstats.signals.filtering import butterworth_lowpass
-    from gaitstats.signals.foot_placement import (clean_plate_strikes, foot_marker_points, marker_gait_events,
-                                                  stances_from_events)
+    from gaitstats.signals.events import belt_contacts_s
+    from gaitstats.signals.foot_placement import clean_plate_strikes, foot_marker_points, stances_from_events
 
-    if c3d is None or not c3d.force_plates or "treadmill" in report.get("inputs_sha256", {}):
+    if c3d is None or not c3d.force_plates:
         return None
     if not all(foot_marker_points(c3d.markers, side) for side in SIDES):
         report["warnings"].append(f"{c3d.path}: no heel/toe markers for both feet: which foot is on which plate is "
                                   "not checked (cross-over steps cannot be found).")
         return None
     both = set(file_events["side"]) >= set(SIDES) if len(file_events) else False
-    events = file_events if both else marker_gait_events(c3d.point_time_s, c3d.markers,
-                                                         vertical_axis=c3d.vertical_axis)
+    events = file_events if both else pd.DataFrame(report.get("marker_events") or [],
+                                                   columns=["side", "kind", "time_s"])
     report["stances_from"] = "file events" if both else "markers (Zeni et al. 2008)"
-    spec, ev = config["filter"]["grf"], config["events"]
-    time = grf.time_s
-    contacts = []
-    for belt in grf.belts:
-        fz = butterworth_lowpass(belt.vertical_N, sampling_rate_hz=grf.rate_hz_measured, cutoff_hz=spec["cutoff_hz"],
-                                 order=spec["order"], name=f"{c3d.path} {belt.name}")
-        iv = contact_intervals(fz, sampling_rate_hz=grf.rate_hz_measured,
-                               threshold_N=ev["toe_off_fraction_of_body_weight"] * body_weight_N,
-                               min_contact_s=ev["min_contact_s"], min_swing_s=ev["min_swing_s"])
-        contacts.append([(float(time[a]), float(time[min(b, time.size - 1)])) for a, b in iv])
+    contacts = [belt_contacts_s(belt_events[f"belt{k + 1}"], start_s=start_s) for k in range(len(c3d.force_plates))]
     p = config["plates"]
     return clean_plate_strikes(contacts, plate_corners_m=[plate.corners_m for plate in c3d.force_plates],
                                vertical_axis=c3d.vertical_axis, point_time_s=c3d.point_time_s, markers=c3d.markers,

@@ -72,13 +72,13 @@ def _belt_options(config: Mapping) -> dict:
                                       "min_contact_s", "min_swing_s")}
 
 
-def _belt_strikes(grf, *, body_weight_N: float, config: Mapping) -> dict[str, np.ndarray]:
-    """Heel strikes on each belt, filtered as config ``filter.grf``, detected as config ``events``."""
-    from gaitstats.signals.events import belt_heel_strikes_s
+def _belt_event_tables(grf, *, body_weight_N: float, config: Mapping) -> dict[str, pd.DataFrame]:
+    """Events on each belt, filtered as config ``filter.grf``, detected as config ``events``."""
+    from gaitstats.signals.events import belt_event_tables
 
     spec = config["filter"]["grf"]
-    return belt_heel_strikes_s(grf, body_weight_N=body_weight_N, cutoff_hz=spec["cutoff_hz"],
-                               order=spec["order"], **_belt_options(config))
+    return belt_event_tables(grf, body_weight_N=body_weight_N, cutoff_hz=spec["cutoff_hz"],
+                             order=spec["order"], **_belt_options(config))
 
 
 def _refine_offset_by_ankle_angle(log, c3d, subject: Subject, initial_offset_s: float, source: str,
@@ -247,11 +247,12 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         report.update(clock="controller", belt_sides={}, time_offset_s=None)
         return signals, empty_grf(), report
     weight_N = body_weight_N(subject.mass_kg)
-    strikes = _belt_strikes(grf, body_weight_N=weight_N, config=config)
+    belt_events = _belt_event_tables(grf, body_weight_N=weight_N, config=config)
+    strikes = {b: t.loc[t["kind"] == "heel_strike", "time_s"].to_numpy() for b, t in belt_events.items()}
     plates = None
     if "treadmill" not in trial.files:
-        plates = ingest.plate_strikes(c3d, grf, body_weight_N=weight_N, file_events=file_events, config=config,
-                                      report=report)
+        plates = ingest.plate_strikes(c3d, belt_events, start_s=float(grf.time_s[0]), file_events=file_events,
+                                      config=config, report=report)
     report["plate_strikes"] = None if plates is None else plates.values.tolist()
     if log is not None:
         offset = _align_controller_log(subject, trial, log, c3d, strikes, report, config)
@@ -290,12 +291,13 @@ def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, 
     if subject.device_side not in SIDES:
         return
     belts = [b for b, s in sides.items() if s == subject.device_side]
-    if not belts and len(strikes) == 2:
+    if not belts and len(strikes) == 2:   # a treadmill (a belt per foot); overground plates need no belt
         raise GaitDataError(
             f"{trial.files.get('c3d', trial.files.get('treadmill'))}: cannot tell which force plate carries the "
-            f"{subject.device_side} (device) foot: no controller log, and fewer than 2 of the file's "
-            f"{subject.device_side.capitalize()} Foot Strike events match a plate's load onset. "
-            "Add Foot Strike events for that side in Nexus."
+            f"{subject.device_side} (device) foot: no controller log, no belt_sides in subject.yaml, no foot "
+            f"markers over the plates, and fewer than 2 of the file's {subject.device_side.capitalize()} Foot "
+            "Strike events match a plate's load onset. Add Foot Strike events for that side in Nexus, or declare "
+            "belt_sides."
         )
     if belts and c3d is not None:
         validation._raise_first(validation.event_side_problems(c3d, subject.device_side, belts[0], strikes[belts[0]],
@@ -351,8 +353,7 @@ def _filter_table(table: pd.DataFrame, rate: float, config: Mapping, source: str
             out[col] = butterworth_lowpass(values, sampling_rate_hz=rate, cutoff_hz=spec["cutoff_hz"],
                                            order=spec["order"], name=f"{source} {col}")
     for note, columns in gap_columns.items():   # one line per gap, naming its columns
-        head, _, rest = note.partition(": ")
-        report["warnings"].append(f"{head} {', '.join(columns)}: {rest}")
+        report["warnings"].append(f"{source} {', '.join(columns)}: {note.removeprefix(f'{source}: ')}")
     return out
 
 
@@ -582,13 +583,13 @@ def _bridge(values: np.ndarray) -> np.ndarray:
 def _cycle_verdicts(table: pd.DataFrame, side: str, missing: Mapping[str, np.ndarray], kinetic: list[str],
                     report: Mapping, config: Mapping, *, events_from_plates: bool) -> tuple[list[str], list[str]]:
     """Per cycle: why it is excluded, and why its kinetics are (empty strings where not)."""
-    from gaitstats.signals.foot_placement import cycle_plate_reasons
+    from gaitstats.signals.foot_placement import STRIKE_COLUMNS, cycle_plate_reasons
 
     low, high = config["cycles"]["stance_pct_band"]
     plates = report.get("plate_strikes")
     starts = table["start_s"].to_numpy()
     if plates is not None:
-        strikes = pd.DataFrame(plates, columns=["plate", "start_s", "end_s", "side", "clean", "reason"])
+        strikes = pd.DataFrame(plates, columns=list(STRIKE_COLUMNS))
         plate = cycle_plate_reasons(starts, side=side, strikes=strikes,
                                     tolerance_s=config["plates"]["match_tolerance_s"])
     elif "grf_vertical_N" in kinetic and side not in _belted_sides(report):

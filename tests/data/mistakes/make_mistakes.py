@@ -23,9 +23,7 @@ import gzip
 import importlib.util
 import struct
 import sys
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pandas as pd
@@ -166,17 +164,8 @@ def _c3d_no_plates(raw: bytes) -> bytes:
 
 
 # --------------------------------------------------------------------------- cases
-@dataclass(frozen=True)
-class Case:
-    """One mistake (or legitimate variant): see the module docstring."""
-
-    name: str
-    kind: str
-    checks: str
-    build: Callable[[Path, Sources], None]
-    file: str = ""
-    expect: tuple[str, ...] = ()
-    exit_code: int = 1
+#: One mistake (or legitimate variant, exit_code 0): the bad corpus's case record (see the module docstring).
+Case = _bad.Case
 
 
 CASES: list[Case] = []
