@@ -102,7 +102,11 @@ def healthy_reference_file():
 # Job priorities: a study's tables and figures run as soon as its subjects are done, the
 # subjects with the most raw data start first, and the coefficient figures (which need no
 # data) fill a free core at the end.  Snakemake runs the ready job of highest priority first.
+# The impedance fits need only their reference table and are the longest job of the demo
+# (10-12 s): they start first, on one core, beside the subjects, instead of ending the run
+# alone on one core.
 PRIORITY_STUDY = 1000
+PRIORITY_IMPEDANCE = 2000
 
 
 def subject_priority(subject_id):

@@ -15,9 +15,8 @@ for _set in OWN_FIGURE_JOBS:
         output:
             figure_outputs(OWN_FIGURE_JOBS[_set]),
         log:
-            f"results/logs/render_figures/{_set}.log",
-        benchmark:
-            f"results/benchmarks/render_figures/{_set}.tsv"
+            job=f"results/logs/render_figures/{_set}.log",
+            resources=f"results/benchmarks/render_figures/{_set}.tsv",
         # the coefficient figures need no data: last, filling a free core
         priority: 0 if _set == catalog.COEFFICIENTS else PRIORITY_STUDY
         params:

@@ -11,9 +11,9 @@ if impedance_files():
         output:
             impedance_files(),
         log:
-            "results/logs/derive_impedance/impedance.log",
-        benchmark:
-            "results/benchmarks/derive_impedance/impedance.tsv"
+            job="results/logs/derive_impedance/impedance.log",
+            resources="results/benchmarks/derive_impedance/impedance.tsv",
+        priority: PRIORITY_IMPEDANCE
         params:
             settings=_canonical(config["impedance"]),
             software=SOFTWARE,

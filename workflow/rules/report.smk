@@ -33,9 +33,8 @@ rule write_provenance:
             category="Thesis findings",
         ),
     log:
-        "results/logs/write_provenance/provenance.log",
-    benchmark:
-        "results/benchmarks/write_provenance/provenance.tsv"
+        job="results/logs/write_provenance/provenance.log",
+        resources="results/benchmarks/write_provenance/provenance.tsv",
     params:
         folders=step_files(),
         config_sha256=provenance.config_hash(config),

@@ -16,9 +16,8 @@ for _study in STUDIES:
             study_output_files(_study),
             _study_figure_outputs(_study),
         log:
-            f"results/logs/analyse_study/{_study}.log",
-        benchmark:
-            f"results/benchmarks/analyse_study/{_study}.tsv"
+            job=f"results/logs/analyse_study/{_study}.log",
+            resources=f"results/benchmarks/analyse_study/{_study}.tsv",
         priority: PRIORITY_STUDY
         params:
             study=_study,

@@ -12,9 +12,8 @@ for _subject in SUBJECTS:
         output:
             subject_output_files(_subject),
         log:
-            f"results/logs/process_subject/{_subject}.log",
-        benchmark:
-            f"results/benchmarks/process_subject/{_subject}.tsv"
+            job=f"results/logs/process_subject/{_subject}.log",
+            resources=f"results/benchmarks/process_subject/{_subject}.tsv",
         priority: subject_priority(_subject)
         group:
             "subjects"

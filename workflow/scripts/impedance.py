@@ -1,9 +1,8 @@
-"""results/impedance/ for the configured reference (gaitstats.workflow.impedance)."""
+"""results/impedance/ for the configured reference (gaitstats.workflow.entrypoints).
 
-from gaitstats.workflow import impedance, jobs
-from gaitstats.workflow.joblog import job_log
+Run in the run's pre-imported worker when there is one (gaitstats.workflow.worker).
+"""
 
-with job_log(snakemake.log[0]):
-    outputs = impedance.impedance_outputs(snakemake.config)
-    written = impedance.write_impedance(snakemake.config, outputs)
-    jobs.check_declared(written, snakemake.output, job="derive_impedance")
+from gaitstats.workflow.worker import run_job
+
+run_job("derive_impedance", snakemake)

@@ -1,7 +1,8 @@
-"""Draw the figures of one job (gaitstats.figures.catalog, gaitstats.workflow.figures)."""
+"""Draw the figures of one job (gaitstats.workflow.entrypoints).
 
-from gaitstats.workflow.figures import render_figures
-from gaitstats.workflow.joblog import job_log
+Run in the run's pre-imported worker when there is one (gaitstats.workflow.worker).
+"""
 
-with job_log(snakemake.log[0]):
-    render_figures(snakemake.params.figures)
+from gaitstats.workflow.worker import run_job
+
+run_job("render_figures", snakemake)

@@ -1,0 +1,95 @@
+"""What each Snakemake job does, one function per job script of ``workflow/scripts/``.
+
+Each takes the job's ``snakemake`` object (``smk``: input, output, params, log, config) and
+moves files: it reads what the rule declares, calls :mod:`gaitstats.workflow.jobs` and the
+other orchestration modules, and writes what the rule declares.  The scripts hand these
+functions to :func:`gaitstats.workflow.worker.run_job`, which runs them in the run's
+pre-imported worker or, without one, in the script's own process; they are here, not in the
+scripts, so that the worker can import them once.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from gaitstats.workflow.joblog import job_log
+
+__all__ = ["analyse_study", "derive_impedance", "process_subject", "render_figures", "write_provenance"]
+
+
+def process_subject(smk) -> None:
+    """Validate one subject folder and run every step on each of its trials (``process_<subject>``)."""
+    from gaitstats.manifest import load_subject
+    from gaitstats.workflow import jobs
+    from gaitstats.workflow.products import write_product
+    from gaitstats.workflow.validation import write_validation_report
+
+    with job_log(smk.log[0]):
+        config = smk.config
+        subject = load_subject(config["raw_dir"], smk.params.subject, studies=config["studies"])
+        stamp, written, notes = jobs.subject_outputs(subject, config)[0], [], []
+        for trial, products in jobs.process_subject(subject, config):
+            for name, path in jobs.trial_outputs(trial, config).items():
+                write_product(products[name], path)
+                written.append(path)
+            notes.extend(products["ingest_report"]["warnings"])
+        write_validation_report(stamp, folder=subject.folder, notes=notes)
+        jobs.check_declared([stamp, *written], smk.output, job=f"process_{subject.id}")
+
+
+def analyse_study(smk) -> None:
+    """A study's tables and statistics from its trials' files, then its figures (``analyse_<study>``)."""
+    from gaitstats.workflow import jobs
+    from gaitstats.workflow.products import write_product
+
+    with job_log(smk.log[0]):
+        config, study = smk.config, smk.params.study
+        trials = jobs.read_study_inputs(config, smk.params.trials)
+        products = jobs.analyse_study(study, config, trials)
+        outputs = jobs.study_outputs(study, config, [t for _, t, _ in trials])
+        for name, path in outputs.items():
+            write_product(products[name], path)
+        written = list(outputs.values())
+        if smk.params.figures:
+            from gaitstats.workflow.figures import render_figures as draw
+
+            written += draw(smk.params.figures)
+        jobs.check_declared(written, smk.output, job=f"analyse_{study}")
+
+
+def render_figures(smk) -> None:
+    """Draw the figures of one figure job (``render_<set>_figures``)."""
+    from gaitstats.workflow.figures import render_figures as draw
+
+    with job_log(smk.log[0]):
+        draw(smk.params.figures)
+
+
+def derive_impedance(smk) -> None:
+    """``results/impedance/`` for the configured reference (``derive_impedance``)."""
+    from gaitstats.workflow import impedance, jobs
+
+    with job_log(smk.log[0]):
+        outputs = impedance.impedance_outputs(smk.config)
+        written = impedance.write_impedance(smk.config, outputs)
+        jobs.check_declared(written, smk.output, job="derive_impedance")
+
+
+def write_provenance(smk) -> None:
+    """The methods text, the provenance records, the excluded trials and the thesis findings (``write_provenance``)."""
+    from gaitstats import findings
+    from gaitstats.workflow import provenance
+    from gaitstats.workflow.products import write_json, write_table
+
+    with job_log(smk.log[0]):
+        config = smk.config
+        Path(smk.output.methods).write_text(provenance.methods_text(config) + "\n", encoding="utf-8")
+        record = provenance.provenance(config, smk.input.raw)
+        write_json(record, smk.output.provenance)
+        for step, files in smk.params.folders.items():
+            write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
+        write_table(provenance.excluded_table(smk.params.excluded), smk.output.excluded)
+        tables = findings.read_tables(findings.input_tables(list(smk.input.results)))
+        table = findings.evaluate_findings(findings.load_findings(), tables)
+        write_table(table, smk.output.findings)
+        print(findings.summary(table))

@@ -1,0 +1,442 @@
+"""A pre-imported worker process that the workflow's jobs hand their work to (a fork server).
+
+Why
+---
+Every job of a local run is a new Python process, and before it does any work it imports
+numpy, pandas, ``scipy.signal`` or ``scipy.stats``, statsmodels and matplotlib: 0.8-1.6 CPU-s
+per job, paid 20 times on the demo, where one process running the whole analysis pays it once
+(``benchmarks/README.md``, issue #19).  Merging jobs would pay the imports once too, but then
+adding a subject would re-run other subjects' work.  So the jobs stay as they are, one per
+subject and one per study, and only *where* their Python runs changes:
+
+* at the start of a local run, the Snakefile's ``onstart`` starts one worker
+  (:func:`start`), which imports :data:`PRELOAD` once and listens on a UNIX socket;
+* each job's script (``workflow/scripts/*.py``) calls :func:`run_job`, which connects,
+  sends the job (its ``snakemake`` object, working folder and environment) and its three
+  standard streams; the worker forks, and the fork, a copy of the worker with everything
+  imported, runs the job's function (:mod:`gaitstats.workflow.entrypoints`) with the job's
+  streams, folder and environment, and sends back its exit status and resource use;
+* the script exits with that status, so Snakemake sees the job succeed or fail as before.
+
+Each job still runs in a process of its own, forked from a worker that has only imported
+modules, so no job sees another job's state.  Without a worker (``GAITSTATS_WORKER=off``,
+a cluster run, a single script run by hand, or a worker that cannot be reached) the job
+runs in its own process exactly as before.  The products are the same either way
+(``tests/test_worker.py`` compares them byte for byte).
+
+What the job's script process does while the fork works: forward SIGINT / SIGTERM / SIGHUP
+to the fork, and wait.  If the script process dies, the fork notices its socket closing and
+stops.  If Snakemake dies, the worker notices its parent is gone and stops.
+
+Each job writes its resource record (wall time from its script's start, CPU time of the
+script and of the fork, peak memory) to its ``resources`` log, a TSV with the columns of
+Snakemake's ``benchmark:`` files that it can measure (:func:`write_resources`): Snakemake's
+own ``benchmark:`` directive would measure only the script's process tree, which holds none
+of the work when a worker runs it.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import pickle
+import resource
+import signal
+import socket
+import struct
+import sys
+import time
+
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "enabled", "run_job", "serve", "start", "stop",
+           "write_resources"]
+
+#: The environment variable that tells a job's script where the worker listens (set by the
+#: Snakefile for the jobs of one run; a script run by hand has none and runs in-process).
+SOCKET_ENV = "GAITSTATS_WORKER_SOCKET"
+
+#: ``GAITSTATS_WORKER=off`` (or ``0``, ``no``, ``false``) runs every job in its own process.
+SWITCH_ENV = "GAITSTATS_WORKER"
+
+#: What the worker imports once, before the first fork: what the jobs import (each job
+#: imports the rest itself, as it would in its own process).
+PRELOAD = (
+    "numpy",
+    "pandas",
+    "pyarrow.parquet",
+    "scipy.signal",
+    "scipy.stats",
+    "statsmodels.stats.anova",
+    "matplotlib.pyplot",
+    "snakemake.iocontainers",
+    "gaitstats.workflow.entrypoints",
+    "gaitstats.workflow.jobs",
+    "gaitstats.workflow.steps",
+    "gaitstats.workflow.figures",
+    "gaitstats.workflow.impedance",
+    "gaitstats.workflow.provenance",
+    "gaitstats.findings",
+)
+
+#: Thread counts of the numerical libraries, as Snakemake sets them for a 1-thread job
+#: (``snakemake.shell``): the worker is started with them, so a job forked from it computes
+#: with the same number of BLAS threads as a job in its own process.
+_THREAD_VARIABLES = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+                     "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+_FOLDER_PREFIX = "gaitstats-worker-"
+_HEADER = struct.Struct("!Q")      # length of the pickled request
+_STATUS = struct.Struct("!iddq")   # exit status, user CPU s, system CPU s, peak RSS kB
+_PID = struct.Struct("!q")
+
+
+def enabled(environ=os.environ) -> bool:
+    """Whether a run should start a worker: yes unless ``GAITSTATS_WORKER`` says off."""
+    return environ.get(SWITCH_ENV, "on").strip().lower() not in {"off", "0", "no", "false"}
+
+
+# ---------------------------------------------------------------------------------------
+# The job's side
+
+
+#: Where the job functions are (one per job script).
+ENTRYPOINTS = "gaitstats.workflow.entrypoints"
+
+
+def run_job(name: str, smk, *, module: str = ENTRYPOINTS) -> None:
+    """Run job function ``<module>.<name>(smk)``, in the worker if there is one, else here.
+
+    Parameters
+    ----------
+    name : str
+        Function of ``module``.
+    smk : snakemake.script.Snakemake
+        The ``snakemake`` object of the job's script (anything picklable with a ``log``).
+    module : str
+        Module of the job functions (:mod:`gaitstats.workflow.entrypoints`).
+
+    Exits the process with the job's status (0 on success), after writing the job's resource
+    record to ``smk.log.resources`` when the rule declares that log.
+    """
+    start_wall = time.time()
+    started = _process_start_time() or start_wall
+    path = os.environ.get(SOCKET_ENV)
+    outcome = _run_in_worker(path, module, name, smk) if path else None
+    where = "worker"
+    if outcome is None:        # no worker, or none reachable: this process runs the job
+        where = "process"
+        outcome = _run_here(module, name, smk)
+    status, child_cpu_s, child_rss_kb = outcome
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    rss_kb = max(own.ru_maxrss, child_rss_kb)
+    resources_log = getattr(smk.log, "resources", None)
+    if resources_log:
+        write_resources(resources_log, wall_s=time.time() - started,
+                        cpu_s=own.ru_utime + own.ru_stime + child_cpu_s, max_rss_mb=rss_kb / 1024, where=where)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    sys.exit(status)
+
+
+def write_resources(path, *, wall_s: float, cpu_s: float, max_rss_mb: float, where: str) -> None:
+    """Write one job's resource record: a TSV with Snakemake's benchmark columns it can measure.
+
+    Columns: ``s`` (wall time from the start of the job's script process), ``h:m:s``,
+    ``max_rss`` (MB, the larger of the script's and the fork's peak resident memory; a fork's
+    includes the worker's imported modules, as a job's own process would), ``cpu_time``
+    (CPU-s of the script process and of the fork) and ``process`` (``worker`` or ``process``:
+    where the job's function ran).
+    """
+    hours, rest = divmod(int(wall_s), 3600)
+    minutes, seconds = divmod(rest, 60)
+    with open(path, "w", encoding="utf-8") as out:
+        out.write("s\th:m:s\tmax_rss\tcpu_time\tprocess\n")
+        out.write(f"{wall_s:.4f}\t{hours}:{minutes:02d}:{seconds:02d}\t{max_rss_mb:.2f}\t{cpu_s:.2f}\t{where}\n")
+
+
+def _process_start_time() -> float | None:
+    """When this process started (epoch s), from /proc (Linux); None elsewhere."""
+    try:
+        with open("/proc/self/stat", "rb") as stat:
+            fields = stat.read().rsplit(b")", 1)[1].split()
+        with open("/proc/uptime", "rb") as uptime:
+            up_s = float(uptime.read().split()[0])
+        return time.time() - up_s + int(fields[19]) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+def _run_here(module: str, name: str, smk) -> tuple[int, float, int]:
+    """Run the job function in this process; (exit status, 0, 0)."""
+    return _call(module, name, smk), 0.0, 0
+
+
+def _call(module: str, name: str, smk) -> int:
+    """Call ``<module>.<name>(smk)`` and turn its end into an exit status, as Python's own exit would."""
+    try:
+        function = getattr(importlib.import_module(module), name)
+        function(smk)
+        return 0
+    except SystemExit as exc:
+        return _exit_status(exc)
+    except BaseException:       # noqa: BLE001 - the job's failure, reported as Python would
+        import traceback
+
+        traceback.print_exc()
+        return 1
+
+
+def _exit_status(exc: SystemExit) -> int:
+    if exc.code is None:
+        return 0
+    if isinstance(exc.code, int):
+        return exc.code
+    print(exc.code, file=sys.stderr)
+    return 1
+
+
+def _run_in_worker(path: str, module: str, name: str, smk) -> tuple[int, float, int] | None:
+    """Hand the job to the worker at ``path``; None if there is no worker to take it."""
+    try:
+        # the job object apart: the fork unpickles it after taking this process's sys.path
+        request = pickle.dumps({"module": module, "name": name, "cwd": os.getcwd(), "env": dict(os.environ),
+                                "path": list(sys.path),
+                                "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL)},
+                               protocol=pickle.HIGHEST_PROTOCOL)
+    except Exception:            # noqa: BLE001 - an object the worker cannot take: run here
+        return None
+    conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    try:
+        conn.connect(path)
+        socket.send_fds(conn, [_HEADER.pack(len(request))], [0, 1, 2])
+        conn.sendall(request)
+        pid_bytes = _receive(conn, _PID.size)
+    except OSError:
+        conn.close()
+        return None
+    if pid_bytes is None:        # the worker closed the connection before forking: run here
+        conn.close()
+        return None
+    (pid,) = _PID.unpack(pid_bytes)
+
+    def forward(signum, _frame):
+        try:
+            os.kill(pid, signum)
+        except ProcessLookupError:
+            pass
+
+    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, forward)
+    try:
+        status = _receive(conn, _STATUS.size)
+    finally:
+        conn.close()
+    if status is None:
+        print(f"gaitstats: the worker's process {pid} running this job ended without reporting a status "
+              "(killed, or crashed in compiled code); run again with GAITSTATS_WORKER=off to see the "
+              "job fail in a process of its own.", file=sys.stderr)
+        return 1, 0.0, 0
+    code, user_s, system_s, rss_kb = _STATUS.unpack(status)
+    return code, user_s + system_s, rss_kb
+
+
+def _receive(conn: socket.socket, size: int) -> bytes | None:
+    """Exactly ``size`` bytes, or None if the other side closed first."""
+    chunks, left = [], size
+    while left:
+        try:
+            chunk = conn.recv(left)
+        except InterruptedError:
+            continue
+        if not chunk:
+            return None
+        chunks.append(chunk)
+        left -= len(chunk)
+    return b"".join(chunks)
+
+
+# ---------------------------------------------------------------------------------------
+# The worker's side
+
+
+def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
+    """Listen on UNIX socket ``path``, import ``preload``, then fork one process per job.
+
+    Binds before importing, so a job that connects early waits in the socket's backlog
+    instead of importing everything itself.  Stops when SIGTERM arrives or when process
+    ``parent_pid`` (the Snakemake that started it) is gone, and removes the socket.
+    """
+    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+    listener.bind(path)
+    listener.listen(64)
+    stopping = []
+    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
+    for module in preload:
+        try:
+            importlib.import_module(module)
+        except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
+            print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
+    listener.settimeout(0.5)
+    try:
+        while not stopping and _alive(parent_pid):
+            _reap()
+            try:
+                conn, _ = listener.accept()
+            except (socket.timeout, InterruptedError):
+                continue
+            sys.stdout.flush()
+            sys.stderr.flush()
+            pid = os.fork()
+            if pid == 0:
+                listener.close()
+                conn.settimeout(None)
+                os._exit(_child(conn))
+            conn.close()
+    finally:
+        listener.close()
+        for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
+            try:   # the folder only if start() made it for this worker (and it is empty)
+                if remove is os.unlink or os.path.basename(target).startswith(_FOLDER_PREFIX):
+                    remove(target)
+            except OSError:
+                pass
+        _reap()
+
+
+def _alive(parent_pid: int) -> bool:
+    """Whether the process that started the worker still runs (an orphan is re-parented)."""
+    return os.getppid() == parent_pid
+
+
+def _reap() -> None:
+    while True:
+        try:
+            pid, _ = os.waitpid(-1, os.WNOHANG)
+        except ChildProcessError:
+            return
+        if pid == 0:
+            return
+
+
+def _child(conn: socket.socket) -> int:
+    """In the fork: take the job's streams, folder and environment, run it, report its status."""
+    for signum in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):
+        signal.signal(signum, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        header, fds, _flags, _addr = socket.recv_fds(conn, _HEADER.size, 3)
+        if len(header) != _HEADER.size or len(fds) != 3:
+            return 2
+        body = _receive(conn, _HEADER.unpack(header)[0])
+        if body is None:
+            return 2
+        request = pickle.loads(body)
+    except Exception:            # noqa: BLE001 - a broken request: the job's side runs it itself
+        return 2
+    for target, fd in zip((0, 1, 2), fds):
+        os.dup2(fd, target)
+        os.close(fd)
+    os.chdir(request["cwd"])
+    os.environ.clear()
+    os.environ.update(request["env"])
+    sys.path[:] = request["path"]
+    os.environ.pop(SOCKET_ENV, None)   # a job's own subprocesses run in their own processes
+    conn.sendall(_PID.pack(os.getpid()))
+    _watch_for_hang_up(conn)
+    try:
+        smk = pickle.loads(request["smk"])
+    except Exception:            # noqa: BLE001 - reported as the job's own failure would be
+        import traceback
+
+        traceback.print_exc()
+        code = 1
+    else:
+        code = _call(request["module"], request["name"], smk)
+    _flush()
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    try:
+        conn.sendall(_STATUS.pack(code, usage.ru_utime, usage.ru_stime, usage.ru_maxrss))
+    except OSError:
+        pass
+    return code
+
+
+def _flush() -> None:
+    import logging
+
+    logging.shutdown()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+
+
+def _watch_for_hang_up(conn: socket.socket) -> None:
+    """Stop this fork if the job's script process goes away (killed by Snakemake or by hand)."""
+    import threading
+
+    def watch():
+        try:
+            gone = conn.recv(1) == b""
+        except OSError:
+            gone = True
+        if gone:
+            os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
+# ---------------------------------------------------------------------------------------
+# Starting and stopping (the Snakefile's onstart / onsuccess / onerror)
+
+
+def start(directory: str | None = None):
+    """Start a worker for this process's run; returns its handle (``subprocess.Popen``) or None.
+
+    The socket lives in a new temporary folder (``directory`` or the system's), which the
+    worker removes when it stops; its path is put in this process's environment
+    (:data:`SOCKET_ENV`) so that the jobs Snakemake starts next find it.  The worker's own
+    messages (a module it could not preload) go to this process's standard error.
+    """
+    import subprocess
+    import tempfile
+
+    folder = tempfile.mkdtemp(prefix=_FOLDER_PREFIX, dir=directory)
+    path = os.path.join(folder, "worker.sock")
+    env = dict(os.environ)
+    env.update({name: "1" for name in _THREAD_VARIABLES})
+    env.pop(SOCKET_ENV, None)
+    process = subprocess.Popen([sys.executable, "-m", "gaitstats.workflow.worker", path, str(os.getpid())],
+                               stdin=subprocess.DEVNULL, env=env, start_new_session=True)
+    # wait (briefly) for the socket, so that the first jobs do not fall back to their own process
+    deadline = time.monotonic() + 10.0
+    while not os.path.exists(path) and process.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    if not os.path.exists(path):
+        process.kill()
+        return None
+    os.environ[SOCKET_ENV] = path
+    process.gaitstats_folder = folder
+    return process
+
+
+def stop(process) -> None:
+    """Stop a worker that :func:`start` returned, and remove its folder."""
+    import shutil
+
+    os.environ.pop(SOCKET_ENV, None)
+    if process is None:
+        return
+    if process.poll() is None:
+        process.terminate()
+        try:
+            process.wait(timeout=5)
+        except Exception:       # noqa: BLE001
+            process.kill()
+            process.wait()
+    shutil.rmtree(getattr(process, "gaitstats_folder", ""), ignore_errors=True)
+
+
+if __name__ == "__main__":     # python -m gaitstats.workflow.worker SOCKET PARENT_PID
+    serve(sys.argv[1], parent_pid=int(sys.argv[2]))

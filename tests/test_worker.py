@@ -1,0 +1,233 @@
+"""The pre-imported worker (gaitstats.workflow.worker): jobs forked from it behave as jobs in their own process.
+
+Each test runs a job script the way Snakemake does, as a separate ``python`` process, and looks
+at it from outside: exit status, streams, where the job's function ran, its resource record.
+The job functions are in tests/worker_jobs.py.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from gaitstats.workflow import worker
+
+from conftest import ROOT, TINY, copy_workflow, result_files, run_snakemake
+
+TESTS = Path(__file__).resolve().parent
+
+CLIENT = (
+    "import json, sys\n"
+    f"sys.path.insert(0, {str(TESTS)!r})\n"
+    "from worker_jobs import Job\n"
+    "from gaitstats.workflow.worker import run_job\n"
+    "run_job(sys.argv[1], Job(sys.argv[2], sys.argv[3], **json.loads(sys.argv[4])), module='worker_jobs')\n"
+)
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    """A worker started as the Snakefile starts one; yields (process, socket path)."""
+    process = worker.start(str(tmp_path_factory.mktemp("sock")))
+    assert process is not None, "the worker did not start"
+    path = os.environ.pop(worker.SOCKET_ENV)
+    yield process, path
+    worker.stop(process)
+
+
+def _env(socket_path=None, **extra):
+    env = {k: v for k, v in os.environ.items() if k != worker.SOCKET_ENV}
+    if socket_path:
+        env[worker.SOCKET_ENV] = socket_path
+    env.update(extra)
+    return env
+
+
+def _job(tmp_path, name, *, socket_path=None, wait=True, env=None, **params):
+    out = tmp_path / f"{name}.json"
+    resources = tmp_path / f"{name}.tsv"
+    cmd = [sys.executable, "-c", CLIENT, name, str(out), str(resources), json.dumps(params)]
+    kwargs = dict(cwd=tmp_path, env=env or _env(socket_path), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                  text=True)
+    if not wait:
+        return subprocess.Popen(cmd, **kwargs), out
+    proc = subprocess.run(cmd, timeout=120, **kwargs)
+    return proc, out, resources
+
+
+def _record(path):
+    header, values = Path(path).read_text().splitlines()
+    return dict(zip(header.split("\t"), values.split("\t")))
+
+
+def _gone(pid, within_s=10.0):
+    deadline = time.monotonic() + within_s
+    while time.monotonic() < deadline:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return True
+        try:   # a zombie of ours counts as gone
+            if Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] == "Z":
+                return True
+        except OSError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def test_a_job_runs_in_a_fork_of_the_worker_with_its_streams_folder_and_environment(server, tmp_path):
+    process, path = server
+    proc, out, resources = _job(tmp_path, "report", socket_path=path,
+                                env=_env(path, GAITSTATS_TEST_MARKER="seen"))
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "to stdout\n" and proc.stderr == "to stderr\n"
+    seen = json.loads(out.read_text())
+    assert seen["ppid"] == process.pid                     # forked from the worker
+    assert seen["cwd"] == str(tmp_path) and seen["marker"] == "seen"
+    assert seen["modules"] == ["matplotlib.pyplot", "pandas", "scipy.signal"]   # imported once, by the worker
+    assert _record(resources)["process"] == "worker"
+
+
+def test_the_worker_computes_with_one_blas_thread_as_a_snakemake_job_does(server):
+    process, _ = server
+    environ = dict(item.split("=", 1) for item in
+                   Path(f"/proc/{process.pid}/environ").read_text().split("\0") if "=" in item)
+    for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        assert environ[name] == "1"
+
+
+@pytest.mark.parametrize("socket_path", [None, "/nonexistent/worker.sock"], ids=["no worker", "unreachable"])
+def test_without_a_reachable_worker_the_job_runs_in_its_own_process(tmp_path, socket_path):
+    proc, out = _job(tmp_path, "report", socket_path=socket_path, wait=False)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr
+    assert json.loads(out.read_text())["pid"] == proc.pid
+    assert stdout == "to stdout\n" and stderr == "to stderr\n"
+    assert _record(tmp_path / "report.tsv")["process"] == "process"
+
+
+@pytest.mark.parametrize("name, params, status, in_stderr, traceback", [
+    ("fail_cleanly", {}, 1, "raw/X/subject.yaml, field 'mass_kg': expected a number, found 'heavy'", False),
+    ("crash", {}, 1, "ValueError: a bug in a job", True),
+    ("exit_status", {"status": 3}, 3, "", False),
+    ("exit_status", {"status": 0}, 0, "", False),
+])
+def test_a_job_ends_with_the_same_status_and_message_in_the_worker_as_alone(server, tmp_path, name, params,
+                                                                            status, in_stderr, traceback):
+    _, path = server
+    ends = {}
+    for mode, socket_path in (("worker", path), ("process", None)):
+        folder = tmp_path / mode
+        folder.mkdir()
+        proc, _, resources = _job(folder, name, socket_path=socket_path, **params)
+        assert _record(resources)["process"] == mode
+        ends[mode] = (proc.returncode, proc.stdout, "Traceback" in proc.stderr, in_stderr in proc.stderr)
+    assert ends["worker"] == ends["process"] == (status, "", traceback, True)
+
+
+def test_jobs_forked_from_one_worker_do_not_share_state(server, tmp_path):
+    _, path = server
+    for value in (1, 2):
+        folder = tmp_path / str(value)
+        folder.mkdir()
+        proc, out, _ = _job(folder, "leak", socket_path=path, value=value)
+        assert proc.returncode == 0, proc.stderr
+        assert json.loads(out.read_text()) == {"found": None}
+
+
+def test_the_resource_record_counts_the_work_done_in_the_fork(server, tmp_path):
+    _, path = server
+    proc, _, resources = _job(tmp_path, "burn", socket_path=path, seconds=0.6)
+    assert proc.returncode == 0, proc.stderr
+    record = _record(resources)
+    assert record["process"] == "worker"
+    assert 0.6 <= float(record["cpu_time"]) < 5 and 0.6 <= float(record["s"]) < 30
+    assert float(record["max_rss"]) > 50        # the fork holds the worker's imports, as a job's own process would
+
+
+@pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL], ids=["SIGTERM", "SIGINT", "SIGKILL"])
+def test_stopping_a_job_script_stops_its_fork(server, tmp_path, how):
+    _, path = server
+    proc, out = _job(tmp_path, "wait", socket_path=path, wait=False, seconds=120)
+    deadline = time.monotonic() + 60
+    while not out.exists() or not out.read_text():
+        assert time.monotonic() < deadline and proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    fork = int(out.read_text())
+    assert fork != proc.pid
+    proc.send_signal(how)
+    proc.communicate(timeout=30)
+    assert proc.returncode != 0
+    assert _gone(fork), f"the fork {fork} still runs after its job script got {how.name}"
+
+
+def test_the_worker_stops_when_the_process_that_started_it_is_gone(tmp_path):
+    code = ("import os\nfrom gaitstats.workflow import worker\n"
+            f"p = worker.start({str(tmp_path)!r})\nprint(p.pid, os.environ[worker.SOCKET_ENV])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
+    pid, path = out.stdout.split()
+    assert _gone(int(pid), within_s=20), "the worker outlived the process that started it"
+    assert not Path(path).exists()
+
+
+def test_stop_ends_the_worker_and_removes_its_folder(tmp_path):
+    process = worker.start(str(tmp_path))
+    path = os.environ[worker.SOCKET_ENV]
+    worker.stop(process)
+    assert process.poll() is not None
+    assert worker.SOCKET_ENV not in os.environ
+    assert not Path(path).parent.exists()
+
+
+def test_the_switch_turns_the_worker_off():
+    assert worker.enabled({}) and worker.enabled({"GAITSTATS_WORKER": "on"})
+    for off in ("off", "0", "no", "false", "OFF"):
+        assert not worker.enabled({"GAITSTATS_WORKER": off})
+
+
+def _workers():
+    """Worker processes on this machine but the one this test process started (the fixture's)."""
+    pids = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            ppid = int((cmdline.parent / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            if b"gaitstats.workflow.worker" in cmdline.read_bytes() and ppid != os.getpid():
+                pids.append(int(cmdline.parent.name))
+        except (OSError, ValueError, IndexError):
+            pass
+    return pids
+
+
+def test_the_workflow_gives_the_same_products_with_and_without_the_worker(tiny_run, tmp_path):
+    """The session's run used the worker (the default); the same run with GAITSTATS_WORKER=off."""
+    with_worker, _ = tiny_run
+    records = sorted((with_worker / "results" / "benchmarks").rglob("*.tsv"))
+    assert records and {_record(r)["process"] for r in records} == {"worker"}
+    alone = copy_workflow(tmp_path / "alone")
+    run_snakemake(alone, "--cores", "2", env=dict(os.environ, GAITSTATS_WORKER="off"))
+    assert {_record(r)["process"] for r in (alone / "results" / "benchmarks").rglob("*.tsv")} == {"process"}
+    produced, reference = result_files(alone / "results"), result_files(with_worker / "results")
+    assert sorted(produced) == sorted(reference)
+    assert [name for name in produced if produced[name] != reference[name]] == []
+    assert _workers() == []
+
+
+def test_a_failing_run_stops_its_worker(tmp_path):
+    from conftest import damage_brace_logs
+
+    work = copy_workflow(tmp_path / "wf")
+    damage_brace_logs(work / "raw" / "BR01")
+    proc = run_snakemake(work, "--cores", "2", "results/validated/BR01.txt", check=False)
+    assert proc.returncode != 0
+    assert "raw/BR01/brace/brace_sa.csv.gz" in proc.stderr and "Traceback" not in proc.stderr
+    assert _record(work / "results" / "benchmarks" / "process_subject" / "BR01.tsv")["process"] == "worker"
+    assert _workers() == []
+    assert not list(Path(os.environ.get("TMPDIR", "/tmp")).glob("gaitstats-worker-*"))
