@@ -40,8 +40,11 @@ onstart:
     if _worker.enabled() and workflow.local_exec and workflow.is_main_process:
         _WORKERS.append(_worker.start())
         if _WORKERS[-1] is None:
-            print("gaitstats: the pre-imported worker did not start (its message is above); "
-                  "each job runs in a process of its own.", file=sys.stderr)
+            print(
+                "gaitstats: the pre-imported worker did not start (its message is above); "
+                "each job runs in a process of its own.",
+                file=sys.stderr,
+            )
 
 
 onsuccess:

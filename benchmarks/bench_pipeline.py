@@ -50,14 +50,19 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    wall(1) / wall(2) [>= 1.7].
 6. ``kantz``: the JSON of ``benchmarks/bench_kantz.py`` (``--quick``: N = 1e3, 1e4).
 
-Per-job memory and time: Snakemake 9 has no ``--stats``, and ``benchmark:`` /
-``--benchmark-extended`` need the directive in the rules, so a thread samples the
-process tree of the ``snakemake`` process every ``--sample-s`` (0.05 s) with psutil.
-A job's script runs as ``python .snakemake/scripts/tmpXXXX.<script>.py``; its peak RSS is
-the kernel's high-water mark ``VmHWM`` from ``/proc/<pid>/status`` at the last sample
-(exact unless the peak happened in the last interval before exit), its wall time is
-last-seen minus the process start time from ``/proc/<pid>/stat`` (+- one interval).  Jobs are grouped by script
-name (all figure rules share ``render_figure``).  The sampler costs ~1-3 % of one core.
+Per-job memory and time come from the resource record each job writes
+(``results/benchmarks/<kind>/<name>.tsv``, ``gaitstats.workflow.worker.write_resources``: wall
+time from the start of the job's script, CPU of the script and of the worker's fork that ran it,
+peak memory); Snakemake's ``benchmark:`` directive would time only the script's process tree,
+which holds none of the work when the worker runs it.  A thread also samples the process tree
+of the ``snakemake`` process every ``--sample-s`` (0.05 s) with psutil: the snakemake
+process's own CPU time (``snakemake_process_cpu_s``), and each job script
+(``python .snakemake/scripts/tmpXXXX.<script>.py``; its wall time is last-seen minus its start in
+``/proc/<pid>/stat``, +- one interval; its peak RSS is ``VmHWM``), which with the worker is only
+the script handing its job over.  The cold run is made twice, with the worker (the default) and
+with ``GAITSTATS_WORKER=off`` (each job in its own process), and both are compared with the one
+process.  The per-job fixed cost is timed for both: a null workflow of 1 and of 11 jobs, with
+and without a worker.  The sampler costs ~1-3 % of one core.
 
 Noise: the machine may be shared.  Each run also records the CPU time of its children
 (user + system, from ``resource.getrusage(RUSAGE_CHILDREN)``) and the 1-minute load
@@ -190,6 +195,7 @@ class TreeSampler(threading.Thread):
         self.root, self.interval = psutil.Process(pid), interval
         self.procs: dict[tuple[int, float], dict] = {}
         self.root_hwm_kb = 0
+        self.root_cpu_s = 0.0      # the snakemake process's own CPU (user + system) at the last sample
         self._halt = threading.Event()
 
     def run(self) -> None:
@@ -198,6 +204,8 @@ class TreeSampler(threading.Thread):
             try:
                 children = self.root.children(recursive=True)
                 self.root_hwm_kb = max(self.root_hwm_kb, _hwm_kb(self.root.pid) or 0)
+                times = self.root.cpu_times()
+                self.root_cpu_s = times.user + times.system
             except psutil.Error:
                 break
             for proc in children:
@@ -258,9 +266,10 @@ def parse_log(path: Path) -> list[dict]:
             for k, v in jobs.items()]
 
 
-def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float) -> dict:
-    """One snakemake run in ``work``: wall and CPU time, sampled jobs, parsed log."""
-    env = dict(os.environ, MPLBACKEND="Agg", PATH=f"{PYTHON.parent}{os.pathsep}{os.environ.get('PATH', '')}")
+def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float, env: dict | None = None) -> dict:
+    """One snakemake run in ``work``: wall and CPU time, sampled jobs, parsed log; ``env`` adds variables."""
+    env = dict(os.environ, MPLBACKEND="Agg", PATH=f"{PYTHON.parent}{os.pathsep}{os.environ.get('PATH', '')}",
+               **(env or {}))
     logs_before = set((work / ".snakemake" / "log").glob("*.log"))
     load_before = os.getloadavg()[0]
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -285,6 +294,7 @@ def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float) -> 
         "wall_s": wall,
         "cpu_s": (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime),
         "snakemake_peak_rss_mb": sampler.root_hwm_kb / 1024,
+        "snakemake_process_cpu_s": sampler.root_cpu_s,
         "load_average_1min": [load_before, os.getloadavg()[0]],
         "sampled": sampler.jobs(),
         "log": parse_log(logs[-1]) if logs else [],
@@ -319,18 +329,20 @@ def summarise(run: dict) -> dict:
         "sum_job_script_wall_s": round(job_total, 2),
         "max_job_peak_rss_mb": round(max((j["peak_rss_mb"] for j in run["sampled"]), default=0.0), 1),
         "snakemake_process_peak_rss_mb": round(run["snakemake_peak_rss_mb"], 1),
+        "snakemake_process_cpu_s": round(run["snakemake_process_cpu_s"], 2),
         "load_average_1min_before_after": [round(x, 2) for x in run["load_average_1min"]],
         "per_script_sampled": scripts,
         "per_rule_from_log": rules,
     }
 
 
-def benchmark_directive(work: Path) -> dict:
-    """Per rule kind, from the TSV files of the rules' ``benchmark:`` directive (results/benchmarks/).
+def job_records(work: Path) -> dict:
+    """Per rule kind, from the resource record each job writes (results/benchmarks/, gaitstats.workflow.worker).
 
-    ``s`` is the job's wall time, ``cpu_time`` its CPU seconds and ``max_rss`` its peak
-    resident memory (MB), as Snakemake measures them (psutil, every few seconds: a job
-    shorter than the first sample may show ``NA`` for memory).
+    ``s`` is the job's wall time from its script's start, ``cpu_time`` the CPU seconds of its
+    script and (with the worker) of the fork that ran it, ``max_rss`` its peak resident
+    memory (MB), ``process`` where its function ran (``worker`` or ``process``).  Older trees
+    wrote the same folder with Snakemake's ``benchmark:`` directive (same three columns).
     """
     out = {}
     for folder in sorted((work / "results" / "benchmarks").glob("*")):
@@ -344,16 +356,27 @@ def benchmark_directive(work: Path) -> dict:
         wall, cpu, rss = numbers("s"), numbers("cpu_time"), numbers("max_rss")
         out[folder.name] = {"jobs": len(rows), "total_s": round(sum(wall), 2), "mean_s": round(statistics.fmean(wall), 2),
                             "max_s": round(max(wall), 2), "cpu_s": round(sum(cpu), 2) if cpu else None,
-                            "max_rss_mb": round(max(rss), 1) if rss else None}
+                            "max_rss_mb": round(max(rss), 1) if rss else None,
+                            "ran_in": sorted({r.get("process", "process") for r in rows})}
     return dict(sorted(out.items(), key=lambda kv: -kv[1]["total_s"]))
 
 
-def cold(work: Path, raw: Path, cores: int, opts) -> tuple[dict, dict]:
+def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tuple[dict, dict]:
     copy_workflow(work, raw, all_cycles=opts.quick)
-    run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+    run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s, env=env)
     summary = summarise(run)
-    summary["per_rule_from_benchmark_directive"] = benchmark_directive(work)
+    records = job_records(work)
+    summary["per_rule_from_job_records"] = records
     summary["cpu_utilisation_of_cores"] = round(run["cpu_s"] / (run["wall_s"] * cores), 3)
+    # a job's peak memory from its own record (with the worker the sampled script process holds none of the work)
+    summary["max_job_peak_rss_mb"] = max((r["max_rss_mb"] or 0.0 for r in records.values()), default=0.0)
+    jobs_cpu = sum(r["cpu_s"] or 0.0 for r in records.values())
+    summary["cpu_breakdown"] = {
+        "snakemake_process_s": round(run["snakemake_process_cpu_s"], 2),
+        "jobs_s": round(jobs_cpu, 2),
+        "other_s": round(run["cpu_s"] - run["snakemake_process_cpu_s"] - jobs_cpu, 2),
+        "note": "jobs: their records (script + fork); other: the worker's imports, the jobs' shells, the sampler's "
+                "share is not included (it runs in this process)"}
     return run, summary
 
 
@@ -422,6 +445,32 @@ first_line = time.clock_gettime(time.CLOCK_BOOTTIME)
 start = int(open("/proc/self/stat").read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
 json.dump({"preamble_s": first_line - start}, open(snakemake.output[0], "w"))
 """
+# the same null jobs handed to the run's pre-imported worker, as the workflow's jobs are (gaitstats.workflow.worker)
+NULL_WORKER_SNAKEFILE = """
+from gaitstats.workflow import worker as _worker
+N = int(open("n.txt").read())
+_W = []
+onstart:
+    _W.append(_worker.start())
+onsuccess:
+    [_worker.stop(w) for w in _W]
+onerror:
+    [_worker.stop(w) for w in _W]
+rule all:
+    input: expand("out/{i}.json", i=range(N))
+rule null:
+    output: "out/{i}.json"
+    script: "null_worker.py"
+"""
+NULL_WORKER_SCRIPT = """
+from gaitstats.workflow.worker import run_job
+run_job("noop", snakemake, module="null_jobs")
+"""
+NULL_JOBS = """
+import json
+def noop(smk):
+    json.dump({}, open(smk.output[0], "w"))
+"""
 
 
 def _best_process_time(code: str, repeats: int) -> float:
@@ -434,7 +483,7 @@ def _best_process_time(code: str, repeats: int) -> float:
 
 
 def script_of_rule(rule: str) -> str:
-    """The workflow/scripts/*.py a rule runs (rules made per subject, study or figure share one)."""
+    """The job function (gaitstats.workflow.entrypoints) a rule runs (rules per subject, study or figure share one)."""
     for prefix, script in (("render_", "render_figures"), ("process_", "process_subject"),
                            ("analyse_", "analyse_study")):
         if rule.startswith(prefix):
@@ -443,11 +492,18 @@ def script_of_rule(rule: str) -> str:
 
 
 def script_imports() -> dict[str, str]:
-    """The import lines of each job script of workflow/scripts, as one statement each."""
+    """What each job imports before its work, by job function: its script's import, the module of
+    the job functions (gaitstats.workflow.entrypoints) and the function's own import lines."""
+    import ast
+
+    path = ROOT / "src" / "gaitstats" / "workflow" / "entrypoints.py"
+    tree = ast.parse(path.read_text())
     out = {}
-    for path in sorted((ROOT / "workflow" / "scripts").glob("*.py")):
-        lines = [ln for ln in path.read_text().splitlines() if re.match(r"^(from \S+ import [^(]+|import \S+)$", ln)]
-        out[path.stem] = "; ".join(lines)
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef) and not node.name.startswith("_"):
+            lines = [ast.unparse(n) for n in ast.walk(node) if isinstance(n, (ast.Import, ast.ImportFrom))]
+            out[node.name] = "; ".join(["import gaitstats.workflow.worker", "import gaitstats.workflow.entrypoints",
+                                        *lines])
     return out
 
 
@@ -461,21 +517,33 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
         "script_imports_s": {name: _best_process_time(code, repeats) for name, code in script_imports().items()},
     }
     work.mkdir(parents=True, exist_ok=True)
-    (work / "Snakefile").write_text(NULL_SNAKEFILE)
     (work / "null.py").write_text(NULL_SCRIPT)
-    walls = {}
-    for n in (1, 11):
-        shutil.rmtree(work / "out", ignore_errors=True)
-        (work / "n.txt").write_text(str(n))
-        run = run_snakemake(work, "--cores", "1", sample_s=opts.sample_s,
-                            timeout_s=opts.timeout_s)
-        walls[n] = run["wall_s"]
-    preambles = [json.loads(p.read_text())["preamble_s"] for p in (work / "out").glob("*.json")]
+    (work / "null_worker.py").write_text(NULL_WORKER_SCRIPT)
+    (work / "null_jobs.py").write_text(NULL_JOBS)
+    walls, cpus = {}, {}
+    for mode, snakefile in (("process", NULL_SNAKEFILE), ("worker", NULL_WORKER_SNAKEFILE)):
+        (work / "Snakefile").write_text(snakefile)
+        for n in (1, 11):
+            shutil.rmtree(work / "out", ignore_errors=True)
+            shutil.rmtree(work / ".snakemake", ignore_errors=True)
+            (work / "n.txt").write_text(str(n))
+            run = run_snakemake(work, "--cores", "1", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+            walls[mode, n], cpus[mode, n] = run["wall_s"], run["cpu_s"]
+        if mode == "process":
+            preambles = [json.loads(p.read_text())["preamble_s"] for p in (work / "out").glob("*.json")]
     result.update({
-        "null_workflow_1_job_s": round(walls[1], 3),
-        "null_workflow_11_jobs_s": round(walls[11], 3),
-        "snakemake_cost_per_script_job_s": round((walls[11] - walls[1]) / 10, 3),
+        "null_workflow_1_job_s": round(walls["process", 1], 3),
+        "null_workflow_11_jobs_s": round(walls["process", 11], 3),
+        "snakemake_cost_per_script_job_s": round((walls["process", 11] - walls["process", 1]) / 10, 3),
+        "snakemake_cpu_per_script_job_s": round((cpus["process", 11] - cpus["process", 1]) / 10, 3),
         "null_script_preamble_s_median": round(statistics.median(preambles), 3),
+        # the null jobs handed to a worker: the worker's start and imports are in the 1-job run,
+        # the per-job cost is Snakemake's, the script's (Python, preamble, gaitstats.workflow.worker) and a fork's
+        "worker": {"null_workflow_1_job_s": round(walls["worker", 1], 3),
+                   "null_workflow_1_job_cpu_s": round(cpus["worker", 1], 3),
+                   "null_workflow_11_jobs_s": round(walls["worker", 11], 3),
+                   "cost_per_job_s": round((walls["worker", 11] - walls["worker", 1]) / 10, 3),
+                   "cpu_per_job_s": round((cpus["worker", 11] - cpus["worker", 1]) / 10, 3)},
     })
     return result
 
@@ -502,21 +570,40 @@ def single_process(work: Path, raw: Path, opts, *, subject: str | None = None) -
             "median_figure_s": round(statistics.median(detail["figures_s"].values()), 3) if detail["figures_s"] else None}
 
 
-def versus_script(base: Path, raw: Path, cold_run: dict, opts) -> dict:
-    """The cold workflow run against one process doing the same; the products must be byte-identical."""
+def versus_script(base: Path, raw: Path, cold_run: dict, opts, off_run: dict | None = None) -> dict:
+    """The cold workflow run against one process doing the same; the products must be byte-identical.
+
+    ``cold_run`` is the default run (jobs in the run's worker); ``off_run``, if given, the same
+    run with ``GAITSTATS_WORKER=off`` (each job in its own process), whose products must be
+    byte-identical too.
+    """
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from compare_results import compare
 
     script = single_process(base / "script", raw, opts)
-    same = compare(base / "cold_2" / "results", base / "script" / "results")
-    wall_ratio, cpu_ratio = cold_run["wall_s"] / script["wall_s"], cold_run["cpu_s"] / script["cpu_s"]
-    return {"script": script, "workflow_wall_s": round(cold_run["wall_s"], 2), "workflow_cpu_s": round(cold_run["cpu_s"], 2),
+    out = {"script": script}
+    for name, run, folder in (("worker", cold_run, "cold_2"), ("worker_off", off_run, "cold_2_off")):
+        if run is None:
+            continue
+        same = compare(base / folder / "results", base / "script" / "results")
+        wall_ratio, cpu_ratio = run["wall_s"] / script["wall_s"], run["cpu_s"] / script["cpu_s"]
+        out[name] = {
+            "workflow_wall_s": round(run["wall_s"], 2), "workflow_cpu_s": round(run["cpu_s"], 2),
             "wall_over_script": round(wall_ratio, 3), "cpu_over_script": round(cpu_ratio, 3),
-            "goal_wall": GOALS["cold_wall_over_script"], "goal_cpu": GOALS["cold_cpu_over_script"],
-            "meets_goal": wall_ratio <= GOALS["cold_wall_over_script"] and cpu_ratio <= GOALS["cold_cpu_over_script"],
+            "meets_goal_wall": wall_ratio <= GOALS["cold_wall_over_script"],
+            "meets_goal_cpu": cpu_ratio <= GOALS["cold_cpu_over_script"],
+            # the run's CPU spread perfectly over its 2 cores, with no start-up: the least wall time it could take
+            "wall_bound_over_script": round(run["cpu_s"] / 2 / script["wall_s"], 3),
             "products_identical": not (same["different"] or same["only_old"] or same["only_new"]),
             "products_compared": len(same["identical"]) + len(same["different"]),
             "products_different": same["different"] + same["only_old"] + same["only_new"]}
+    main = out["worker"]
+    out.update({"workflow_wall_s": main["workflow_wall_s"], "workflow_cpu_s": main["workflow_cpu_s"],
+                "wall_over_script": main["wall_over_script"], "cpu_over_script": main["cpu_over_script"],
+                "goal_wall": GOALS["cold_wall_over_script"], "goal_cpu": GOALS["cold_cpu_over_script"],
+                "meets_goal": main["meets_goal_wall"] and main["meets_goal_cpu"],
+                "products_identical": main["products_identical"]})
+    return out
 
 
 def script_bound(versus: dict, overhead: dict, jobs: int, cores: int = 2) -> dict:
@@ -568,12 +655,12 @@ def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) 
              + GOALS["incremental_over_subject_script_plus_s"])
     # the least such a re-run can cost: Snakemake's start-up (null workflow) and the per-job floor of each job
     # that ran, one after the other (each needs the one before), plus the subject's own work
-    ov = overhead or {}
-    per_job = (statistics.fmean(ov["script_imports_s"].values()) + ov["snakemake_cost_per_script_job_s"]
-               + ov["null_script_preamble_s_median"]) if ov else None
+    # with the worker: its start and imports (the null workflow's 1-job run) and a worker job's cost per job
+    ov = (overhead or {}).get("worker", {})
+    per_job = ov.get("cost_per_job_s")
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
-            "floor_s": round(ov["null_workflow_1_job_s"] + (len(ran) - 1) * per_job + alone["wall_s"], 2) if ov else None,
+            "floor_s": round(ov["null_workflow_1_job_s"] + (len(ran) - 2) * per_job + alone["wall_s"], 2) if ov else None,
             "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": run["wall_s"] <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
@@ -589,7 +676,7 @@ def main() -> None:
     parser.add_argument("--quick", action="store_true", help="tiny data (tests/data/raw), scaling 3/6/12")
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     parser.add_argument("--scaling", type=int, nargs="*", help="participant counts (default 10 30 100; quick 3 6 12)")
-    parser.add_argument("--skip", nargs="*", default=[], choices=["cold", "script", "incremental", "cores", "scaling", "kantz"],
+    parser.add_argument("--skip", nargs="*", default=[], choices=["cold", "worker-off", "script", "incremental", "cores", "scaling", "kantz"],
                         help="sections to leave out (script, incremental and cores need cold)")
     parser.add_argument("--work", type=Path, help="folder for the run copies (default: a new temporary folder)")
     parser.add_argument("--keep", action="store_true", help="keep the work folder")
@@ -624,6 +711,10 @@ def main() -> None:
             floor = input_floor(raw, config, opts.repeats)
             progress("cold run, --cores 2")
             cold_run, cold_summary = cold(base / "cold_2", raw, 2, opts)
+            off_run = None
+            if "worker-off" not in opts.skip:
+                progress("cold run, --cores 2, GAITSTATS_WORKER=off (each job in its own process)")
+                off_run, off_summary = cold(base / "cold_2_off", raw, 2, opts, env={"GAITSTATS_WORKER": "off"})
             fl = floor["readers"]["process_wall_s_best"]
             doc["cold"] = {
                 "input_floor": floor, "run": cold_summary,
@@ -633,6 +724,8 @@ def main() -> None:
                 "goal": GOALS["cold_over_floor"],
                 "meets_goal": cold_run["wall_s"] / fl <= GOALS["cold_over_floor"],
             }
+            if off_run is not None:
+                doc["cold"]["run_worker_off"] = off_summary
             ov = doc["per_job_overhead"]
             per_script = ov["script_imports_s"]
             script_of = [script_of_rule(j["rule"]) for j in cold_run["log"] if j["rule"] != "all"]
@@ -649,9 +742,10 @@ def main() -> None:
             }
             if "script" not in opts.skip:
                 progress("the same analysis in one process (single_process.py)")
-                doc["versus_script"] = versus_script(base, raw, cold_run, opts)
-                doc["versus_script"]["bound"] = script_bound(doc["versus_script"], doc["per_job_overhead"],
-                                                             len(script_of))
+                doc["versus_script"] = versus_script(base, raw, cold_run, opts, off_run)
+                # the floor of one process per job (GAITSTATS_WORKER=off), as measured before the worker
+                doc["versus_script"]["bound_worker_off"] = script_bound(doc["versus_script"], doc["per_job_overhead"],
+                                                                        len(script_of))
             if "incremental" not in opts.skip:
                 progress("incremental run")
                 doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"])

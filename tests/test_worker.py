@@ -19,7 +19,7 @@ import pytest
 
 from gaitstats.workflow import worker
 
-from conftest import ROOT, TINY, copy_workflow, result_files, run_snakemake
+from conftest import copy_workflow, result_files, run_snakemake
 
 TESTS = Path(__file__).resolve().parent
 
@@ -102,6 +102,31 @@ def test_the_worker_computes_with_one_blas_thread_as_a_snakemake_job_does(server
                    Path(f"/proc/{process.pid}/environ").read_text().split("\0") if "=" in item)
     for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         assert environ[name] == "1"
+
+
+def test_the_worker_is_one_thread_when_it_forks(server, tmp_path):
+    """fork() copies only the calling thread: a preloaded module that started a thread would leave its forks
+    with locks held by a thread that does not exist in them."""
+    process, path = server
+    proc, _, _ = _job(tmp_path, "report", socket_path=path)     # the worker has preloaded when it answers
+    assert proc.returncode == 0, proc.stderr
+    status = dict(line.split(":", 1) for line in Path(f"/proc/{process.pid}/status").read_text().splitlines())
+    assert int(status["Threads"]) == 1
+
+
+def test_a_worker_whose_preload_started_a_thread_does_not_fork_and_jobs_run_in_their_own_process(tmp_path):
+    folder = tmp_path / (worker._FOLDER_PREFIX + "threads")
+    folder.mkdir()
+    path = folder / "worker.sock"
+    serve = (f"import os, sys; sys.path.insert(0, {str(TESTS)!r}); from gaitstats.workflow import worker; "
+             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=('worker_thread',))")
+    proc = subprocess.run([sys.executable, "-c", serve], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert "not forking jobs" in proc.stderr and "1 other thread" in proc.stderr
+    assert not folder.exists()
+    job, out, resources = _job(tmp_path, "report", socket_path=str(path))
+    assert job.returncode == 0, job.stderr
+    assert _record(resources)["process"] == "process"
 
 
 @pytest.mark.parametrize("socket_path", [None, "/nonexistent/worker.sock"], ids=["no worker", "unreachable"])

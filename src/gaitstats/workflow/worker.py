@@ -45,6 +45,7 @@ import signal
 import socket
 import struct
 import sys
+import threading
 import time
 
 __all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "enabled", "run_job", "serve", "start", "stop",
@@ -82,6 +83,9 @@ PRELOAD = (
 #: with the same number of BLAS threads as a job in its own process.
 _THREAD_VARIABLES = ("OMP_NUM_THREADS", "GOTO_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                      "VECLIB_MAXIMUM_THREADS", "NUMEXPR_NUM_THREADS")
+
+#: Configuration of the jemalloc that pyarrow brings (read when pyarrow is loaded).
+_ARROW_JEMALLOC = "JE_ARROW_MALLOC_CONF"
 
 _FOLDER_PREFIX = "gaitstats-worker-"
 _HEADER = struct.Struct("!Q")      # length of the pickled request
@@ -276,6 +280,12 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
             importlib.import_module(module)
         except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
             print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
+    others = _other_threads()
+    if others:   # fork() copies only this thread, and with it the locks the others hold
+        print(f"gaitstats worker: not forking jobs: the preloaded modules started {len(others)} other "
+              f"thread(s) ({', '.join(others)}), which a fork would not copy; each job runs in a process "
+              "of its own.", file=sys.stderr, flush=True)
+        stopping.append(True)
     listener.settimeout(0.5)
     try:
         while not stopping and _alive(parent_pid):
@@ -301,6 +311,24 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
             except OSError:
                 pass
         _reap()
+
+
+def _other_threads() -> list[str]:
+    """Names of this process's threads other than the calling one (Linux; [] elsewhere)."""
+    own = str(threading.get_native_id())
+    try:
+        tasks = os.listdir("/proc/self/task")
+    except OSError:
+        return []
+    names = []
+    for task in tasks:
+        if task != own:
+            try:
+                with open(f"/proc/self/task/{task}/comm", encoding="utf-8") as comm:
+                    names.append(comm.read().strip())
+            except OSError:   # it ended meanwhile
+                pass
+    return names
 
 
 def _alive(parent_pid: int) -> bool:
@@ -374,8 +402,6 @@ def _flush() -> None:
 
 def _watch_for_hang_up(conn: socket.socket) -> None:
     """Stop this fork if the job's script process goes away (killed by Snakemake or by hand)."""
-    import threading
-
     def watch():
         try:
             gone = conn.recv(1) == b""
@@ -406,6 +432,8 @@ def start(directory: str | None = None):
     path = os.path.join(folder, "worker.sock")
     env = dict(os.environ)
     env.update({name: "1" for name in _THREAD_VARIABLES})
+    # pyarrow's jemalloc otherwise starts a background thread when pandas is imported
+    env[_ARROW_JEMALLOC] = ",".join(filter(None, (env.get(_ARROW_JEMALLOC), "background_thread:false")))
     env.pop(SOCKET_ENV, None)
     process = subprocess.Popen([sys.executable, "-m", "gaitstats.workflow.worker", path, str(os.getpid())],
                                stdin=subprocess.DEVNULL, env=env, start_new_session=True)
