@@ -28,30 +28,19 @@ rule all:
 # One pre-imported worker per local run: each job's script hands its work to a fork of it,
 # so the 20 jobs do not import numpy, pandas, scipy and matplotlib 20 times
 # (gaitstats.workflow.worker; GAITSTATS_WORKER=off runs every job in its own process).
-# Not on a cluster: there each job runs on a node of its own.
-import sys
-
-from gaitstats.workflow import worker as _worker
+# Not on a cluster: there each job runs on a node of its own (gaitstats.workflow.hooks).
+from gaitstats.workflow import hooks as _hooks
 
 _WORKERS = []
 
 
 onstart:
-    if _worker.enabled() and workflow.local_exec and workflow.is_main_process:
-        _WORKERS.append(_worker.start())
-        if _WORKERS[-1] is None:
-            print(
-                "gaitstats: the pre-imported worker did not start (its message is above); "
-                "each job runs in a process of its own.",
-                file=sys.stderr,
-            )
+    _WORKERS.extend(_hooks.start_run(workflow))
 
 
 onsuccess:
-    for _w in _WORKERS:
-        _worker.stop(_w)
+    _hooks.end_run(_WORKERS)
 
 
 onerror:
-    for _w in _WORKERS:
-        _worker.stop(_w)
+    _hooks.end_run(_WORKERS)

@@ -273,7 +273,7 @@ def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float, env
     logs_before = set((work / ".snakemake" / "log").glob("*.log"))
     load_before = os.getloadavg()[0]
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
+    start, launched = time.perf_counter(), time.time()
     with open(work / f"snakemake_{int(time.time())}.out", "w") as out:
         proc = subprocess.Popen([str(SNAKEMAKE), *args], cwd=work, env=env, stdout=out, stderr=subprocess.STDOUT)
         sampler = TreeSampler(proc.pid, sample_s)
@@ -283,7 +283,7 @@ def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float, env
         except subprocess.TimeoutExpired:
             proc.kill()
             rc = proc.wait()
-        wall = time.perf_counter() - start
+        wall, ended = time.perf_counter() - start, time.time()
         sampler.stop()
     cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
     logs = sorted(set((work / ".snakemake" / "log").glob("*.log")) - logs_before)
@@ -292,6 +292,8 @@ def run_snakemake(work: Path, *args: str, sample_s: float, timeout_s: float, env
     return {
         "args": list(args),
         "wall_s": wall,
+        "launched_epoch_s": launched,
+        "ended_epoch_s": ended,
         "cpu_s": (cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime),
         "snakemake_peak_rss_mb": sampler.root_hwm_kb / 1024,
         "snakemake_process_cpu_s": sampler.root_cpu_s,
@@ -361,6 +363,38 @@ def job_records(work: Path) -> dict:
     return dict(sorted(out.items(), key=lambda kv: -kv[1]["total_s"]))
 
 
+def timeline(work: Path, run: dict, cores: int) -> dict:
+    """Where a run's wall time goes, from the jobs' resource records (results/benchmarks/).
+
+    A job runs from its script's start (the record's file time minus its ``s``) to its
+    record's writing.  ``to_first_job_s``: Snakemake's start-up, from launching it to the first
+    job's script; ``after_last_job_s``: from the last record to Snakemake's exit; in between,
+    how long ``cores``, fewer or no jobs ran at once (a job waiting for the worker counts as
+    running), and the core-seconds left idle.
+    """
+    jobs = []
+    for tsv in (work / "results" / "benchmarks").glob("*/*.tsv"):
+        header, values = tsv.read_text().splitlines()[:2]
+        row = dict(zip(header.split("\t"), values.split("\t")))
+        end = tsv.stat().st_mtime
+        jobs.append((end - float(row["s"]), end))
+    if not jobs:
+        return {}
+    first, last = min(a for a, _ in jobs), max(b for _, b in jobs)
+    edges = sorted({first, last, *(a for a, _ in jobs), *(b for _, b in jobs)})
+    running = {}
+    for lo, hi in zip(edges, edges[1:]):
+        n = sum(1 for a, b in jobs if a <= lo and b >= hi)
+        running[min(n, cores)] = running.get(min(n, cores), 0.0) + (hi - lo)
+    span, busy = last - first, sum(b - a for a, b in jobs)
+    return {"to_first_job_s": round(first - run["launched_epoch_s"], 2),
+            "jobs_span_s": round(span, 2),
+            "after_last_job_s": round(run["ended_epoch_s"] - last, 2),
+            "seconds_with_n_jobs_running": {str(n): round(t, 2) for n, t in sorted(running.items())},
+            "idle_core_s_in_span": round(max(cores * span - busy, 0.0), 2),
+            "note": "job = its script's start to its record; includes Python's start and the wait for the worker"}
+
+
 def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tuple[dict, dict]:
     copy_workflow(work, raw, all_cycles=opts.quick)
     run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s, env=env)
@@ -368,6 +402,7 @@ def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tu
     records = job_records(work)
     summary["per_rule_from_job_records"] = records
     summary["cpu_utilisation_of_cores"] = round(run["cpu_s"] / (run["wall_s"] * cores), 3)
+    summary["timeline"] = timeline(work, run, cores)
     # a job's peak memory from its own record (with the worker the sampled script process holds none of the work)
     summary["max_job_peak_rss_mb"] = max((r["max_rss_mb"] or 0.0 for r in records.values()), default=0.0)
     jobs_cpu = sum(r["cpu_s"] or 0.0 for r in records.values())

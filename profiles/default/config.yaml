@@ -1,3 +1,8 @@
 # Used automatically by `snakemake` in this folder (Snakemake picks workflow/profiles/default).
 # A run that was killed leaves incomplete outputs; re-running simply redoes those jobs.
 rerun-incomplete: true
+# No input checksums in Snakemake's job records: it would read every input of a job once per
+# output when the job ends (write_provenance: 570 inputs x 13 outputs, 1.1 s on one core at the
+# end of every run; benchmarks/README.md). Without them a job whose input was rewritten with
+# identical bytes re-runs instead of being skipped; new and changed inputs re-run as before.
+max-checksum-file-size: 0

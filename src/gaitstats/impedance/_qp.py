@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
-import scipy.sparse as sp
 
 from gaitstats.errors import GaitDataError
 
@@ -127,6 +126,7 @@ class _Unconstrained:
 
 def _clarabel(P, q, M, v, n_eq, settings=SOLVER_SETTINGS):
     import clarabel
+    import scipy.sparse as sp   # here, not at import: the Snakefile reads this package's constants
 
     s = clarabel.DefaultSettings()
     s.verbose = False

@@ -262,6 +262,10 @@ def _receive(conn: socket.socket, size: int) -> bytes | None:
 # The worker's side
 
 
+class _Stop(BaseException):
+    """Raised by the worker's SIGTERM handler: stop serving now."""
+
+
 def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
     """Listen on UNIX socket ``path``, import ``preload``, then fork one process per job.
 
@@ -272,23 +276,29 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     listener.bind(path)
     listener.listen(64)
-    stopping = []
-    signal.signal(signal.SIGTERM, lambda *_: stopping.append(True))
+    server_pid = os.getpid()
+
+    def on_term(signum, _frame):
+        if os.getpid() != server_pid:   # a fork, before it set its own handlers
+            os._exit(128 + signum)
+        raise _Stop                      # at once, also from a wait for a job or an import
+
+    signal.signal(signal.SIGTERM, on_term)
     signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
-    for module in preload:
-        try:
-            importlib.import_module(module)
-        except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
-            print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
-    others = _other_threads()
-    if others:   # fork() copies only this thread, and with it the locks the others hold
-        print(f"gaitstats worker: not forking jobs: the preloaded modules started {len(others)} other "
-              f"thread(s) ({', '.join(others)}), which a fork would not copy; each job runs in a process "
-              "of its own.", file=sys.stderr, flush=True)
-        stopping.append(True)
-    listener.settimeout(0.5)
     try:
-        while not stopping and _alive(parent_pid):
+        for module in preload:
+            try:
+                importlib.import_module(module)
+            except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
+                print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
+        others = _other_threads()
+        if others:   # fork() copies only this thread, and with it the locks the others hold
+            print(f"gaitstats worker: not forking jobs: the preloaded modules started {len(others)} other "
+                  f"thread(s) ({', '.join(others)}), which a fork would not copy; each job runs in a process "
+                  "of its own.", file=sys.stderr, flush=True)
+            return
+        listener.settimeout(0.5)
+        while _alive(parent_pid):
             _reap()
             try:
                 conn, _ = listener.accept()
@@ -302,7 +312,10 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
                 conn.settimeout(None)
                 os._exit(_child(conn))
             conn.close()
+    except _Stop:
+        pass
     finally:
+        signal.signal(signal.SIGTERM, signal.SIG_IGN)   # a second SIGTERM must not cut the clean-up short
         listener.close()
         for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
             try:   # the folder only if start() made it for this worker (and it is empty)
@@ -468,3 +481,5 @@ def stop(process) -> None:
 
 if __name__ == "__main__":     # python -m gaitstats.workflow.worker SOCKET PARENT_PID
     serve(sys.argv[1], parent_pid=int(sys.argv[2]))
+    _flush()
+    os._exit(0)   # nothing left to finalise: skip tearing down numpy, pandas, matplotlib (0.1-0.3 s)
