@@ -34,6 +34,9 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    with gaitstats' own functions) on a fresh copy of the same raw folder.  Workflow wall /
    script wall [<= 0.6] and workflow CPU / script CPU [<= 1.3]; the two ``results/`` must
    hold byte-identical products (``compare_results.py``); per-figure times of the script.
+   ``--pairs N`` runs N - 1 more (cold run, one process) pairs one after the other and
+   reports the median ratios (``versus_script.pairs``): on a shared VM one run differs from
+   the next by up to 30 %.
 3. ``incremental``: after the cold run, one brace subject is copied under a new id
    (``subject.yaml`` ``id`` edited) and the workflow re-run; the jobs that ran (from the
    log) are listed and checked against what may run (that subject's validation and
@@ -517,6 +520,39 @@ def _best_process_time(code: str, repeats: int) -> float:
     return round(min(times), 3)
 
 
+# a fixed CPU-bound piece of the science's kind: filtering and reductions in numpy, a Python loop
+CONCURRENCY_WORK = """
+import json, time
+import numpy as np
+x = np.random.default_rng(0).standard_normal(200_000)
+start, cpu = time.perf_counter(), time.process_time()
+total = 0.0
+for i in range(150):
+    y = np.convolve(x, np.ones(31) / 31, mode="same")
+    total += float(np.sort(y)[100]) + sum(v * v for v in range(40_000))
+print(json.dumps({"wall_s": time.perf_counter() - start, "cpu_s": time.process_time() - cpu}))
+"""
+
+
+def concurrency_cost(repeats: int) -> dict:
+    """CPU time of one fixed piece of work alone, and in each of two copies run at once.
+
+    A job that runs beside another on a 2-CPU machine may take more CPU time for the same work
+    than alone (shared caches and memory bandwidth, or a VM's two CPUs being one core's two
+    hardware threads); the one process never runs beside anything.  The ratio bounds how close
+    the workflow's CPU time on 2 cores can come to the one process's.  Best of ``repeats``.
+    """
+    def run(copies: int) -> float:
+        procs = [subprocess.Popen([str(PYTHON), "-c", CONCURRENCY_WORK], stdout=subprocess.PIPE, text=True)
+                 for _ in range(copies)]
+        return statistics.fmean(json.loads(proc.communicate()[0])["cpu_s"] for proc in procs)
+    alone = min(run(1) for _ in range(repeats))
+    together = min(run(2) for _ in range(repeats))
+    return {"alone_cpu_s": round(alone, 3), "two_at_once_cpu_s_each": round(together, 3),
+            "ratio": round(together / alone, 3),
+            "note": "the same work's CPU time when both CPUs are busy, over alone (numpy and Python loops)"}
+
+
 def script_of_rule(rule: str) -> str:
     """The job function (gaitstats.workflow.entrypoints) a rule runs (rules per subject, study or figure share one)."""
     for prefix, script in (("render_", "render_figures"), ("process_", "process_subject"),
@@ -641,6 +677,32 @@ def versus_script(base: Path, raw: Path, cold_run: dict, opts, off_run: dict | N
     return out
 
 
+def more_pairs(base: Path, raw: Path, first: dict, opts, progress=print) -> dict:
+    """``opts.pairs`` - 1 more (workflow cold, one process) pairs, run one after the other, and the medians.
+
+    On a shared VM one run of each can differ by 30 % from the next for reasons that are not the
+    code; the medians of interleaved pairs are the ratios to judge the goals by.
+    """
+    walls, cpus = [first["wall_over_script"]], [first["cpu_over_script"]]
+    runs = [{"workflow_wall_s": first["workflow_wall_s"], "workflow_cpu_s": first["workflow_cpu_s"],
+             "script_wall_s": first["script"]["wall_s"], "script_cpu_s": first["script"]["cpu_s"]}]
+    for k in range(2, opts.pairs + 1):
+        progress(f"pair {k} of {opts.pairs}: cold run and one process")
+        run, _ = cold(base / f"pair_{k}", raw, 2, opts)
+        script = single_process(base / f"pair_{k}_script", raw, opts)
+        walls.append(run["wall_s"] / script["wall_s"])
+        cpus.append(run["cpu_s"] / script["cpu_s"])
+        runs.append({"workflow_wall_s": round(run["wall_s"], 2), "workflow_cpu_s": round(run["cpu_s"], 2),
+                     "script_wall_s": script["wall_s"], "script_cpu_s": script["cpu_s"]})
+        shutil.rmtree(base / f"pair_{k}", ignore_errors=True)
+        shutil.rmtree(base / f"pair_{k}_script", ignore_errors=True)
+    wall, cpu = statistics.median(walls), statistics.median(cpus)
+    return {"runs": runs, "wall_over_script": [round(x, 3) for x in walls], "cpu_over_script": [round(x, 3) for x in cpus],
+            "median_wall_over_script": round(wall, 3), "median_cpu_over_script": round(cpu, 3),
+            "meets_goal_wall": wall <= GOALS["cold_wall_over_script"],
+            "meets_goal_cpu": cpu <= GOALS["cold_cpu_over_script"]}
+
+
 def script_bound(versus: dict, overhead: dict, jobs: int, cores: int = 2) -> dict:
     """What the per-job fixed cost alone allows: the ratios a workflow of ``jobs`` jobs cannot beat.
 
@@ -718,6 +780,8 @@ def main() -> None:
     parser.add_argument("--sample-s", type=float, default=0.05, help="process sampling interval, s")
     parser.add_argument("--timeout-s", type=float, default=3600, help="per snakemake run")
     parser.add_argument("--repeats", type=int, default=3, help="repeats of the small timings (floor, imports)")
+    parser.add_argument("--pairs", type=int, default=1,
+                        help="(cold run, one process) pairs for the ratios against the one process, medians reported")
     parser.add_argument("--_floor", nargs=3, help=argparse.SUPPRESS)
     opts = parser.parse_args()
     if opts._floor:
@@ -738,6 +802,8 @@ def main() -> None:
     try:
         progress("fixed per-job overhead")
         doc["per_job_overhead"] = fixed_overhead(base / "null", opts.repeats, opts)
+        progress("the cost of running two at once")
+        doc["concurrency_cost"] = concurrency_cost(opts.repeats)
         if "cold" not in opts.skip:
             progress("input floor")
             config = base / "config.yaml"
@@ -781,6 +847,8 @@ def main() -> None:
                 # the floor of one process per job (GAITSTATS_WORKER=off), as measured before the worker
                 doc["versus_script"]["bound_worker_off"] = script_bound(doc["versus_script"], doc["per_job_overhead"],
                                                                         len(script_of))
+                if opts.pairs > 1:
+                    doc["versus_script"]["pairs"] = more_pairs(base, raw, doc["versus_script"], opts, progress)
             if "incremental" not in opts.skip:
                 progress("incremental run")
                 doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"])
