@@ -37,6 +37,9 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    ``--pairs N`` runs N - 1 more (cold run, one process) pairs one after the other and
    reports the median ratios (``versus_script.pairs``): on a shared VM one run differs from
    the next by up to 30 %.
+   ``two_at_once``: two copies of the one process at the same time, each one CPU's work:
+   what the same work costs when both CPUs are busy; ``bound_worker``: with it and the cold
+   run's own Snakemake start-up and exit, the least wall time a 2-core run could take.
 3. ``incremental``: after the cold run, one brace subject is copied under a new id
    (``subject.yaml`` ``id`` edited) and the workflow re-run; the jobs that ran (from the
    log) are listed and checked against what may run (that subject's validation and
@@ -77,6 +80,7 @@ one that is off because of the workflow.  Prints one JSON document (and writes i
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
 import datetime as dt
 import json
 import os
@@ -621,9 +625,11 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
 
 # --------------------------------------------------------------------------- single process
 
-def single_process(work: Path, raw: Path, opts, *, subject: str | None = None) -> dict:
-    """benchmarks/single_process.py in a fresh copy of the project with ``raw``: wall, CPU, phases, figures."""
-    copy_workflow(work, raw, all_cycles=opts.quick)
+def single_process(work: Path, raw: Path, opts, *, subject: str | None = None, copy: bool = True) -> dict:
+    """benchmarks/single_process.py in a fresh copy of the project with ``raw`` (made first unless
+    ``copy`` is false): wall, CPU, phases, figures."""
+    if copy:
+        copy_workflow(work, raw, all_cycles=opts.quick)
     env = dict(os.environ, MPLBACKEND="Agg")
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
@@ -701,6 +707,55 @@ def more_pairs(base: Path, raw: Path, first: dict, opts, progress=print) -> dict
             "median_wall_over_script": round(wall, 3), "median_cpu_over_script": round(cpu, 3),
             "meets_goal_wall": wall <= GOALS["cold_wall_over_script"],
             "meets_goal_cpu": cpu <= GOALS["cold_cpu_over_script"]}
+
+
+def scripts_at_once(base: Path, raw: Path, versus: dict, opts) -> dict:
+    """Two copies of the one process (``single_process.py``) run at the same time, each on a fresh copy.
+
+    Their CPU time each, over the one process's alone (the median of the pairs, or the one run),
+    is what the same work costs when both CPUs are busy, as they are through most of a workflow
+    run on 2 cores: the workflow's CPU time on 2 cores cannot be expected below the one
+    process's times this.
+    """
+    alone = [r["script_cpu_s"] for r in versus.get("pairs", {}).get("runs", [])] or [versus["script"]["cpu_s"]]
+    for k in (1, 2):
+        copy_workflow(base / f"at_once_{k}", raw, all_cycles=opts.quick)
+    with concurrent.futures.ThreadPoolExecutor(2) as pool:
+        runs = list(pool.map(lambda k: single_process(base / f"at_once_{k}", raw, opts, copy=False), (1, 2)))
+    for k in (1, 2):
+        shutil.rmtree(base / f"at_once_{k}", ignore_errors=True)
+    # RUSAGE_CHILDREN is per process, so each run's CPU above includes both children: use their own walls
+    each_wall = [r["wall_s"] for r in runs]
+    alone_wall = statistics.median([r["script_wall_s"] for r in versus.get("pairs", {}).get("runs", [])]
+                                   or [versus["script"]["wall_s"]])
+    return {"alone_wall_s_median": round(alone_wall, 2), "alone_cpu_s_median": round(statistics.median(alone), 2),
+            "at_once_wall_s": each_wall,
+            "wall_ratio": round(statistics.fmean(each_wall) / alone_wall, 3),
+            "note": "each copy is one process on one CPU, so its wall time is its CPU time: the ratio is what the same "
+                    "work costs with both CPUs busy"}
+
+
+def worker_bound(versus: dict, timeline: dict, cpu: dict, cores: int = 2) -> dict:
+    """The least wall and CPU time a cold run with the worker can take, from measured parts, over the one process's.
+
+    Wall: the one process's work at the cost it has with both CPUs busy (``two_at_once``),
+    spread perfectly over ``cores``, plus the run's own Snakemake start-up before its first job
+    and its exit after the last (``timeline``): no job overhead, no idle core, no scheduling.
+    CPU: the same work at its cost alone (a run that kept both CPUs busy would pay ``wall_ratio``
+    on it), plus the CPU time of the snakemake process and the rest outside the jobs (the
+    worker's imports, the jobs' shells; ``cpu_breakdown``).
+    """
+    at_once = versus["two_at_once"]
+    alone_wall, alone_cpu = at_once["alone_wall_s_median"], at_once["alone_cpu_s_median"]
+    work_s = alone_wall * at_once["wall_ratio"] / cores
+    fixed_s = timeline["to_first_job_s"] + timeline["after_last_job_s"]
+    wall = (work_s + fixed_s) / alone_wall
+    cpu_floor = (alone_cpu + cpu["snakemake_process_s"] + cpu["other_s"]) / alone_cpu
+    return {"work_on_both_cpus_s": round(work_s, 2), "snakemake_start_and_exit_s": round(fixed_s, 2),
+            "wall_floor_over_script": round(wall, 3), "goal_wall": GOALS["cold_wall_over_script"],
+            "goal_wall_reachable": wall <= GOALS["cold_wall_over_script"],
+            "cpu_floor_over_script": round(cpu_floor, 3), "goal_cpu": GOALS["cold_cpu_over_script"],
+            "goal_cpu_reachable": cpu_floor <= GOALS["cold_cpu_over_script"]}
 
 
 def script_bound(versus: dict, overhead: dict, jobs: int, cores: int = 2) -> dict:
@@ -849,6 +904,10 @@ def main() -> None:
                                                                         len(script_of))
                 if opts.pairs > 1:
                     doc["versus_script"]["pairs"] = more_pairs(base, raw, doc["versus_script"], opts, progress)
+                progress("the one process twice at once")
+                doc["versus_script"]["two_at_once"] = scripts_at_once(base, raw, doc["versus_script"], opts)
+                doc["versus_script"]["bound_worker"] = worker_bound(doc["versus_script"], cold_summary["timeline"],
+                                                                    cold_summary["cpu_breakdown"])
             if "incremental" not in opts.skip:
                 progress("incremental run")
                 doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"])

@@ -247,6 +247,13 @@ def test_read_tables_concatenates_the_cycle_tables(tmp_path):
     assert list(F.read_tables(paths)["cycles"]["trial"]) == ["a", "b"]
 
 
+def test_a_findings_file_that_is_not_yaml_is_refused_naming_file_line_and_column(tmp_path):
+    path = tmp_path / "f.yaml"
+    path.write_text("findings:\n- {id: x, claim: [unclosed\n")
+    with pytest.raises(GaitDataError, match=r"f\.yaml: line 3, column 1: not valid YAML"):
+        F.load_findings(path)
+
+
 def test_a_malformed_list_is_refused_naming_the_entry(tmp_path):
     path = tmp_path / "f.yaml"
     path.write_text("findings:\n- {id: x, figure: '3.3', section: '3.2', line: 1, claim: c, quantity: q}\n")

@@ -118,12 +118,15 @@ def load_findings(path: Path | None = None) -> list[dict]:
     """
     import yaml
 
+    from gaitstats.schema import load_yaml
+
     if path is None:
         text = resources.files("gaitstats").joinpath(FINDINGS_RESOURCE).read_text(encoding="utf-8")
         source = f"gaitstats/{FINDINGS_RESOURCE}"
+        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))   # libyaml: 0.16 -> 0.03 s
     else:
-        text, source = Path(path).read_text(encoding="utf-8"), str(path)
-    data = yaml.safe_load(text)
+        source = str(path)
+        data = load_yaml(Path(path))
     entries = data.get("findings") if isinstance(data, dict) else None
     if not isinstance(entries, list):
         raise GaitDataError(f"{source}: expected a mapping with a list under 'findings'; found {type(data).__name__}.")
@@ -405,16 +408,19 @@ def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
         where["metric"] = sel["metric"]
     if "signal" in sel:
         where["signal"] = sel["signal"]
+    positions = np.arange(len(table))   # the rows kept so far; the table is cut once, at the end
     for column, wanted in where.items():
-        if column not in rows.columns:
+        if column not in table.columns:
             raise _Absent(f"{name} has no column {column!r}")
         values = wanted if isinstance(wanted, list) else [wanted]
-        column_values = rows[column]
+        column_values = table[column].iloc[positions]
         if pd.api.types.is_numeric_dtype(column_values):
             keep = np.isclose(column_values.to_numpy(dtype=float)[:, None], np.asarray(values, dtype=float)).any(axis=1)
         else:
             keep = column_values.astype(str).isin([str(v) for v in values]).to_numpy()
-        rows = rows[keep]
+        positions = positions[keep]
+    if where:
+        rows = table.iloc[positions]
     if rows.empty:
         raise _Absent(f"{name}: no rows with {_where_text(where)}")
     return rows

@@ -130,7 +130,7 @@ def coefficients() -> dict:
         The parsed YAML file; see its comments for the table of each entry.
     """
     text = resources.files("gaitstats").joinpath("data/controller_coefficients.yaml").read_text("utf-8")
-    return yaml.safe_load(text)
+    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))   # libyaml when PyYAML has it
 
 
 def _phase_array(phase) -> np.ndarray:
