@@ -921,6 +921,10 @@ def main() -> None:
                                                                          "load_average_1min_before_after")},
                                 "speedup": round(speedup, 2), "goal": GOALS["cores_speedup"],
                                 "meets_goal": speedup >= GOALS["cores_speedup"]}
+                bound = doc.get("versus_script", {}).get("bound_worker")
+                if bound:   # the 2-core run cannot be faster than its floor (worker_bound)
+                    best = bound["work_on_both_cpus_s"] + bound["snakemake_start_and_exit_s"]
+                    doc["cores"]["speedup_bound"] = round(one_run["wall_s"] / best, 2)
         if "scaling" not in opts.skip and sizes:
             cases = []
             for n in sizes:
