@@ -129,6 +129,34 @@ def test_a_worker_whose_preload_started_a_thread_does_not_fork_and_jobs_run_in_t
     assert _record(resources)["process"] == "process"
 
 
+@pytest.mark.parametrize("caught", ["pass", "raise RuntimeError('wrapped') from exc"], ids=["swallowed", "wrapped"])
+def test_sigterm_stops_a_worker_at_once_and_silently_also_when_an_import_catches_it(tmp_path, caught):
+    """At the end of a dry run the worker started ahead is stopped in the middle of its imports.
+
+    Some imports catch what interrupts them (scipy's wraps it in a RuntimeError); the worker
+    must still stop, without saying a module could not be preloaded, not serve on.
+    """
+    (tmp_path / "slow_import.py").write_text(
+        "import time\ntry:\n    time.sleep(30)\nexcept BaseException as exc:\n    " + caught + "\n")
+    folder = tmp_path / (worker._FOLDER_PREFIX + "stop")
+    folder.mkdir()
+    path = folder / "worker.sock"
+    serve = (f"import os, sys; sys.path.insert(0, {str(tmp_path)!r}); from gaitstats.workflow import worker; "
+             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=('slow_import', 'json'))")
+    proc = subprocess.Popen([sys.executable, "-c", serve], stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while not path.exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(0.3)                 # in the middle of importing slow_import
+    proc.terminate()
+    try:
+        _, stderr = proc.communicate(timeout=5)
+    finally:
+        proc.kill()
+    assert proc.returncode == 0 and "could not preload" not in stderr, stderr
+    assert not folder.exists()
+
+
 @pytest.mark.parametrize("socket_path", [None, "/nonexistent/worker.sock"], ids=["no worker", "unreachable"])
 def test_without_a_reachable_worker_the_job_runs_in_its_own_process(tmp_path, socket_path):
     proc, out = _job(tmp_path, "report", socket_path=socket_path, wait=False)

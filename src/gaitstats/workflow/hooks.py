@@ -3,21 +3,66 @@
 A local run starts one pre-imported worker (:mod:`gaitstats.workflow.worker`) and stops it at
 the end.  Not on a cluster: there each job runs on a node of its own (``workflow.local_exec``
 is false on the login node, and the Snakemake a cluster job starts is not the main process).
+
+The worker's imports take about 2 s, and the first jobs wait for them.  So the Snakefile
+starts it ahead, while Snakemake is still reading the Snakefile and building the DAG
+(:func:`start_ahead`; 0.6-0.7 s of every cold or incremental run, ``benchmarks/README.md``).
+At that point Snakemake cannot yet say whether this is a dry run or a cluster run, so the
+worker started ahead is only *offered*: ``onstart`` takes it for a local run
+(:func:`start_run`) and stops it otherwise; a run that never gets to ``onstart`` (a dry run,
+nothing to be done, ``--lint``, ``--report``, an error in the DAG) stops it when the Snakemake
+process exits, having cost a fraction of a CPU-second in the background.
 """
 
 from __future__ import annotations
 
+import atexit
 import sys
 import threading
 
 from gaitstats.workflow import worker
 
+#: The worker :func:`start_ahead` started, until ``onstart`` takes it or the process exits.
+_AHEAD: list = []
+
+
+def start_ahead(workflow) -> None:
+    """Start the worker while the Snakefile is read, for ``onstart`` to take (:func:`start_run`).
+
+    Only in Snakemake's main process (not in the Snakemake a cluster job runs), only once per
+    process, and not when ``GAITSTATS_WORKER`` is off.  If nothing takes it, it is stopped
+    when this process exits.
+    """
+    if _AHEAD or not (worker.enabled() and workflow.is_main_process):
+        return
+    process = worker.start()
+    if process is not None:
+        _AHEAD.append(process)
+        atexit.register(_stop_unused)
+
+
+def _stop_unused() -> None:
+    """Stop the worker started ahead if no run took it."""
+    while _AHEAD:
+        worker.stop(_AHEAD.pop())
+
+
+def _take_ahead():
+    """The worker started ahead, if it is still there to take (else None)."""
+    while _AHEAD:
+        process = _AHEAD.pop()
+        if process.poll() is None:
+            return process
+        worker.stop(process)   # it ended early (its message is above): clean up, start anew
+    return None
+
 
 def start_run(workflow) -> list:
     """Start the run's worker if this run executes jobs here; the workers started (0 or 1)."""
     if not (worker.enabled() and workflow.local_exec and workflow.is_main_process):
+        _stop_unused()
         return []
-    process = worker.start()
+    process = _take_ahead() or worker.start()
     if process is None:
         print("gaitstats: the pre-imported worker did not start (its message is above); "
               "each job runs in a process of its own.", file=sys.stderr)

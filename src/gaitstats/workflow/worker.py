@@ -278,18 +278,25 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
     listener.listen(64)
     server_pid = os.getpid()
 
+    stopping = []
+
     def on_term(signum, _frame):
         if os.getpid() != server_pid:   # a fork, before it set its own handlers
             os._exit(128 + signum)
+        stopping.append(signum)          # for an import that swallows or wraps the _Stop
         raise _Stop                      # at once, also from a wait for a job or an import
 
-    signal.signal(signal.SIGTERM, on_term)
-    signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
     try:
+        signal.signal(signal.SIGTERM, on_term)
+        signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
         for module in preload:
+            if stopping:
+                raise _Stop
             try:
                 importlib.import_module(module)
             except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
+                if stopping:           # the _Stop, wrapped by the import (e.g. in a RuntimeError)
+                    raise _Stop from None
                 print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
         others = _other_threads()
         if others:   # fork() copies only this thread, and with it the locks the others hold
@@ -298,7 +305,7 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
                   "of its own.", file=sys.stderr, flush=True)
             return
         listener.settimeout(0.5)
-        while _alive(parent_pid):
+        while _alive(parent_pid) and not stopping:
             _reap()
             try:
                 conn, _ = listener.accept()
