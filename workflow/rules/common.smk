@@ -5,7 +5,6 @@ import sys
 from pathlib import Path
 
 from snakemake.io import report as _report
-from snakemake.utils import validate
 
 from gaitstats import manifest
 from gaitstats.config import check_config
@@ -15,8 +14,9 @@ from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
 
 try:
-    check_config(config, source="config/config.yaml")
-    validate(config, "../schemas/config.schema.yaml")
+    # against workflow/schemas/config.schema.yaml, with its defaults filled in: what
+    # snakemake.utils.validate would do, once (it cost another 0.2 s at every start)
+    config.update(check_config(config, source="config/config.yaml"))
     RAW = Path(config["raw_dir"])
     SUBJECTS = manifest.find_subjects(RAW, studies=config["studies"])
     SUBJECT_INFO = {
