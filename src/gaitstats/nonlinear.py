@@ -246,19 +246,18 @@ def kantz_stretching(
         rescaled, dims=range(dim_min, dim_max + 1), delay=delay, steps=steps,
         window=window, radii=radii / interval,
     )
-    frames = []
+    parts = {name: [] for name in _STRETCHING_COLUMNS}   # one block per (epsilon, dim), in lyap_k's order
     for level, radius in enumerate(radii):
         for dim in range(dim_min, dim_max + 1):
             n = counts[dim][level]
             dn = np.flatnonzero(n)
-            frames.append(pd.DataFrame({
-                "epsilon": np.full(dn.size, radius),
-                "dim": np.full(dn.size, dim, dtype=np.int64),
-                "dn": dn.astype(np.int64),
-                "S": log_sums[dim][level][dn] / n[dn],
-                "count": n[dn].astype(np.int64),
-            }))
-    table = pd.concat(frames, ignore_index=True)[_STRETCHING_COLUMNS]
+            parts["epsilon"].append(np.full(dn.size, radius))
+            parts["dim"].append(np.full(dn.size, dim, dtype=np.int64))
+            parts["dn"].append(dn.astype(np.int64))
+            parts["S"].append(log_sums[dim][level][dn] / n[dn])
+            parts["count"].append(n[dn].astype(np.int64))
+    # one table from whole columns: a frame per block and a concat cost more than the kernel at N = 1e3
+    table = pd.DataFrame({name: np.concatenate(blocks) for name, blocks in parts.items()})
     table.attrs["neighbour_pairs"] = n_pairs
     return table
 
