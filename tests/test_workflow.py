@@ -66,7 +66,7 @@ def test_dry_run_lists_one_job_per_subject_and_per_study(tmp_path):
     studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}   # tables, statistics, figures
     figures = {"render_coefficient_figures": 1}                                  # no study data
     total = jobs.pop("total")
-    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1,   # with the findings
+    assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1,
                     "derive_impedance": 1, "all": 1}
     assert total == sum(jobs.values())
 
@@ -168,7 +168,8 @@ def test_added_subject_reruns_only_its_jobs_and_the_group_jobs(run):
     jobs.pop("total")
     assert jobs == {"process_BR03": 1,                              # the new subject's one job
                     "analyse_brace": 1,                             # its study's tables, statistics, figure
-                    "write_provenance": 1,                          # raw inputs and tables changed (findings too)
+                    "write_provenance": 1,                          # raw inputs and tables changed
+                    "evaluate_findings": 1,                         # the brace tables changed
                     "all": 1}
 
 

@@ -887,7 +887,7 @@ def findings_markdown(findings: Sequence[Mapping]) -> str:
         "",
         "Every statement the dissertation (`../shared/thesis/dissertation.txt`) makes about figures 3.3, 3.7-3.9,",
         "4.5-4.8 and 5.8 and their statistics, in our words, with its section and line. Each run evaluates the",
-        "measurable ones (`gaitstats.findings`, rule `write_provenance`) and writes",
+        "measurable ones (`gaitstats.findings`, rule `evaluate_findings`) and writes",
         "`results/report/thesis-findings.csv` (finding | thesis | this run | holds), also shown in",
         "`snakemake --report`.",
         "",

@@ -1,8 +1,9 @@
-# The methods text and the provenance records of a run, and the dissertation's findings
-# (gaitstats/data/thesis_findings.yaml) checked on this run's result tables
-# (results/report/thesis-findings.csv), all shown in `snakemake --report`. One job: both read
-# every result of the run, and a job of its own for the findings cost a process (0.5 s) and its
-# imports for 0.1 s of work (benchmarks/README.md).
+# The methods text and the provenance records of a run (write_provenance), and the
+# dissertation's findings (gaitstats/data/thesis_findings.yaml) checked on this run's result
+# tables (evaluate_findings: results/report/thesis-findings.csv), all shown in
+# `snakemake --report`. Two jobs: the findings need the result tables only, so they run beside
+# the last figures and write_provenance instead of before it, and a job in the worker costs
+# 0.16 s (benchmarks/README.md).
 from gaitstats import findings as _findings
 
 
@@ -27,11 +28,6 @@ rule write_provenance:
             caption="../report/excluded.rst",
             category="Methods",
         ),
-        findings=report(
-            "results/report/thesis-findings.csv",
-            caption="../report/thesis_findings.rst",
-            category="Thesis findings",
-        ),
     log:
         job="results/logs/write_provenance/provenance.log",
         resources="results/benchmarks/write_provenance/provenance.tsv",
@@ -40,6 +36,28 @@ rule write_provenance:
         config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
         excluded=excluded_trials(),
-        findings_sha256=_findings.findings_sha256(),
     script:
         "../scripts/write_provenance.py"
+
+
+rule evaluate_findings:
+    input:
+        tables=_findings.input_tables(
+            [p for paths in step_files().values() for p in paths]
+        ),
+    output:
+        findings=report(
+            "results/report/thesis-findings.csv",
+            caption="../report/thesis_findings.rst",
+            category="Thesis findings",
+        ),
+    log:
+        job="results/logs/evaluate_findings/findings.log",
+        resources="results/benchmarks/evaluate_findings/findings.tsv",
+    # as soon as the last study's tables are there: it ends the run otherwise
+    priority: PRIORITY_STUDY
+    params:
+        findings_sha256=_findings.findings_sha256(),
+        software=SOFTWARE,
+    script:
+        "../scripts/evaluate_findings.py"

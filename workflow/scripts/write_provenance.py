@@ -1,5 +1,5 @@
-"""The methods text, the run's provenance record, one record per results folder, the excluded trials,
-and the dissertation's findings checked on this run's tables (gaitstats.workflow.entrypoints).
+"""The methods text, the run's provenance record, one record per results folder and the excluded
+trials (gaitstats.workflow.entrypoints).
 
 Run in the run's pre-imported worker when there is one (gaitstats.workflow.worker).
 """

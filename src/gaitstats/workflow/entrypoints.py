@@ -14,7 +14,8 @@ from pathlib import Path
 
 from gaitstats.workflow.joblog import job_log
 
-__all__ = ["analyse_study", "derive_impedance", "process_subject", "render_figures", "write_provenance"]
+__all__ = ["analyse_study", "derive_impedance", "evaluate_findings", "process_subject", "render_figures",
+           "write_provenance"]
 
 
 def process_subject(smk) -> None:
@@ -76,8 +77,7 @@ def derive_impedance(smk) -> None:
 
 
 def write_provenance(smk) -> None:
-    """The methods text, the provenance records, the excluded trials and the thesis findings (``write_provenance``)."""
-    from gaitstats import findings
+    """The methods text, the provenance records and the excluded trials (``write_provenance``)."""
     from gaitstats.workflow import provenance
     from gaitstats.workflow.products import write_json, write_table
 
@@ -89,7 +89,14 @@ def write_provenance(smk) -> None:
         for step, files in smk.params.folders.items():
             write_json(provenance.with_outputs(record, files), f"results/{step}/provenance.json")
         write_table(provenance.excluded_table(smk.params.excluded), smk.output.excluded)
-        tables = findings.read_tables(findings.input_tables(list(smk.input.results)))
-        table = findings.evaluate_findings(findings.load_findings(), tables)
+
+
+def evaluate_findings(smk) -> None:
+    """The dissertation's findings checked on this run's result tables (``evaluate_findings``)."""
+    from gaitstats import findings
+    from gaitstats.workflow.products import write_table
+
+    with job_log(smk.log[0]):
+        table = findings.evaluate_findings(findings.load_findings(), findings.read_tables(list(smk.input.tables)))
         write_table(table, smk.output.findings)
         print(findings.summary(table))

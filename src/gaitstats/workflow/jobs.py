@@ -15,9 +15,11 @@ own bookkeeping of ~0.1 s per job.  So the workflow runs
   figures, drawn from the table files the job has just written (see
   :mod:`gaitstats.figures.catalog`; each figure keeps its PDF, PNG and data CSV);
 * one job for the figures drawn from the published coefficients alone
-  (``render_coefficient_figures``); one (``write_provenance``) for the methods text, the
-  provenance records and the check of the thesis findings, which all read every result of the
-  run; and, with an impedance reference, one for the impedance fits.
+  (``render_coefficient_figures``); one (``write_provenance``) for the methods text and the
+  provenance records, which read every result of the run; one (``evaluate_findings``) for the
+  check of the thesis findings, which reads the result tables and runs beside the last figures
+  and ``write_provenance`` instead of before it; and, with an impedance reference, one for the
+  impedance fits.
 
 Why the figures are in the study's job: every input of a study's figures is an output of that
 study's job, so a separate figure job re-ran whenever the study's job did and never alone; it
@@ -29,7 +31,8 @@ too).  The subject jobs are kept one per subject: putting several subjects in on
 the imports once, but adding a subject would then re-run the other subjects' work.
 
 Adding a subject folder therefore adds one job, and re-runs only its study's job (tables,
-statistics, figures) and ``write_provenance`` (benchmarks/README.md has the timings).  This module names the files; the thin scripts in ``workflow/scripts/`` write them;
+statistics, figures), ``evaluate_findings`` and ``write_provenance``, the last two side by side
+(benchmarks/README.md has the timings).  This module names the files; the thin scripts in ``workflow/scripts/`` write them;
 the rules in ``workflow/rules/`` declare them with the same functions, so the two cannot drift
 apart.
 """

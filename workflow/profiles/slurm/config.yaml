@@ -33,6 +33,7 @@ set-resources:
   # the subject or study, so they take the default resources above; a long study can be given
   # more with, for example, --set-resources analyse_brace:runtime=60
   write_provenance: {runtime: 10, mem_mb: 1000}
+  evaluate_findings: {runtime: 10, mem_mb: 1000}
 
 # The per-subject jobs share the group `subjects` (set in workflow/rules/subjects.smk). They do
 # not depend on each other, so each is one component; group-components bundles that many into
