@@ -10,7 +10,8 @@ discarded; the first N values of the series of ``../shared/reference/kantz/timin
 embedded in m = 2..3 with delay 1, steps 20, Theiler window 0 and the five default
 ``lyap_k`` radii (range/1000 .. range/100).
 
-* ``kernel_s_best``: warm (first call excluded), best of ``--repeats``.
+* ``kernel_s_best``: warm (first call excluded), best of ``--repeats`` (more for a short case:
+  as many as fit in ``MIN_TOTAL_S``).
 * ``cold_process_s``: a fresh ``python -c`` that imports gaitstats, calls
   ``kantz_stretching`` once (numba's compiled code comes from its cache) and exits:
   what one ``gaitstats kantz`` costs, comparable to TISEAN's wall time, which includes
@@ -52,6 +53,11 @@ TISEAN_FALLBACK = {1000: (0.0041, 16932), 10000: (0.138, 1647316), 100000: (9.83
 #: Issue #19 goal: at most this multiple of TISEAN's time.
 TARGET_FACTOR = 1.0
 OPTIONS = {"dim_min": 2, "dim_max": 3, "delay": 1, "steps": 20, "theiler_window": 0}
+
+
+#: A case is repeated until its runs add up to this much time (at most MAX_REPEATS times).
+MIN_TOTAL_S = 0.25
+MAX_REPEATS = 200
 
 
 def henon_x(n: int) -> np.ndarray:
@@ -137,7 +143,9 @@ def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int, tisean: 
     radii = lyap_k_radii(x)
     kantz_stretching(x, radii=radii, **OPTIONS)  # warm-up: imports, compiled code, first-touch memory
     times = []
-    for _ in range(repeats):
+    # at least `repeats`; a millisecond-scale case as many times as fit in a quarter second, so that one
+    # slow moment of a shared machine does not decide its best time
+    while len(times) < repeats or (sum(times) < MIN_TOTAL_S and len(times) < MAX_REPEATS):
         start = time.perf_counter()
         table = kantz_stretching(x, radii=radii, **OPTIONS)
         times.append(time.perf_counter() - start)
