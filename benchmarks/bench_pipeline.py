@@ -487,17 +487,19 @@ first_line = time.clock_gettime(time.CLOCK_BOOTTIME)
 start = int(open("/proc/self/stat").read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
 json.dump({"preamble_s": first_line - start}, open(snakemake.output[0], "w"))
 """
-# the same null jobs handed to the run's pre-imported worker, as the workflow's jobs are (gaitstats.workflow.worker)
+# the same null jobs handed to the run's pre-imported worker, started and stopped as the workflow's Snakefile
+# does it (gaitstats.workflow.hooks: ahead, while the Snakefile is read; Snakemake's Timer cancelled at the end)
 NULL_WORKER_SNAKEFILE = """
-from gaitstats.workflow import worker as _worker
+from gaitstats.workflow import hooks as _hooks
+_hooks.start_ahead(workflow)
 N = int(open("n.txt").read())
 _W = []
 onstart:
-    _W.append(_worker.start())
+    _W.extend(_hooks.start_run(workflow))
 onsuccess:
-    [_worker.stop(w) for w in _W]
+    _hooks.end_run(_W)
 onerror:
-    [_worker.stop(w) for w in _W]
+    _hooks.end_run(_W)
 rule all:
     input: expand("out/{i}.json", i=range(N))
 rule null:
