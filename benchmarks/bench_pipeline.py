@@ -46,7 +46,9 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    per-trial jobs, and the brace group jobs: study metrics, stats, the brace figure, the
    methods/provenance record, ``all``).  Wall time / cold wall time [<= 0.25], and
    against that subject's own steps in one process (``single_process.py --subject``):
-   [<= 2 x that + 3 s].
+   [<= 2 x that + 3 s].  With ``--pairs N`` it is timed N times (the subject removed and its
+   study re-run in between, untimed; ``runs_wall_s``), and the median is judged against the
+   median of the N cold runs (``of_cold_wall_s``): one run of it differs from the next by up to 30 %.
 4. ``scaling``: brace-only raw folders written by
    ``gaitstats.simulate.brace.write_brace_study(..., walking_s=60)`` for N participants
    (10, 30, 100; ``--quick``: 3, 6, 12), run cold with ``--cores 2``.  Wall time of the
@@ -790,7 +792,12 @@ def add_subject(raw: Path, source: str, new_id: str) -> None:
     manifest.write_text(re.sub(rf"(?m)^id: {re.escape(source)}$", f"id: {new_id}", text, count=1))
 
 
-def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) -> dict:
+def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None,
+                cold_wall_s: float | None = None) -> dict:
+    """Add one brace subject and re-run, ``opts.pairs`` times; the median wall time over ``cold_wall_s``.
+
+    ``cold_wall_s`` is the median of the cold runs (the pairs), else the first cold run's.
+    """
     raw = work / "raw"
     brace = sorted(p.parent.name for p in raw.glob("*/subject.yaml")
                    if "study: brace" in p.read_text())
@@ -803,7 +810,14 @@ def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) 
     ran = [job["rule"] for job in run["log"]]
     unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)
-    ratio = run["wall_s"] / cold_run["wall_s"]
+    walls = [run["wall_s"]]
+    for _ in range(1, opts.pairs):   # again: the subject removed (its study re-run, not timed), then added and timed
+        shutil.rmtree(raw / new_id)
+        run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+        add_subject(raw, source, new_id)
+        walls.append(run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)["wall_s"])
+    wall = statistics.median(walls)
+    ratio = wall / (cold_wall_s or cold_run["wall_s"])
     alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
     bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
              + GOALS["incremental_over_subject_script_plus_s"])
@@ -812,10 +826,11 @@ def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None) 
     # with the worker: its start and imports (the null workflow's 1-job run) and a worker job's cost per job
     ov = (overhead or {}).get("worker", {})
     per_job = ov.get("cost_per_job_s")
-    return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(run["wall_s"], 2),
+    return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
+            "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
             "floor_s": round(ov["null_workflow_1_job_s"] + (len(ran) - 2) * per_job + alone["wall_s"], 2) if ov else None,
-            "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": run["wall_s"] <= bound,
+            "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": wall <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
             "meets_goal": ratio <= GOALS["incremental_over_cold"] and not unexpected,
@@ -838,7 +853,8 @@ def main() -> None:
     parser.add_argument("--timeout-s", type=float, default=3600, help="per snakemake run")
     parser.add_argument("--repeats", type=int, default=3, help="repeats of the small timings (floor, imports)")
     parser.add_argument("--pairs", type=int, default=1,
-                        help="(cold run, one process) pairs for the ratios against the one process, medians reported")
+                        help="(cold run, one process) pairs for the ratios against the one process, and as many "
+                             "incremental runs; medians reported")
     parser.add_argument("--_floor", nargs=3, help=argparse.SUPPRESS)
     opts = parser.parse_args()
     if opts._floor:
@@ -912,7 +928,9 @@ def main() -> None:
                                                                     cold_summary["cpu_breakdown"])
             if "incremental" not in opts.skip:
                 progress("incremental run")
-                doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"])
+                pairs = doc.get("versus_script", {}).get("pairs")
+                cold_wall = statistics.median(r["workflow_wall_s"] for r in pairs["runs"]) if pairs else None
+                doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"], cold_wall)
             if "cores" not in opts.skip:
                 progress("cold run, --cores 1")
                 one_run, one_summary = cold(base / "cold_1", raw, 1, opts)
