@@ -475,14 +475,16 @@ def input_floor(raw: Path, config: Path, repeats: int) -> dict:
 
 # --------------------------------------------------------------------------- fixed overhead per job
 
-NULL_SNAKEFILE = """
+#: N jobs of one rule whose script (SCRIPT) does nothing
+_NULL_RULES = """
 N = int(open("n.txt").read())
 rule all:
     input: expand("out/{i}.json", i=range(N))
 rule null:
     output: "out/{i}.json"
-    script: "null.py"
+    script: "SCRIPT"
 """
+NULL_SNAKEFILE = _NULL_RULES.replace("SCRIPT", "null.py")
 NULL_SCRIPT = """
 import json, os, time
 first_line = time.clock_gettime(time.CLOCK_BOOTTIME)
@@ -494,7 +496,6 @@ json.dump({"preamble_s": first_line - start}, open(snakemake.output[0], "w"))
 NULL_WORKER_SNAKEFILE = """
 from gaitstats.workflow import hooks as _hooks
 _hooks.start_ahead(workflow)
-N = int(open("n.txt").read())
 _W = []
 onstart:
     _W.extend(_hooks.start_run(workflow))
@@ -502,12 +503,7 @@ onsuccess:
     _hooks.end_run(_W)
 onerror:
     _hooks.end_run(_W)
-rule all:
-    input: expand("out/{i}.json", i=range(N))
-rule null:
-    output: "out/{i}.json"
-    script: "null_worker.py"
-"""
+""" + _NULL_RULES.replace("SCRIPT", "null_worker.py")
 NULL_WORKER_SCRIPT = """
 from gaitstats.workflow.worker import run_job
 run_job("noop", snakemake, module="null_jobs")

@@ -284,3 +284,9 @@ def test_a_failing_run_stops_its_worker(tmp_path):
     assert _record(work / "results" / "benchmarks" / "process_subject" / "BR01.tsv")["process"] == "worker"
     assert _workers() == []
     assert not list(Path(os.environ.get("TMPDIR", "/tmp")).glob("gaitstats-worker-*"))
+
+
+def test_a_worker_that_cannot_start_leaves_no_folder_behind(monkeypatch, tmp_path):
+    monkeypatch.setattr(worker.sys, "executable", "/bin/false")   # exits at once, never binds its socket
+    assert worker.start(str(tmp_path)) is None
+    assert not list(tmp_path.iterdir())

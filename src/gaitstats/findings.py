@@ -116,14 +116,11 @@ def load_findings(path: Path | None = None) -> list[dict]:
         If an entry lacks a required key, repeats an id, has an unknown check type, or a
         ``same_as`` names an unknown id.
     """
-    import yaml
-
-    from gaitstats.schema import load_yaml
+    from gaitstats.schema import load_resource, load_yaml
 
     if path is None:
-        text = resources.files("gaitstats").joinpath(FINDINGS_RESOURCE).read_text(encoding="utf-8")
         source = f"gaitstats/{FINDINGS_RESOURCE}"
-        data = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))   # libyaml: 0.16 -> 0.03 s
+        data = load_resource(FINDINGS_RESOURCE)   # libyaml: 0.16 -> 0.03 s
     else:
         source = str(path)
         data = load_yaml(Path(path))

@@ -15,17 +15,22 @@ import yaml
 
 from gaitstats.errors import GaitDataError
 
-__all__ = ["load_yaml", "schema", "schema_problems"]
+__all__ = ["load_resource", "load_yaml", "schema", "schema_problems"]
 
 #: libyaml's loader when PyYAML was built with it (about 10x faster); the same documents come out.
 _FAST_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
+def load_resource(*parts: str) -> Any:
+    """A YAML file bundled with gaitstats (``gaitstats/<parts>``), read with libyaml when PyYAML has it."""
+    text = resources.files("gaitstats").joinpath(*parts).read_text(encoding="utf-8")
+    return yaml.load(text, Loader=_FAST_LOADER)
+
+
 @functools.cache
 def schema(name: str) -> dict:
     """The schema ``name`` of ``gaitstats/schemas/`` as a mapping (read once per process)."""
-    text = resources.files("gaitstats").joinpath("schemas", name).read_text(encoding="utf-8")
-    return yaml.load(text, Loader=_FAST_LOADER)
+    return load_resource("schemas", name)
 
 
 def load_yaml(path: Path) -> Any:

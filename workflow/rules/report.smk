@@ -3,7 +3,7 @@
 # tables (evaluate_findings: results/report/thesis-findings.csv), all shown in
 # `snakemake --report`. Two jobs: the findings need the result tables only, so they run beside
 # the last figures and write_provenance instead of before it, and a job in the worker costs
-# 0.16 s (benchmarks/README.md).
+# 0.1-0.3 s (benchmarks/README.md).
 from gaitstats import findings as _findings
 
 

@@ -89,12 +89,11 @@ recomputed from the logged K, D, theta_ref equals the logged torque.
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib import resources
 
 import numpy as np
-import yaml
 
 from gaitstats.errors import GaitDataError
+from gaitstats.schema import load_resource
 
 __all__ = [
     "JOINTS",
@@ -129,8 +128,7 @@ def coefficients() -> dict:
     dict
         The parsed YAML file; see its comments for the table of each entry.
     """
-    text = resources.files("gaitstats").joinpath("data/controller_coefficients.yaml").read_text("utf-8")
-    return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))   # libyaml when PyYAML has it
+    return load_resource("data", "controller_coefficients.yaml")
 
 
 def _phase_array(phase) -> np.ndarray:

@@ -434,7 +434,7 @@ def _watch_for_hang_up(conn: socket.socket) -> None:
 
 
 # ---------------------------------------------------------------------------------------
-# Starting and stopping (the Snakefile's onstart / onsuccess / onerror)
+# Starting and stopping (gaitstats.workflow.hooks, from the Snakefile)
 
 
 def start(directory: str | None = None):
@@ -463,6 +463,10 @@ def start(directory: str | None = None):
         time.sleep(0.01)
     if not os.path.exists(path):
         process.kill()
+        process.wait()
+        import shutil
+
+        shutil.rmtree(folder, ignore_errors=True)
         return None
     os.environ[SOCKET_ENV] = path
     process.gaitstats_folder = folder
