@@ -10,7 +10,7 @@ time of each part is kept:
 * ``data_s``: reading the input tables and ``figure_data``;
 * ``build_s``: ``build`` (artists only);
 * ``pdf_s``: the PDF save, which solves the constrained layout and embeds font subsets;
-* ``png_s``: the 200-dpi PNG, which reuses the solved layout;
+* ``png_s``: the 200-dpi PNG, which reuses the solved layout (Agg draw, then encoding);
 * ``pdf_no_subsetting_s``: the same PDF with Type 3 fonts, which need no TrueType
   subsetting: the difference to ``pdf_s`` bounds what font embedding costs;
 * ``artists``: the number of artists drawn, which drives the rest.
@@ -72,7 +72,7 @@ def time_figure(spec, out: Path, repeats: int) -> dict:
         start = time.perf_counter()
         fig.set_layout_engine("none")
         with _style.figure_style():
-            fig.savefig(out / "f.png", dpi=200, metadata={"Software": None})
+            _style._write_png(fig, out / "f.png", dpi=_style.PNG_DPI)  # as save_figure writes it
         parts["png_s"] = time.perf_counter() - start
         fig = mod.build(data)
         start = time.perf_counter()

@@ -9,7 +9,10 @@ Job logs, Snakemake benchmarks and the run's timing are not products and are ski
 Provenance files record the code and config hash of the run, so they differ whenever
 the code does; they are listed separately and never make the comparison fail.  PDF
 and PNG files carry no timestamp (``gaitstats.figures.save_figure`` strips it), so they
-are compared byte for byte like the tables.
+are compared byte for byte like the tables.  A PNG whose bytes differ but whose decoded
+pixels (as RGBA) and resolution are the same is listed as such and does not fail the
+comparison: it is the same image, encoded differently (an RGB file for an opaque figure,
+another zlib level).
 
 Exit status 0 when every product is byte-identical and both trees hold the same files.
 """
@@ -40,17 +43,29 @@ def _products(root: Path) -> dict[str, Path]:
     return files
 
 
+def _same_pixels(old: Path, new: Path) -> bool:
+    """Two PNG files hold the same image: size, resolution and every pixel as RGBA."""
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(old) as a, Image.open(new) as b:
+        if a.size != b.size or a.info.get("dpi") != b.info.get("dpi"):
+            return False
+        return bool(np.array_equal(np.asarray(a.convert("RGBA")), np.asarray(b.convert("RGBA"))))
+
+
 def compare(old_root: Path, new_root: Path) -> dict[str, list[str]]:
     """Classify every file of two results trees.
 
     Returns
     -------
     dict
-        ``identical``, ``different``, ``provenance_different``, ``only_old``, ``only_new``:
-        sorted relative paths.
+        ``identical``, ``same_pixels`` (PNG), ``different``, ``provenance_different``,
+        ``only_old``, ``only_new``: sorted relative paths.
     """
     old, new = _products(old_root), _products(new_root)
-    out = {key: [] for key in ("identical", "different", "provenance_different", "only_old", "only_new")}
+    out = {key: [] for key in ("identical", "same_pixels", "different", "provenance_different", "only_old",
+                               "only_new")}
     for rel in sorted(old.keys() | new.keys()):
         if rel not in new:
             out["only_old"].append(rel)
@@ -60,6 +75,8 @@ def compare(old_root: Path, new_root: Path) -> dict[str, list[str]]:
             out["identical"].append(rel)
         elif Path(rel).name in PROVENANCE_NAMES:
             out["provenance_different"].append(rel)
+        elif rel.endswith(".png") and _same_pixels(old[rel], new[rel]):
+            out["same_pixels"].append(rel)
         else:
             out["different"].append(rel)
     return out
@@ -75,7 +92,8 @@ def main(argv=None) -> int:
             parser.error(f"{root}: not a directory")
     out = compare(args.old, args.new)
     print(f"{len(out['identical'])} product files byte-identical")
-    for key, title in (("provenance_different", "provenance records that differ (expected with new code)"),
+    for key, title in (("same_pixels", "PNG files with the same pixels, encoded differently"),
+                       ("provenance_different", "provenance records that differ (expected with new code)"),
                        ("different", "PRODUCTS THAT DIFFER"), ("only_old", "ONLY IN OLD"), ("only_new", "ONLY IN NEW")):
         if out[key]:
             print(f"{len(out[key])} {title}:")

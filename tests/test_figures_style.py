@@ -1,12 +1,16 @@
-"""gaitstats.figures._style: how figures are saved."""
+"""gaitstats.figures._style and _fonts: how figures are saved."""
 
+import contextlib
 import io
 import re
 import zlib
 
+import numpy as np
 import pytest
 
-from gaitstats.figures._style import PDF_DROPPED_FONT_TABLES, new_figure, save_figure
+from gaitstats.figures import _fonts
+from gaitstats.figures._fonts import PDF_DROPPED_FONT_TABLES
+from gaitstats.figures._style import figure_style, new_figure, save_figure
 
 
 def _embedded_fonts(pdf: bytes):
@@ -21,27 +25,130 @@ def _embedded_fonts(pdf: bytes):
     return fonts
 
 
-def test_pdf_embeds_truetype_subsets_without_layout_tables(tmp_path):
+def _labelled_figure(extra_text=""):
+    """Regular, bold and math text, and characters beyond code 255 (second subset)."""
+    fig, axes = new_figure(1, 2, width_in=4, height_in=2.3)
+    axes[0, 0].plot([0, 1], [0, -1], label=r"fit $\theta_{ref}$ ± 1 SD")
+    axes[0, 0].set_xlabel("Gait cycle [%]")
+    axes[0, 0].set_title("A", fontweight="bold")
+    axes[0, 1].set_ylabel("Ankle angle [°] " + extra_text)
+    axes[0, 0].legend()
+    return fig
+
+
+def _patched_state():
+    from fontTools import subset
+    from matplotlib.backends import _backend_pdf_ps
+
+    return subset.load_font, subset.Options.__init__, _backend_pdf_ps.get_glyphs_subset
+
+
+@contextlib.contextmanager
+def _fonttools_drop_tables():
+    """The layout tables dropped the way fontTools' own options drop them (the reference)."""
     from fontTools import subset
 
-    before = subset.Options.__init__
-    fig, axes = new_figure(1, 1, width_in=3, height_in=2)
-    axes[0, 0].plot([0, 1], [0, 1], label=r"fit $\theta_{ref}$")
-    axes[0, 0].set_xlabel("Gait cycle [%]")
-    axes[0, 0].legend()
-    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    original = subset.Options.__init__
+
+    def drop(self, **kwargs):
+        original(self, **kwargs)
+        self.drop_tables = [*self.drop_tables, *PDF_DROPPED_FONT_TABLES]
+
+    subset.Options.__init__ = drop
+    try:
+        yield
+    finally:
+        subset.Options.__init__ = original
+
+
+def _pdf_bytes(tmp_path, fig, name):
+    path = tmp_path / f"{name}.pdf"
+    save_figure(fig, path)
+    return path.read_bytes()
+
+
+def test_pdf_embeds_truetype_subsets_without_layout_tables(tmp_path):
+    before = _patched_state()
+    save_figure(_labelled_figure(), tmp_path / "f.pdf", tmp_path / "f.png")
     fonts = _embedded_fonts((tmp_path / "f.pdf").read_bytes())
-    assert fonts, "no TrueType (Type 42) font embedded"
+    assert len(fonts) >= 3, "regular, bold and the second subset: TrueType (Type 42) fonts embedded"
     for font in fonts:
         assert "glyf" in font and not set(PDF_DROPPED_FONT_TABLES) & set(font.keys())
-    assert subset.Options.__init__ is before  # fontTools is left as it was
+    assert _patched_state() == before  # fontTools and matplotlib are left as they were
 
 
 def test_subsetting_is_restored_after_a_failed_save(tmp_path):
-    from fontTools import subset
-
-    before = subset.Options.__init__
+    before = _patched_state()
     fig, _ = new_figure(1, 1)
     with pytest.raises(OSError):
         save_figure(fig, tmp_path / "missing" / "f.pdf")
-    assert subset.Options.__init__ is before
+    assert _patched_state() == before
+
+
+@pytest.mark.parametrize("extra_text", ["", "∮"], ids=["reduced font", "glyph outside it"])
+def test_subsets_from_the_reduced_font_are_the_whole_fonts(tmp_path, monkeypatch, extra_text):
+    """The same PDF bytes as subsetting the whole font, with the tables dropped by fontTools."""
+    assert "∮" not in _fonts.REDUCED_CHARACTERS
+    cut = []
+    real = _fonts._composed
+    monkeypatch.setattr(_fonts, "_composed", lambda *a: cut.append(1) or real(*a))
+    fast = _pdf_bytes(tmp_path, _labelled_figure(extra_text), "fast")
+    assert cut, "no subset was cut from a reduced font"
+
+    from fontTools import subset
+    from matplotlib.backends import _backend_pdf_ps
+
+    whole = _backend_pdf_ps.get_glyphs_subset
+    with monkeypatch.context() as patch:   # the whole font, as matplotlib and fontTools do it
+        patch.setattr(_fonts, "pdf_font_subsets", _fonttools_drop_tables)
+        reference = _pdf_bytes(tmp_path, _labelled_figure(extra_text), "whole")
+    assert subset.load_font.__module__ == "fontTools.subset" and _backend_pdf_ps.get_glyphs_subset is whole
+    assert fast == reference
+    if extra_text:   # the glyph outside the reduced font is embedded
+        assert any(font.getBestCmap() and 0x222E in font.getBestCmap() for font in _embedded_fonts(fast))
+
+
+def test_a_reduced_font_is_cut_once_per_process(tmp_path):
+    _pdf_bytes(tmp_path, _labelled_figure(), "one")
+    reduced = dict(_fonts._REDUCED)
+    assert len(reduced) >= 2   # regular and bold DejaVu Sans
+    _pdf_bytes(tmp_path, _labelled_figure(), "two")
+    assert all(_fonts._REDUCED[key] is font for key, font in reduced.items())
+    for font in reduced.values():
+        assert 250 < len(font.glyph_ids) < 400   # the reduced characters, not the font's 6,000 glyphs
+
+
+def _matplotlib_png(fig, path):
+    """matplotlib's own PNG of a saved figure, with the layout solved for its PDF (as save_figure)."""
+    fig.set_layout_engine("none")
+    with figure_style():
+        fig.savefig(path, dpi=200, metadata={"Software": None})
+
+
+def _pixels(path):
+    from PIL import Image
+
+    with Image.open(path) as image:
+        return image.mode, image.info.get("dpi"), np.asarray(image.convert("RGBA"))
+
+
+def test_png_has_matplotlibs_pixels_as_rgb(tmp_path):
+    fig = _labelled_figure()
+    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    _matplotlib_png(fig, tmp_path / "matplotlib.png")
+    mode, dpi, ours = _pixels(tmp_path / "f.png")
+    ref_mode, ref_dpi, reference = _pixels(tmp_path / "matplotlib.png")
+    assert (mode, ref_mode) == ("RGB", "RGBA") and dpi == ref_dpi
+    assert ours.shape == reference.shape == (460, 800, 4)   # 4 x 2.3 in at 200 dpi (2.3 * 200 = 459.99...)
+    np.testing.assert_array_equal(ours, reference)
+
+
+def test_png_of_a_transparent_figure_keeps_its_alpha(tmp_path):
+    fig = _labelled_figure()
+    fig.patch.set_alpha(0.0)
+    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    _matplotlib_png(fig, tmp_path / "matplotlib.png")
+    mode, _, ours = _pixels(tmp_path / "f.png")
+    _, _, reference = _pixels(tmp_path / "matplotlib.png")
+    assert mode == "RGBA" and reference[..., 3].min() == 0
+    np.testing.assert_array_equal(ours, reference)

@@ -54,49 +54,58 @@ def mean_sd_band(ax, x, mean, sd, *, color, label=None, alpha=0.2):
     ax.plot(x, mean, color=color, label=label)
 
 
-#: OpenType tables left out of the TrueType subsets embedded in a PDF (see :func:`_lean_pdf_font_subsets`).
-PDF_DROPPED_FONT_TABLES = ("GPOS", "GSUB", "GDEF", "MATH")
+#: Resolution of the PNG next to each PDF (what the report shows).
+PNG_DPI = 200
 
-
-@contextlib.contextmanager
-def _lean_pdf_font_subsets():
-    """Embed the (Type 42) font subsets of a PDF without their OpenType layout tables.
-
-    A PDF places every glyph where matplotlib put it; viewers never apply a font's
-    positioning or substitution tables, so embedding them changes nothing on the page,
-    while subsetting them is about a third of the time a figure takes to save
-    (``benchmarks/bench_figures.py``).  matplotlib has no option for it: its subsetting
-    builds ``fontTools.subset.Options`` itself, so the tables are added to the dropped
-    ones for the duration of one save, and put back afterwards.
-    """
-    from fontTools import subset
-
-    original = subset.Options.__init__
-
-    def lean(self, **kwargs):
-        original(self, **kwargs)
-        self.drop_tables = [*self.drop_tables, *PDF_DROPPED_FONT_TABLES]
-
-    subset.Options.__init__ = lean
-    try:
-        yield
-    finally:
-        subset.Options.__init__ = original
+#: zlib level of the PNG: level 3 writes the figures' PNGs twice as fast as matplotlib's 6,
+#: and 5 % smaller (``benchmarks/bench_figures.py``); the pixels are the same at any level.
+PNG_COMPRESS_LEVEL = 3
 
 
 def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
-    """Save a figure as vector PDF and 200-dpi PNG (deterministic PDF metadata).
+    """Save a figure as vector PDF and 200-dpi PNG (deterministic metadata).
 
     Text in the PDF is TrueType (Type 42, ``pdf.fonttype``), as journals ask, embedded as
-    subsets without OpenType layout tables (:func:`_lean_pdf_font_subsets`).
+    subsets without OpenType layout tables (:func:`gaitstats.figures._fonts.pdf_font_subsets`).
+    The PNG keeps the layout solved for the PDF (solving it again costs ~0.3 s a figure) and
+    is written by :func:`_write_png`.
     """
-    with figure_style(), _lean_pdf_font_subsets():
-        fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
+    from ._fonts import pdf_font_subsets
+
+    with figure_style():
+        with pdf_font_subsets():
+            fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
         if png_path is not None:
-            # the PNG keeps the layout solved for the PDF: solving it again costs ~0.3 s a figure
             engine = fig.get_layout_engine()
             fig.set_layout_engine("none")
             try:
-                fig.savefig(png_path, dpi=200, metadata={"Software": None})
+                _write_png(fig, Path(png_path), dpi=PNG_DPI)
             finally:
                 fig.set_layout_engine(engine)
+
+
+def _write_png(fig, path: Path, *, dpi: float) -> None:
+    """Write the figure's Agg pixels as PNG: RGB where every pixel is opaque, else RGBA.
+
+    matplotlib always writes RGBA at zlib level 6.  A figure on its opaque face colour has
+    alpha 255 everywhere, so its RGB PNG holds the same pixels in three quarters of the
+    data; with :data:`PNG_COMPRESS_LEVEL` it is encoded in half the time.  The pixels are
+    those of ``fig.savefig(path, dpi=dpi)`` (``tests/test_figures_style.py``).  Should the
+    raw buffer not have the figure's size in pixels, matplotlib writes the PNG itself.
+    """
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="rgba", dpi=dpi)
+    raw = buffer.getbuffer()
+    # matplotlib's pixel size (FigureCanvasBase.get_width_height): truncated, 1e-8 px tolerance
+    width, height = (int(inches * dpi + 1e-8) for inches in fig.get_size_inches())
+    if len(raw) != width * height * 4:
+        fig.savefig(path, dpi=dpi, metadata={"Software": None})
+        return
+    image = Image.frombuffer("RGBA", (width, height), raw, "raw", "RGBA", 0, 1)
+    if image.getextrema()[3] == (255, 255):
+        image = image.convert("RGB")
+    image.save(path, format="png", dpi=(dpi, dpi), compress_level=PNG_COMPRESS_LEVEL)
