@@ -152,3 +152,13 @@ def test_png_of_a_transparent_figure_keeps_its_alpha(tmp_path):
     _, _, reference = _pixels(tmp_path / "matplotlib.png")
     assert mode == "RGBA" and reference[..., 3].min() == 0
     np.testing.assert_array_equal(ours, reference)
+
+
+def test_the_warm_up_cuts_the_reduced_fonts_the_figures_use(tmp_path, monkeypatch):
+    monkeypatch.setattr(_fonts, "_REDUCED", {})
+    warmed = list(_fonts.warm_up())
+    assert len(warmed) == 3 and len(_fonts._REDUCED) == 3   # regular, bold, oblique
+    before = dict(_fonts._REDUCED)
+    _pdf_bytes(tmp_path, _labelled_figure(), "warm")   # text, bold title, math italic
+    assert _fonts._REDUCED == before, "a figure needed a font the warm-up did not cut"
+    assert _patched_state()[0].__module__ == "fontTools.subset"

@@ -129,6 +129,72 @@ def test_a_worker_whose_preload_started_a_thread_does_not_fork_and_jobs_run_in_t
     assert _record(resources)["process"] == "process"
 
 
+def _warming_worker(tmp_path, warm_up, **env):
+    """A worker (preloading nothing) with the warm-up steps ``warm_up`` of tests/worker_jobs.py."""
+    path = tmp_path / "warm.sock"
+    serve = (f"import os, sys; sys.path.insert(0, {str(TESTS)!r}); from gaitstats.workflow import worker; "
+             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=(), warm_up={warm_up!r})")
+    process = subprocess.Popen([sys.executable, "-c", serve], stderr=subprocess.PIPE, text=True,
+                               env=dict(os.environ, **env))
+    deadline = time.monotonic() + 30
+    while not path.exists() and time.monotonic() < deadline:
+        time.sleep(0.01)
+    return process, str(path)
+
+
+def _stop(process):
+    process.terminate()
+    return process.communicate(timeout=30)[1]
+
+
+def test_jobs_forked_after_the_warm_up_inherit_what_it_did(tmp_path):
+    process, path = _warming_worker(tmp_path, ("worker_jobs:warm",))
+    try:
+        time.sleep(1.0)   # three steps of no time
+        proc, out, _ = _job(tmp_path, "warmed", socket_path=path)
+        assert proc.returncode == 0, proc.stderr
+        assert json.loads(out.read_text()) == {"warmed": [0, 1, 2]}
+    finally:
+        assert _stop(process) == ""
+
+
+def test_a_job_waiting_is_forked_between_two_warm_up_steps(tmp_path):
+    process, path = _warming_worker(tmp_path, ("worker_jobs:warm",), GAITSTATS_TEST_WARM_STEPS="40",
+                                    GAITSTATS_TEST_WARM_STEP_S="0.25")
+    try:
+        proc, out, _ = _job(tmp_path, "warmed", socket_path=path)   # 10 s of warm-up in all
+        assert proc.returncode == 0, proc.stderr
+        done = json.loads(out.read_text())["warmed"]
+        assert 0 < len(done) < 20, done   # served after the step under way, not after all of them
+    finally:
+        _stop(process)
+
+
+def test_a_failing_warm_up_is_reported_and_the_worker_goes_on(tmp_path):
+    process, path = _warming_worker(tmp_path, ("worker_jobs:broken_warm", "worker_jobs:warm"))
+    try:
+        time.sleep(1.0)
+        proc, out, resources = _job(tmp_path, "warmed", socket_path=path)
+        assert proc.returncode == 0, proc.stderr
+        assert json.loads(out.read_text()) == {"warmed": [0, 1, 2]}
+        assert _record(resources)["process"] == "worker"
+    finally:
+        stderr = _stop(process)
+    assert stderr == "gaitstats worker: could not warm up worker_jobs:broken_warm: no font file here\n"
+
+
+def test_the_worker_warms_up_the_figure_fonts(server, tmp_path):
+    assert worker.WARM_UP == ("gaitstats.figures._fonts:warm_up",)
+    process, path = server
+    deadline, fonts = time.monotonic() + 60, []
+    while len(fonts) < 3 and time.monotonic() < deadline:   # the worker warms up when no job is waiting
+        time.sleep(0.2)
+        proc, out, _ = _job(tmp_path, "reduced_fonts", socket_path=path)
+        assert proc.returncode == 0, proc.stderr
+        fonts = json.loads(out.read_text())["reduced_fonts"]
+    assert [Path(font).name for font in fonts] == ["DejaVuSans-Bold.ttf", "DejaVuSans-Oblique.ttf", "DejaVuSans.ttf"]
+
+
 @pytest.mark.parametrize("caught", ["pass", "raise RuntimeError('wrapped') from exc"], ids=["swallowed", "wrapped"])
 def test_sigterm_stops_a_worker_at_once_and_silently_also_when_an_import_catches_it(tmp_path, caught):
     """At the end of a dry run the worker started ahead is stopped in the middle of its imports.

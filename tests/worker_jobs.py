@@ -72,3 +72,35 @@ def wait(smk) -> None:
     with open(smk.output[0], "w", encoding="utf-8") as out:
         out.write(str(os.getpid()))
     time.sleep(smk.params["seconds"])
+
+
+#: Appended to by :func:`warm`'s steps in the worker: what its forks inherit.
+WARMED = []
+
+
+def warm():
+    """A warm-up (``worker.WARM_UP``): ``GAITSTATS_TEST_WARM_STEPS`` steps of ``..._STEP_S`` seconds."""
+    for step in range(int(os.environ.get("GAITSTATS_TEST_WARM_STEPS", "3"))):
+        time.sleep(float(os.environ.get("GAITSTATS_TEST_WARM_STEP_S", "0")))
+        WARMED.append(step)
+        yield step
+
+
+def broken_warm():
+    """A warm-up whose second step fails."""
+    yield 0
+    raise OSError("no font file here")
+
+
+def warmed(smk) -> None:
+    """Write the warm-up steps this job's process found done."""
+    with open(smk.output[0], "w", encoding="utf-8") as out:
+        json.dump({"warmed": WARMED}, out)
+
+
+def reduced_fonts(smk) -> None:
+    """Write the figure fonts this job's process found reduced (gaitstats.figures._fonts)."""
+    from gaitstats.figures import _fonts
+
+    with open(smk.output[0], "w", encoding="utf-8") as out:
+        json.dump({"reduced_fonts": sorted(key[0] for key in _fonts._REDUCED)}, out)

@@ -29,7 +29,7 @@ import io
 import os
 from dataclasses import dataclass
 
-__all__ = ["PDF_DROPPED_FONT_TABLES", "REDUCED_CHARACTERS", "pdf_font_subsets", "reduced_font"]
+__all__ = ["PDF_DROPPED_FONT_TABLES", "REDUCED_CHARACTERS", "pdf_font_subsets", "reduced_font", "warm_up"]
 
 #: OpenType tables left out of the TrueType subsets embedded in a PDF.
 PDF_DROPPED_FONT_TABLES = ("GPOS", "GSUB", "GDEF", "MATH")
@@ -143,15 +143,57 @@ def _composed(results, reduced: ReducedFont, subset_results):
 
 
 @contextlib.contextmanager
-def pdf_font_subsets():
-    """Inside the block, matplotlib's PDF font subsets are cut lean and from reduced fonts."""
+def _lean_loading():
     from fontTools import subset as ft_subset
-    from matplotlib.backends import _backend_pdf_ps
 
-    load_font, get_glyphs_subset = ft_subset.load_font, _backend_pdf_ps.get_glyphs_subset
+    load_font = ft_subset.load_font
     ft_subset.load_font = _load_font_lean(load_font)
-    _backend_pdf_ps.get_glyphs_subset = _subset_from_reduced(get_glyphs_subset)
     try:
         yield
     finally:
-        ft_subset.load_font, _backend_pdf_ps.get_glyphs_subset = load_font, get_glyphs_subset
+        ft_subset.load_font = load_font
+
+
+@contextlib.contextmanager
+def pdf_font_subsets():
+    """Inside the block, matplotlib's PDF font subsets are cut lean and from reduced fonts."""
+    from matplotlib.backends import _backend_pdf_ps
+
+    get_glyphs_subset = _backend_pdf_ps.get_glyphs_subset
+    with _lean_loading():
+        _backend_pdf_ps.get_glyphs_subset = _subset_from_reduced(get_glyphs_subset)
+        try:
+            yield
+        finally:
+            _backend_pdf_ps.get_glyphs_subset = get_glyphs_subset
+
+
+#: The faces of the figure style's font that the figures use: text, bold panel letters and
+#: titles, and mathtext's italic (``mathtext.fontset: dejavusans``).
+WARM_FACES = (("normal", "normal"), ("bold", "normal"), ("normal", "oblique"))
+
+
+def warm_up():
+    """Cut the reduced fonts of :data:`WARM_FACES` in the figure style, one font a step.
+
+    For a process that forks the figure jobs (``gaitstats.workflow.worker``): each fork
+    then finds them cut, instead of paying ~0.05 s a font in its first figure.  A
+    generator, so that the caller can serve a job between two fonts.
+
+    Yields
+    ------
+    str
+        The font file just reduced.
+    """
+    from matplotlib import font_manager
+    from matplotlib.backends import _backend_pdf_ps
+
+    from ._style import figure_style
+
+    with figure_style():
+        fonts = dict.fromkeys(font_manager.findfont(font_manager.FontProperties(weight=weight, style=style))
+                              for weight, style in WARM_FACES)
+    for fontfile in fonts:
+        with _lean_loading():
+            reduced_font(fontfile, _backend_pdf_ps.get_glyphs_subset)
+        yield os.fspath(fontfile)

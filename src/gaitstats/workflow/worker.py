@@ -48,7 +48,7 @@ import sys
 import threading
 import time
 
-__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "enabled", "run_job", "serve", "start", "stop",
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "enabled", "run_job", "serve", "start", "stop",
            "write_resources"]
 
 #: The environment variable that tells a job's script where the worker listens (set by the
@@ -76,6 +76,13 @@ PRELOAD = (
     "gaitstats.workflow.impedance",
     "gaitstats.workflow.provenance",
     "gaitstats.findings",
+)
+
+#: What the worker prepares after its imports, one step at a time and only while no job is
+#: waiting (``"module:function"``, a generator function: each ``next`` is one step).  Its
+#: forks inherit what is done; a job forked before the end does the rest itself if it needs it.
+WARM_UP = (
+    "gaitstats.figures._fonts:warm_up",   # the figures' reduced fonts, ~0.05 s each
 )
 
 #: Thread counts of the numerical libraries, as Snakemake sets them for a 1-thread job
@@ -266,11 +273,12 @@ class _Stop(BaseException):
     """Raised by the worker's SIGTERM handler: stop serving now."""
 
 
-def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
+def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> None:
     """Listen on UNIX socket ``path``, import ``preload``, then fork one process per job.
 
     Binds before importing, so a job that connects early waits in the socket's backlog
-    instead of importing everything itself.  Stops when SIGTERM arrives or when process
+    instead of importing everything itself.  While no job is waiting, runs the steps of
+    ``warm_up`` (:data:`WARM_UP`), one at a time.  Stops when SIGTERM arrives or when process
     ``parent_pid`` (the Snakemake that started it) is gone, and removes the socket.
     """
     listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -298,18 +306,19 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
                 if stopping:           # the _Stop, wrapped by the import (e.g. in a RuntimeError)
                     raise _Stop from None
                 print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
-        others = _other_threads()
-        if others:   # fork() copies only this thread, and with it the locks the others hold
-            print(f"gaitstats worker: not forking jobs: the preloaded modules started {len(others)} other "
-                  f"thread(s) ({', '.join(others)}), which a fork would not copy; each job runs in a process "
-                  "of its own.", file=sys.stderr, flush=True)
+        if _started_threads("preloaded modules"):
             return
-        listener.settimeout(0.5)
+        steps = _WarmUp(warm_up, stopping)
         while _alive(parent_pid) and not stopping:
             _reap()
+            listener.settimeout(_IDLE_S if steps else 0.5)
             try:
                 conn, _ = listener.accept()
             except (socket.timeout, InterruptedError):
+                if steps:      # nobody waiting
+                    steps.step()
+                    if _started_threads("warm-up steps"):
+                        return
                 continue
             sys.stdout.flush()
             sys.stderr.flush()
@@ -331,6 +340,49 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD) -> None:
             except OSError:
                 pass
         _reap()
+
+
+#: How long the worker waits for a job before it runs a warm-up step.
+_IDLE_S = 0.02
+
+
+class _WarmUp:
+    """The steps of :data:`WARM_UP` still to run; a failing one is reported and dropped."""
+
+    def __init__(self, names, stopping):
+        self._pending = list(names)
+        self._running = None
+        self._stopping = stopping
+
+    def __bool__(self) -> bool:
+        return bool(self._pending) or self._running is not None
+
+    def step(self) -> None:
+        if not self:
+            return
+        name = self._running[0] if self._running else self._pending[0]
+        try:
+            if self._running is None:
+                module, function = self._pending.pop(0).split(":")
+                self._running = (name, iter(getattr(importlib.import_module(module), function)()))
+            next(self._running[1])
+        except StopIteration:
+            self._running = None
+        except Exception as exc:   # noqa: BLE001 - the job needing it does it itself, and fails if it must
+            if self._stopping:     # the _Stop, wrapped
+                raise _Stop from None
+            self._running = None
+            print(f"gaitstats worker: could not warm up {name}: {exc}", file=sys.stderr, flush=True)
+
+
+def _started_threads(what: str) -> bool:
+    """Whether this process has threads besides the main one (then it must not fork: said on stderr)."""
+    others = _other_threads()
+    if others:   # fork() copies only this thread, and with it the locks the others hold
+        print(f"gaitstats worker: not forking jobs: the {what} started {len(others)} other "
+              f"thread(s) ({', '.join(others)}), which a fork would not copy; each job runs in a process "
+              "of its own.", file=sys.stderr, flush=True)
+    return bool(others)
 
 
 def _other_threads() -> list[str]:
