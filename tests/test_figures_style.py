@@ -140,6 +140,7 @@ def test_png_has_matplotlibs_pixels_as_rgb(tmp_path):
     ref_mode, ref_dpi, reference = _pixels(tmp_path / "matplotlib.png")
     assert (mode, ref_mode) == ("RGB", "RGBA") and dpi == ref_dpi
     assert ours.shape == reference.shape == (460, 800, 4)   # 4 x 2.3 in at 200 dpi (2.3 * 200 = 459.99...)
+    assert fig.dpi == 100 and type(fig.canvas).__name__ == "FigureCanvasBase"   # the figure is left as it was
     np.testing.assert_array_equal(ours, reference)
 
 

@@ -87,25 +87,27 @@ def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
 def _write_png(fig, path: Path, *, dpi: float) -> None:
     """Write the figure's Agg pixels as PNG: RGB where every pixel is opaque, else RGBA.
 
-    matplotlib always writes RGBA at zlib level 6.  A figure on its opaque face colour has
-    alpha 255 everywhere, so its RGB PNG holds the same pixels in three quarters of the
-    data; with :data:`PNG_COMPRESS_LEVEL` it is encoded in half the time.  The pixels are
-    those of ``fig.savefig(path, dpi=dpi)`` (``tests/test_figures_style.py``).  Should the
-    raw buffer not have the figure's size in pixels, matplotlib writes the PNG itself.
+    The pixels are those of ``fig.savefig(path, dpi=dpi)`` (``tests/test_figures_style.py``),
+    drawn once: ``savefig`` first draws the whole figure without rendering whenever the
+    figure has a layout engine, which it still has when the layout is frozen ("none" leaves
+    a placeholder engine), so a PNG cost two draws.  A figure on its opaque face colour has
+    alpha 255 everywhere, and its RGB PNG holds the same pixels in three quarters of the
+    data; with :data:`PNG_COMPRESS_LEVEL` it is encoded in half the time.
     """
-    import io
-
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="rgba", dpi=dpi)
-    raw = buffer.getbuffer()
-    # matplotlib's pixel size (FigureCanvasBase.get_width_height): truncated, 1e-8 px tolerance
-    width, height = (int(inches * dpi + 1e-8) for inches in fig.get_size_inches())
-    if len(raw) != width * height * 4:
-        fig.savefig(path, dpi=dpi, metadata={"Software": None})
-        return
-    image = Image.frombuffer("RGBA", (width, height), raw, "raw", "RGBA", 0, 1)
-    if image.getextrema()[3] == (255, 255):
-        image = image.convert("RGB")
+    canvas, screen_dpi = fig.canvas, fig.dpi
+    agg = FigureCanvasAgg(fig)   # becomes the figure's canvas, as savefig's own Agg canvas does
+    fig.dpi = dpi
+    try:
+        agg.draw()
+        rgba = np.asarray(agg.buffer_rgba())
+        opaque = bool((rgba[..., 3] == 255).all())
+        image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba.copy(),
+                                "RGB" if opaque else "RGBA")
+    finally:
+        fig.dpi = screen_dpi
+        fig.set_canvas(canvas)
     image.save(path, format="png", dpi=(dpi, dpi), compress_level=PNG_COMPRESS_LEVEL)
