@@ -9,7 +9,7 @@ time of each part is kept:
 
 * ``data_s``: reading the input tables and ``figure_data``;
 * ``build_s``: ``build`` (artists only);
-* ``pdf_s``: the PDF save, which solves the constrained layout and embeds font subsets;
+* ``pdf_s``: the PDF save, which solves the constrained layout, draws once and embeds font subsets;
 * ``png_s``: the 200-dpi PNG, which reuses the solved layout (Agg draw, then encoding);
 * ``pdf_no_subsetting_s``: the same PDF with Type 3 fonts, which need no TrueType
   subsetting: the difference to ``pdf_s`` bounds what font embedding costs;
@@ -77,7 +77,7 @@ def time_figure(spec, out: Path, repeats: int) -> dict:
         fig = mod.build(data)
         start = time.perf_counter()
         with _style.figure_style(), matplotlib.rc_context({"pdf.fonttype": 3}):
-            fig.savefig(out / "f3.pdf")
+            _style._write_pdf(fig, out / "f3.pdf")   # as save_figure writes it, but Type 3 fonts
         parts["pdf_no_subsetting_s"] = time.perf_counter() - start
         parts["total_s"] = parts["data_s"] + parts["build_s"] + parts["pdf_s"] + parts["png_s"]
         if _ == 0:

@@ -10,7 +10,7 @@ import pytest
 
 from gaitstats.figures import _fonts
 from gaitstats.figures._fonts import PDF_DROPPED_FONT_TABLES
-from gaitstats.figures._style import figure_style, new_figure, save_figure
+from gaitstats.figures._style import PDF_METADATA, figure_style, new_figure, save_figure
 
 
 def _embedded_fonts(pdf: bytes):
@@ -123,6 +123,30 @@ def _matplotlib_png(fig, path):
     fig.set_layout_engine("none")
     with figure_style():
         fig.savefig(path, dpi=200, metadata={"Software": None})
+
+
+@pytest.mark.parametrize("rasterised", [False, True], ids=["vector", "with a rasterised artist"])
+def test_pdf_is_the_one_savefig_writes(tmp_path, rasterised):
+    """The layout solved on its own and one draw give savefig's bytes (savefig draws twice)."""
+    def figure():
+        fig = _labelled_figure()
+        if rasterised:   # drawn at savefig.dpi into the PDF: the dpi the page is printed at
+            fig.axes[1].imshow(np.arange(12.0).reshape(3, 4), rasterized=True)
+        return fig
+
+    ours = _pdf_bytes(tmp_path, figure(), "ours")
+    reference = figure()   # built as that one: its labels take the style's sizes from new_figure only
+    with figure_style(), _fonts.pdf_font_subsets():
+        reference.savefig(tmp_path / "savefig.pdf", metadata=PDF_METADATA)
+    assert ours == (tmp_path / "savefig.pdf").read_bytes()
+    assert (b"/Subtype /Image" in ours) == rasterised
+
+
+def test_save_figure_leaves_the_figure_as_it_was(tmp_path):
+    fig = _labelled_figure()
+    engine, canvas = fig.get_layout_engine(), fig.canvas
+    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    assert fig.get_layout_engine() is engine and fig.canvas is canvas and fig.dpi == 100
 
 
 def _pixels(path):

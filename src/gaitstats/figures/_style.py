@@ -62,33 +62,67 @@ PNG_DPI = 200
 PNG_COMPRESS_LEVEL = 3
 
 
+#: The PDF's metadata: no dates, so that the same figure gives the same bytes.
+PDF_METADATA = {"CreationDate": None, "Creator": "gaitstats", "Producer": None}
+
+
 def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
     """Save a figure as vector PDF and 200-dpi PNG (deterministic metadata).
 
     Text in the PDF is TrueType (Type 42, ``pdf.fonttype``), as journals ask, embedded as
     subsets without OpenType layout tables (:func:`gaitstats.figures._fonts.pdf_font_subsets`).
-    The PNG keeps the layout solved for the PDF (solving it again costs ~0.3 s a figure) and
-    is written by :func:`_write_png`.
+    The figure's layout is solved once, for the PDF (:func:`_write_pdf`), and the PNG keeps it
+    (:func:`_write_png`): solving it again costs ~0.3 s a figure.  The files are those
+    ``fig.savefig`` writes, the PDF byte for byte and the PNG pixel for pixel
+    (``tests/test_figures_style.py``), in about half the time.
     """
     from ._fonts import pdf_font_subsets
 
+    engine = fig.get_layout_engine()
     with figure_style():
-        with pdf_font_subsets():
-            fig.savefig(pdf_path, metadata={"CreationDate": None, "Creator": "gaitstats", "Producer": None})
-        if png_path is not None:
-            engine = fig.get_layout_engine()
-            fig.set_layout_engine("none")
-            try:
+        try:
+            with pdf_font_subsets():
+                _write_pdf(fig, Path(pdf_path))
+            if png_path is not None:
                 _write_png(fig, Path(png_path), dpi=PNG_DPI)
-            finally:
-                fig.set_layout_engine(engine)
+        finally:
+            fig.set_layout_engine(engine)
+
+
+def _write_pdf(fig, path: Path) -> None:
+    """Solve the layout with a PDF renderer, freeze it, and print the PDF in one draw.
+
+    ``fig.savefig`` draws the figure twice: once without rendering, for the layout engine,
+    and once to print.  The layout is all the first draw is needed for, so here the engine
+    runs on its own, as it runs inside that draw (a PDF renderer, the figure at 72 dpi),
+    and the page is printed with the layout frozen, as ``savefig`` prints it (the figure at
+    ``savefig.dpi``, which only the resolution of rasterised artists depends on).  Leaves
+    the figure's layout frozen ("none"); :func:`save_figure` restores the engine.
+    """
+    import matplotlib
+    from matplotlib.backends.backend_pdf import FigureCanvasPdf
+
+    canvas, screen_dpi = fig.canvas, fig.dpi
+    pdf = FigureCanvasPdf(fig)   # the figure's canvas for now, as savefig's own PDF canvas is
+    try:
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            fig.dpi = 72
+            engine.execute(fig)   # with fig._get_renderer(): this canvas's PDF renderer
+            fig.set_layout_engine("none")
+        dpi = matplotlib.rcParams["savefig.dpi"]
+        fig.dpi = screen_dpi if dpi == "figure" else dpi
+        pdf.print_pdf(path, metadata=PDF_METADATA)
+    finally:
+        fig.dpi = screen_dpi
+        fig.set_canvas(canvas)
 
 
 def _write_png(fig, path: Path, *, dpi: float) -> None:
     """Write the figure's Agg pixels as PNG: RGB where every pixel is opaque, else RGBA.
 
-    The pixels are those of ``fig.savefig(path, dpi=dpi)`` (``tests/test_figures_style.py``),
-    drawn once: ``savefig`` first draws the whole figure without rendering whenever the
+    The pixels are those of ``fig.savefig(path, dpi=dpi)`` with the layout frozen
+    (``tests/test_figures_style.py``), drawn once: ``savefig`` first draws the whole figure without rendering whenever the
     figure has a layout engine, which it still has when the layout is frozen ("none" leaves
     a placeholder engine), so a PNG cost two draws.  A figure on its opaque face colour has
     alpha 255 everywhere, and its RGB PNG holds the same pixels in three quarters of the
