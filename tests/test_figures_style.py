@@ -187,3 +187,20 @@ def test_the_warm_up_cuts_the_reduced_fonts_the_figures_use(tmp_path, monkeypatc
     _pdf_bytes(tmp_path, _labelled_figure(), "warm")   # text, bold title, math italic
     assert _fonts._REDUCED == before, "a figure needed a font the warm-up did not cut"
     assert _patched_state()[0].__module__ == "fontTools.subset"
+
+
+def test_the_figure_warm_up_in_a_fresh_process():
+    """What the worker's forks inherit: fonts, figure modules, the PDF backend; and no thread."""
+    import subprocess
+    import sys
+
+    code = ("import sys, threading\n"
+            "from gaitstats.figures import _fonts, _style, catalog\n"
+            "steps = list(_style.warm_up())\n"
+            "assert steps[-3:] == ['figure modules', 'PDF', 'PNG'], steps\n"
+            "assert len(_fonts._REDUCED) == 3\n"
+            "missing = [s.module for s in catalog.FIGURES if 'gaitstats.figures.' + s.module not in sys.modules]\n"
+            "assert not missing and 'matplotlib.backends.backend_pdf' in sys.modules, missing\n"
+            "assert threading.active_count() == 1\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr

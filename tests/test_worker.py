@@ -183,8 +183,8 @@ def test_a_failing_warm_up_is_reported_and_the_worker_goes_on(tmp_path):
     assert stderr == "gaitstats worker: could not warm up worker_jobs:broken_warm: no font file here\n"
 
 
-def test_the_worker_warms_up_the_figure_fonts(server, tmp_path):
-    assert worker.WARM_UP == ("gaitstats.figures._fonts:warm_up",)
+def test_the_worker_warms_up_the_figures(server, tmp_path):
+    assert worker.WARM_UP == ("gaitstats.figures._style:warm_up",)
     process, path = server
     deadline, fonts = time.monotonic() + 60, []
     while len(fonts) < 3 and time.monotonic() < deadline:   # the worker warms up when no job is waiting
@@ -193,6 +193,11 @@ def test_the_worker_warms_up_the_figure_fonts(server, tmp_path):
         assert proc.returncode == 0, proc.stderr
         fonts = json.loads(out.read_text())["reduced_fonts"]
     assert [Path(font).name for font in fonts] == ["DejaVuSans-Bold.ttf", "DejaVuSans-Oblique.ttf", "DejaVuSans.ttf"]
+    while "matplotlib.backends.backend_pdf" not in json.loads(out.read_text())["modules"]:   # the last steps
+        assert time.monotonic() < deadline, "the worker did not draw its warm-up figure"
+        time.sleep(0.2)
+        proc, out, _ = _job(tmp_path, "reduced_fonts", socket_path=path)
+    assert "gaitstats.figures.ankle_phase_portrait" in json.loads(out.read_text())["modules"]
 
 
 @pytest.mark.parametrize("caught", ["pass", "raise RuntimeError('wrapped') from exc"], ids=["swallowed", "wrapped"])

@@ -99,8 +99,10 @@ def warmed(smk) -> None:
 
 
 def reduced_fonts(smk) -> None:
-    """Write the figure fonts this job's process found reduced (gaitstats.figures._fonts)."""
+    """Write the figure fonts this job's process found reduced (gaitstats.figures._fonts), and figure modules."""
     from gaitstats.figures import _fonts
 
     with open(smk.output[0], "w", encoding="utf-8") as out:
-        json.dump({"reduced_fonts": sorted(key[0] for key in _fonts._REDUCED)}, out)
+        json.dump({"reduced_fonts": sorted(key[0] for key in _fonts._REDUCED),
+                   "modules": sorted(m for m in sys.modules if m.startswith(("gaitstats.figures.", "matplotlib.b")))},
+                  out)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 from pathlib import Path
 
-__all__ = ["COLORS", "figure_style", "mean_sd_band", "new_figure", "save_figure"]
+__all__ = ["COLORS", "figure_style", "mean_sd_band", "new_figure", "save_figure", "warm_up"]
 
 #: One colour per condition level, colour-blind safe (Okabe-Ito).
 COLORS = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#F0E442", "#000000")
@@ -145,3 +145,50 @@ def _write_png(fig, path: Path, *, dpi: float) -> None:
         fig.dpi = screen_dpi
         fig.set_canvas(canvas)
     image.save(path, format="png", dpi=(dpi, dpi), compress_level=PNG_COMPRESS_LEVEL)
+
+
+def warm_up():
+    """Do, once in a process that forks the figure jobs, what each job's first figure would.
+
+    ``gaitstats.workflow.worker`` runs it while no job is waiting (:data:`WARM_UP
+    <gaitstats.workflow.worker.WARM_UP>`), so each fork finds it done: the reduced fonts
+    (:func:`gaitstats.figures._fonts.warm_up`), the figure modules imported, and a small
+    figure in the style (regular, bold and math text, a legend, a band, error bars) saved
+    as PDF and PNG into memory, which builds matplotlib's mathtext parser, PDF backend and
+    font objects.  Nothing it does changes a figure's bytes (``tests/test_worker.py``
+    compares a run's products with and without the worker).  A generator: one step a
+    ``next``.
+
+    Yields
+    ------
+    str
+        What the step did.
+    """
+    import importlib
+    import io
+
+    import numpy as np
+
+    from . import catalog
+    from ._fonts import pdf_font_subsets
+    from ._fonts import warm_up as warm_fonts
+
+    yield from warm_fonts()
+    for module in dict.fromkeys(spec.module for spec in catalog.FIGURES):
+        importlib.import_module(f"gaitstats.figures.{module}")
+    yield "figure modules"
+    fig, axes = new_figure(1, 2, width_in=4.0, height_in=2.5)
+    with figure_style():
+        mean_sd_band(axes[0, 0], np.array([0.0, 50.0, 100.0]), np.array([0.0, -1.0, 0.5]),
+                     np.array([0.2, 0.3, 0.2]), color=COLORS[0], label=r"$\theta_{ref}$ ± 1 SD")
+        axes[0, 0].set_title("A", loc="left", fontweight="bold")
+        axes[0, 0].set_xlabel("Gait cycle [%]")
+        axes[0, 0].legend()
+        axes[0, 1].errorbar([1, 2], [1.0, 2.0], yerr=[0.1, 0.2], fmt="o", color=COLORS[1])
+        axes[0, 1].set_ylabel(r"Stiffness $K$ [N·m/rad]")
+    with figure_style():
+        with pdf_font_subsets():
+            _write_pdf(fig, io.BytesIO())
+        yield "PDF"
+        _write_png(fig, io.BytesIO(), dpi=PNG_DPI)
+    yield "PNG"

@@ -82,7 +82,7 @@ PRELOAD = (
 #: waiting (``"module:function"``, a generator function: each ``next`` is one step).  Its
 #: forks inherit what is done; a job forked before the end does the rest itself if it needs it.
 WARM_UP = (
-    "gaitstats.figures._fonts:warm_up",   # the figures' reduced fonts, ~0.05 s each
+    "gaitstats.figures._style:warm_up",   # reduced fonts, figure modules, a first figure: ~0.5 s in 6 steps
 )
 
 #: Thread counts of the numerical libraries, as Snakemake sets them for a 1-thread job
