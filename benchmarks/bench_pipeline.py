@@ -859,6 +859,9 @@ def main() -> None:
 
     raw = TINY_RAW if opts.quick else DEMO_RAW
     sizes = opts.scaling if opts.scaling is not None else ([3, 6, 12] if opts.quick else [10, 30, 100])
+    if opts.work and opts.work.is_dir() and any(opts.work.iterdir()):
+        parser.error(f"--work {opts.work}: expected an empty or new folder, found one with files in it "
+                     "(the copies of an earlier run?); give another, or remove it")
     base = opts.work or Path(tempfile.mkdtemp(prefix="gaitstats_bench_"))
     base.mkdir(parents=True, exist_ok=True)
     started = time.perf_counter()

@@ -14,7 +14,8 @@ pixels (as RGBA) and resolution are the same is listed as such and does not fail
 comparison: it is the same image, encoded differently (an RGB file for an opaque figure,
 another zlib level).
 
-Exit status 0 when every product is byte-identical and both trees hold the same files.
+Exit status 0 when every product is byte-identical (a PNG: or holds the same pixels) and
+both trees hold the same files.
 """
 
 from __future__ import annotations
@@ -48,10 +49,13 @@ def _same_pixels(old: Path, new: Path) -> bool:
     import numpy as np
     from PIL import Image
 
-    with Image.open(old) as a, Image.open(new) as b:
-        if a.size != b.size or a.info.get("dpi") != b.info.get("dpi"):
-            return False
-        return bool(np.array_equal(np.asarray(a.convert("RGBA")), np.asarray(b.convert("RGBA"))))
+    try:
+        with Image.open(old) as a, Image.open(new) as b:
+            if a.size != b.size or a.info.get("dpi") != b.info.get("dpi"):
+                return False
+            return bool(np.array_equal(np.asarray(a.convert("RGBA")), np.asarray(b.convert("RGBA"))))
+    except OSError:   # not a PNG Pillow can read: then it differs
+        return False
 
 
 def compare(old_root: Path, new_root: Path) -> dict[str, list[str]]:

@@ -85,10 +85,11 @@ def test_subsetting_is_restored_after_a_failed_save(tmp_path):
     assert _patched_state() == before
 
 
-@pytest.mark.parametrize("extra_text", ["", "∮"], ids=["reduced font", "glyph outside it"])
+@pytest.mark.parametrize("extra_text", ["", "∮", "ˆ"],
+                         ids=["reduced font", "glyph outside it", "glyph only a part of one in it"])
 def test_subsets_from_the_reduced_font_are_the_whole_fonts(tmp_path, monkeypatch, extra_text):
     """The same PDF bytes as subsetting the whole font, with the tables dropped by fontTools."""
-    assert "∮" not in _fonts.REDUCED_CHARACTERS
+    assert "∮" not in _fonts.REDUCED_CHARACTERS and "ˆ" not in _fonts.REDUCED_CHARACTERS   # "ˆ" is a part of "â"
     cut = []
     real = _fonts._composed
     monkeypatch.setattr(_fonts, "_composed", lambda *a: cut.append(1) or real(*a))
@@ -104,8 +105,8 @@ def test_subsets_from_the_reduced_font_are_the_whole_fonts(tmp_path, monkeypatch
         reference = _pdf_bytes(tmp_path, _labelled_figure(extra_text), "whole")
     assert subset.load_font.__module__ == "fontTools.subset" and _backend_pdf_ps.get_glyphs_subset is whole
     assert fast == reference
-    if extra_text:   # the glyph outside the reduced font is embedded
-        assert any(font.getBestCmap() and 0x222E in font.getBestCmap() for font in _embedded_fonts(fast))
+    if extra_text:   # the glyph outside the reduced font is embedded, with its character
+        assert any(font.getBestCmap() and ord(extra_text) in font.getBestCmap() for font in _embedded_fonts(fast))
 
 
 def test_a_reduced_font_is_cut_once_per_process(tmp_path):
@@ -125,13 +126,19 @@ def _matplotlib_png(fig, path):
         fig.savefig(path, dpi=200, metadata={"Software": None})
 
 
-@pytest.mark.parametrize("rasterised", [False, True], ids=["vector", "with a rasterised artist"])
-def test_pdf_is_the_one_savefig_writes(tmp_path, rasterised):
+@pytest.mark.parametrize("extra", ["", "rasterised", "animated", "no layout engine"])
+def test_pdf_is_the_one_savefig_writes(tmp_path, extra):
     """The layout solved on its own and one draw give savefig's bytes (savefig draws twice)."""
     def figure():
         fig = _labelled_figure()
-        if rasterised:   # drawn at savefig.dpi into the PDF: the dpi the page is printed at
+        if extra == "rasterised":   # drawn at savefig.dpi into the PDF: the dpi the page is printed at
             fig.axes[1].imshow(np.arange(12.0).reshape(3, 4), rasterized=True)
+        elif extra == "animated":   # drawn only by a canvas that is saving
+            fig.axes[1].plot([0, 1], [1, 0], animated=True)
+        elif extra == "no layout engine":
+            fig.set_layout_engine("none")
+            fig.set_layout_engine(None)
+            assert fig.get_layout_engine() is None
         return fig
 
     ours = _pdf_bytes(tmp_path, figure(), "ours")
@@ -139,14 +146,21 @@ def test_pdf_is_the_one_savefig_writes(tmp_path, rasterised):
     with figure_style(), _fonts.pdf_font_subsets():
         reference.savefig(tmp_path / "savefig.pdf", metadata=PDF_METADATA)
     assert ours == (tmp_path / "savefig.pdf").read_bytes()
-    assert (b"/Subtype /Image" in ours) == rasterised
+    assert (b"/Subtype /Image" in ours) == (extra == "rasterised")
 
 
-def test_save_figure_leaves_the_figure_as_it_was(tmp_path):
+@pytest.mark.parametrize("layout", ["constrained", None])
+def test_save_figure_leaves_the_figure_as_it_was(tmp_path, layout):
     fig = _labelled_figure()
+    if layout is None:
+        fig.set_layout_engine("none")
+        fig.set_layout_engine(None)
     engine, canvas = fig.get_layout_engine(), fig.canvas
-    save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
+    save_figure(fig, tmp_path / "one.pdf", tmp_path / "f.png")
     assert fig.get_layout_engine() is engine and fig.canvas is canvas and fig.dpi == 100
+    if layout is None:   # saved again, the same file (a constrained layout starts from its last solution,
+        save_figure(fig, tmp_path / "two.pdf")   # in savefig too, so there a second save may differ)
+        assert (tmp_path / "one.pdf").read_bytes() == (tmp_path / "two.pdf").read_bytes()
 
 
 def _pixels(path):
@@ -190,17 +204,28 @@ def test_the_warm_up_cuts_the_reduced_fonts_the_figures_use(tmp_path, monkeypatc
 
 
 def test_the_figure_warm_up_in_a_fresh_process():
-    """What the worker's forks inherit: fonts, figure modules, the PDF backend; and no thread."""
+    """What the worker's forks inherit: fonts, figure modules, the PDF backend; no thread, no style."""
+    import os
     import subprocess
     import sys
 
-    code = ("import sys, threading\n"
+    from gaitstats.workflow import worker
+
+    code = ("import sys, matplotlib\n"
             "from gaitstats.figures import _fonts, _style, catalog\n"
-            "steps = list(_style.warm_up())\n"
+            "from gaitstats.workflow import worker\n"
+            "default = dict(matplotlib.rcParams)\n"
+            "steps = []\n"
+            "for step in _style.warm_up():\n"
+            "    steps.append(step)\n"
+            "    changed = [k for k, v in default.items() if matplotlib.rcParams[k] != v]\n"
+            "    assert not changed, (step, changed)   # a job forked now would draw in the style\n"
             "assert steps[-3:] == ['figure modules', 'PDF', 'PNG'], steps\n"
             "assert len(_fonts._REDUCED) == 3\n"
             "missing = [s.module for s in catalog.FIGURES if 'gaitstats.figures.' + s.module not in sys.modules]\n"
             "assert not missing and 'matplotlib.backends.backend_pdf' in sys.modules, missing\n"
-            "assert threading.active_count() == 1\n")
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+            "assert worker._other_threads() == [], worker._other_threads()\n")
+    env = dict(os.environ, **{name: "1" for name in worker._THREAD_VARIABLES},   # as worker.start sets them
+               **{worker._ARROW_JEMALLOC: "background_thread:false"})
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr

@@ -183,6 +183,16 @@ def test_a_failing_warm_up_is_reported_and_the_worker_goes_on(tmp_path):
     assert stderr == "gaitstats worker: could not warm up worker_jobs:broken_warm: no font file here\n"
 
 
+def test_sigterm_in_the_middle_of_a_warm_up_step_stops_the_worker_at_once(tmp_path):
+    process, path = _warming_worker(tmp_path, ("worker_jobs:warm",), GAITSTATS_TEST_WARM_STEPS="3",
+                                    GAITSTATS_TEST_WARM_STEP_S="20")
+    time.sleep(1.0)   # inside the first step's 20 s
+    started = time.monotonic()
+    stderr = _stop(process)
+    assert time.monotonic() - started < 5 and process.returncode == 0 and stderr == ""
+    assert not Path(path).exists()
+
+
 def test_the_worker_warms_up_the_figures(server, tmp_path):
     assert worker.WARM_UP == ("gaitstats.figures._style:warm_up",)
     process, path = server

@@ -10,12 +10,16 @@ character codes beyond 255), while the subsetting proper takes a few millisecond
 
 * each font is reduced once per process to the glyphs of :data:`REDUCED_CHARACTERS`
   (the characters a figure label can reasonably hold) with matplotlib's own subsetting
-  options, and kept in memory (:func:`reduced_font`);
+  options, and kept in memory (:func:`_reduced_font`);
 * a figure's subset is then cut from that reduced font, whose glyphs, outlines, hinting
   and names are the whole font's, so the subset is the one the whole font gives
-  (``tests/test_figures_fonts.py`` compares the bytes);
-* a figure with a glyph outside the reduced font is subset from the whole font, as
-  before.
+  (``tests/test_figures_style.py`` compares the bytes);
+* a figure with a glyph the reduced font was not cut for (a character outside
+  :data:`REDUCED_CHARACTERS`, even one whose glyph the reduced font holds as a part of
+  another, such as the circumflex of "â") is subset from the whole font, as before.
+
+The reduced fonts need matplotlib's glyph-id subsetting (``SubsetResults``, matplotlib
+3.11); with an older matplotlib only the layout tables are dropped.
 
 It also leaves the OpenType layout tables (GSUB, GPOS, GDEF, MATH) out of every subset: a
 PDF places each glyph where matplotlib put it, and no viewer applies them.  matplotlib has
@@ -29,7 +33,7 @@ import io
 import os
 from dataclasses import dataclass
 
-__all__ = ["PDF_DROPPED_FONT_TABLES", "REDUCED_CHARACTERS", "pdf_font_subsets", "reduced_font", "warm_up"]
+__all__ = ["PDF_DROPPED_FONT_TABLES", "REDUCED_CHARACTERS", "pdf_font_subsets", "warm_up"]
 
 #: OpenType tables left out of the TrueType subsets embedded in a PDF.
 PDF_DROPPED_FONT_TABLES = ("GPOS", "GSUB", "GDEF", "MATH")
@@ -54,7 +58,9 @@ class ReducedFont:
     data : bytes
         The reduced font file (TrueType, without the dropped tables).
     glyph_ids : dict of int to int
-        Glyph id in the whole font -> glyph id in the reduced one.
+        Glyph id in the whole font -> glyph id in the reduced one, for the glyphs of
+        :data:`REDUCED_CHARACTERS` only (not the parts of composite glyphs the reduced
+        font also holds, whose characters its cmap lacks).
     face_index : int
         Always 0 (the face a collection's subset keeps); read by matplotlib.
     """
@@ -68,6 +74,7 @@ _REDUCED: dict[tuple[str, int], ReducedFont] = {}
 
 
 def _font_key(fontfile) -> tuple[str, int]:
+    """The cache key of a font: its file and the face in it (a TrueType collection holds several)."""
     return os.fspath(fontfile), getattr(fontfile, "face_index", 0)
 
 
@@ -90,18 +97,24 @@ def _load_font_lean(load_font):
                 del font[tag]
         return font
 
+    lean.gaitstats_lean = True
     return lean
 
 
-def reduced_font(fontfile, get_glyphs_subset) -> ReducedFont:
-    """The font of ``fontfile`` reduced to :data:`REDUCED_CHARACTERS` (cut once per process).
+def _reduced_font(fontfile, get_glyphs_subset) -> ReducedFont:
+    """The font of ``fontfile`` reduced to :data:`REDUCED_CHARACTERS`, cut once per process.
 
     Parameters
     ----------
     fontfile : matplotlib FontPath or str
         The whole font.
     get_glyphs_subset : callable
-        matplotlib's subsetting function (with the lean loader in place).
+        matplotlib's own subsetting function (``_backend_pdf_ps.get_glyphs_subset``); the
+        lean loader is put in place around it here.
+
+    Returns
+    -------
+    ReducedFont
     """
     key = _font_key(fontfile)
     reduced = _REDUCED.get(key)
@@ -111,9 +124,9 @@ def reduced_font(fontfile, get_glyphs_subset) -> ReducedFont:
 
         charmap = FT2Font(key[0], face_index=key[1]).get_charmap()
         glyphs = {charmap[ord(c)] for c in REDUCED_CHARACTERS if ord(c) in charmap}
-        with get_glyphs_subset(fontfile, glyphs) as result:
+        with _lean_loading(), get_glyphs_subset(fontfile, glyphs) as result:
             data = _backend_pdf_ps.font_as_file(result.font).getvalue()
-            reduced = ReducedFont(data, dict(result.glyph_index_map))
+            reduced = ReducedFont(data, {g: result.glyph_index_map[g] for g in glyphs})
         _REDUCED[key] = reduced
     return reduced
 
@@ -124,7 +137,7 @@ def _subset_from_reduced(get_glyphs_subset):
 
     def subset(fontfile, glyphs):
         glyphs = set(glyphs)
-        reduced = reduced_font(fontfile, get_glyphs_subset)
+        reduced = _reduced_font(fontfile, get_glyphs_subset)
         if not glyphs <= reduced.glyph_ids.keys():
             return get_glyphs_subset(fontfile, glyphs)
         return _composed(get_glyphs_subset(reduced, {reduced.glyph_ids[g] for g in glyphs}), reduced,
@@ -144,9 +157,13 @@ def _composed(results, reduced: ReducedFont, subset_results):
 
 @contextlib.contextmanager
 def _lean_loading():
+    """Inside the block, fontTools loads fonts without their layout tables (:func:`_load_font_lean`)."""
     from fontTools import subset as ft_subset
 
     load_font = ft_subset.load_font
+    if getattr(load_font, "gaitstats_lean", False):   # already inside such a block
+        yield
+        return
     ft_subset.load_font = _load_font_lean(load_font)
     try:
         yield
@@ -161,11 +178,19 @@ def pdf_font_subsets():
 
     get_glyphs_subset = _backend_pdf_ps.get_glyphs_subset
     with _lean_loading():
-        _backend_pdf_ps.get_glyphs_subset = _subset_from_reduced(get_glyphs_subset)
+        if _glyph_id_subsetting():
+            _backend_pdf_ps.get_glyphs_subset = _subset_from_reduced(get_glyphs_subset)
         try:
             yield
         finally:
             _backend_pdf_ps.get_glyphs_subset = get_glyphs_subset
+
+
+def _glyph_id_subsetting() -> bool:
+    """Whether matplotlib subsets fonts by glyph id with ``SubsetResults`` (3.11), as the reduced fonts need."""
+    from matplotlib.backends import _backend_pdf_ps
+
+    return hasattr(_backend_pdf_ps, "SubsetResults") and hasattr(_backend_pdf_ps, "font_as_file")
 
 
 #: The faces of the figure style's font that the figures use: text, bold panel letters and
@@ -193,7 +218,8 @@ def warm_up():
     with figure_style():
         fonts = dict.fromkeys(font_manager.findfont(font_manager.FontProperties(weight=weight, style=style))
                               for weight, style in WARM_FACES)
+    if not _glyph_id_subsetting():
+        return
     for fontfile in fonts:
-        with _lean_loading():
-            reduced_font(fontfile, _backend_pdf_ps.get_glyphs_subset)
+        _reduced_font(fontfile, _backend_pdf_ps.get_glyphs_subset)
         yield os.fspath(fontfile)

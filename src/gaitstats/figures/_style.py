@@ -26,6 +26,12 @@ _RC = {
     "pdf.fonttype": 42,
     "svg.fonttype": "none",
     "figure.constrained_layout.use": True,
+    # what save_figure's one-draw PDF and PNG (_write_pdf, _write_png) assume of savefig:
+    # the figure's own colours, the whole figure; a user's matplotlibrc cannot change them
+    "savefig.facecolor": "auto",
+    "savefig.edgecolor": "auto",
+    "savefig.transparent": False,
+    "savefig.bbox": None,
 }
 
 
@@ -73,37 +79,54 @@ def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
     subsets without OpenType layout tables (:func:`gaitstats.figures._fonts.pdf_font_subsets`).
     The figure's layout is solved once, for the PDF (:func:`_write_pdf`), and the PNG keeps it
     (:func:`_write_png`): solving it again costs ~0.3 s a figure.  The files are those
-    ``fig.savefig`` writes, the PDF byte for byte and the PNG pixel for pixel
+    ``fig.savefig`` writes in the style, the PDF byte for byte and the PNG pixel for pixel
     (``tests/test_figures_style.py``), in about half the time.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure; left as it was (layout engine, canvas, dpi).
+    pdf_path : Path
+        The PDF to write.
+    png_path : Path, optional
+        The PNG to write next to it (:data:`PNG_DPI`).
     """
     from ._fonts import pdf_font_subsets
 
     engine = fig.get_layout_engine()
-    with figure_style():
-        try:
+    try:
+        with figure_style():
             with pdf_font_subsets():
                 _write_pdf(fig, Path(pdf_path))
             if png_path is not None:
                 _write_png(fig, Path(png_path), dpi=PNG_DPI)
-        finally:
+    finally:
+        if fig.get_layout_engine() is not engine:   # frozen by _write_pdf: the figure's own engine back
             fig.set_layout_engine(engine)
 
 
-def _write_pdf(fig, path: Path) -> None:
+def _write_pdf(fig, path) -> None:
     """Solve the layout with a PDF renderer, freeze it, and print the PDF in one draw.
 
     ``fig.savefig`` draws the figure twice: once without rendering, for the layout engine,
     and once to print.  The layout is all the first draw is needed for, so here the engine
     runs on its own, as it runs inside that draw (a PDF renderer, the figure at 72 dpi),
     and the page is printed with the layout frozen, as ``savefig`` prints it (the figure at
-    ``savefig.dpi``, which only the resolution of rasterised artists depends on).  Leaves
-    the figure's layout frozen ("none"); :func:`save_figure` restores the engine.
+    ``savefig.dpi``, which only the resolution of rasterised artists depends on, and the
+    canvas "saving", which draws animated artists too).  Leaves the figure's layout frozen
+    ("none") if it had an engine; :func:`save_figure` restores it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : Path or file object
     """
     import matplotlib
     from matplotlib.backends.backend_pdf import FigureCanvasPdf
 
     canvas, screen_dpi = fig.canvas, fig.dpi
     pdf = FigureCanvasPdf(fig)   # the figure's canvas for now, as savefig's own PDF canvas is
+    pdf._is_saving = True        # as savefig's (the flag is matplotlib's own, set by print_figure)
     try:
         engine = fig.get_layout_engine()
         if engine is not None:
@@ -118,15 +141,22 @@ def _write_pdf(fig, path: Path) -> None:
         fig.set_canvas(canvas)
 
 
-def _write_png(fig, path: Path, *, dpi: float) -> None:
+def _write_png(fig, path, *, dpi: float) -> None:
     """Write the figure's Agg pixels as PNG: RGB where every pixel is opaque, else RGBA.
 
     The pixels are those of ``fig.savefig(path, dpi=dpi)`` with the layout frozen
-    (``tests/test_figures_style.py``), drawn once: ``savefig`` first draws the whole figure without rendering whenever the
-    figure has a layout engine, which it still has when the layout is frozen ("none" leaves
-    a placeholder engine), so a PNG cost two draws.  A figure on its opaque face colour has
-    alpha 255 everywhere, and its RGB PNG holds the same pixels in three quarters of the
-    data; with :data:`PNG_COMPRESS_LEVEL` it is encoded in half the time.
+    (``tests/test_figures_style.py``), drawn once: ``savefig`` first draws the whole
+    figure without rendering whenever the figure has a layout engine, which it still has
+    when the layout is frozen ("none" leaves a placeholder engine), so a PNG cost two
+    draws.  A figure on its opaque face colour has alpha 255 everywhere, and its RGB PNG
+    holds the same pixels in three quarters of the data; with :data:`PNG_COMPRESS_LEVEL`
+    it is encoded in half the time.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : Path or file object
+    dpi : float
     """
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -134,6 +164,7 @@ def _write_png(fig, path: Path, *, dpi: float) -> None:
 
     canvas, screen_dpi = fig.canvas, fig.dpi
     agg = FigureCanvasAgg(fig)   # becomes the figure's canvas, as savefig's own Agg canvas does
+    agg._is_saving = True        # as savefig's: animated artists are drawn
     fig.dpi = dpi
     try:
         agg.draw()
@@ -153,11 +184,11 @@ def warm_up():
     ``gaitstats.workflow.worker`` runs it while no job is waiting (:data:`WARM_UP
     <gaitstats.workflow.worker.WARM_UP>`), so each fork finds it done: the reduced fonts
     (:func:`gaitstats.figures._fonts.warm_up`), the figure modules imported, and a small
-    figure in the style (regular, bold and math text, a legend, a band, error bars) saved
-    as PDF and PNG into memory, which builds matplotlib's mathtext parser, PDF backend and
-    font objects.  Nothing it does changes a figure's bytes (``tests/test_worker.py``
-    compares a run's products with and without the worker).  A generator: one step a
-    ``next``.
+    figure in the style (:func:`_warm_up_figure`) saved as PDF and PNG into memory, which
+    builds matplotlib's mathtext parser, PDF backend and font objects.  Nothing it does
+    changes a figure's bytes (``tests/test_worker.py`` compares a run's products with and
+    without the worker), and no step leaves the style's rcParams set for a job forked
+    after it.  A generator: one step a ``next``.
 
     Yields
     ------
@@ -167,16 +198,32 @@ def warm_up():
     import importlib
     import io
 
-    import numpy as np
-
     from . import catalog
-    from ._fonts import pdf_font_subsets
     from ._fonts import warm_up as warm_fonts
 
     yield from warm_fonts()
     for module in dict.fromkeys(spec.module for spec in catalog.FIGURES):
         importlib.import_module(f"gaitstats.figures.{module}")
     yield "figure modules"
+    fig = _warm_up_figure()
+    _write_pdf_in_style(fig, io.BytesIO())
+    yield "PDF"
+    with figure_style():
+        _write_png(fig, io.BytesIO(), dpi=PNG_DPI)
+    yield "PNG"
+
+
+def _write_pdf_in_style(fig, path) -> None:
+    from ._fonts import pdf_font_subsets
+
+    with figure_style(), pdf_font_subsets():
+        _write_pdf(fig, path)
+
+
+def _warm_up_figure():
+    """A small figure with what the thesis figures hold: regular, bold and math text, a legend, a band, error bars."""
+    import numpy as np
+
     fig, axes = new_figure(1, 2, width_in=4.0, height_in=2.5)
     with figure_style():
         mean_sd_band(axes[0, 0], np.array([0.0, 50.0, 100.0]), np.array([0.0, -1.0, 0.5]),
@@ -186,9 +233,4 @@ def warm_up():
         axes[0, 0].legend()
         axes[0, 1].errorbar([1, 2], [1.0, 2.0], yerr=[0.1, 0.2], fmt="o", color=COLORS[1])
         axes[0, 1].set_ylabel(r"Stiffness $K$ [N·m/rad]")
-    with figure_style():
-        with pdf_font_subsets():
-            _write_pdf(fig, io.BytesIO())
-        yield "PDF"
-        _write_png(fig, io.BytesIO(), dpi=PNG_DPI)
-    yield "PNG"
+    return fig

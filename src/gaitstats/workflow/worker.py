@@ -48,8 +48,8 @@ import sys
 import threading
 import time
 
-__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "enabled", "run_job", "serve", "start", "stop",
-           "write_resources"]
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "enabled", "run_job", "serve", "start",
+           "stop", "write_resources"]
 
 #: The environment variable that tells a job's script where the worker listens (set by the
 #: Snakefile for the jobs of one run; a script run by hand has none and runs in-process).
@@ -358,6 +358,7 @@ class _WarmUp:
         return bool(self._pending) or self._running is not None
 
     def step(self) -> None:
+        """Run the next step (starting the next warm-up when one is done)."""
         if not self:
             return
         name = self._running[0] if self._running else self._pending[0]
@@ -368,7 +369,7 @@ class _WarmUp:
             next(self._running[1])
         except StopIteration:
             self._running = None
-        except Exception as exc:   # noqa: BLE001 - the job needing it does it itself, and fails if it must
+        except (Exception, SystemExit) as exc:   # noqa: BLE001 - the job needing it does it itself
             if self._stopping:     # the _Stop, wrapped
                 raise _Stop from None
             self._running = None
