@@ -170,8 +170,8 @@ def _write_png(fig, path, *, dpi: float) -> None:
         agg.draw()
         rgba = np.asarray(agg.buffer_rgba())
         opaque = bool((rgba[..., 3] == 255).all())
-        image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba.copy(),
-                                "RGB" if opaque else "RGBA")
+        # uint8 (h, w, 3) is RGB to Pillow, (h, w, 4) RGBA
+        image = Image.fromarray(np.ascontiguousarray(rgba[..., :3]) if opaque else rgba.copy())
     finally:
         fig.dpi = screen_dpi
         fig.set_canvas(canvas)
