@@ -70,9 +70,8 @@ def time_figure(spec, out: Path, repeats: int) -> dict:
         _style.save_figure(fig, out / "f.pdf")
         parts["pdf_s"] = time.perf_counter() - start
         start = time.perf_counter()
-        fig.set_layout_engine("none")
-        with _style.figure_style():
-            _style._write_png(fig, out / "f.png", dpi=_style.PNG_DPI)  # as save_figure writes it
+        fig.set_layout_engine("none")   # the layout solved for the PDF, as save_figure keeps it
+        _style._save_png(fig, out / "f.png")
         parts["png_s"] = time.perf_counter() - start
         fig = mod.build(data)
         start = time.perf_counter()

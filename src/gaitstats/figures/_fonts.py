@@ -133,26 +133,26 @@ def _reduced_font(fontfile, get_glyphs_subset) -> ReducedFont:
 
 def _subset_from_reduced(get_glyphs_subset):
     """matplotlib's ``get_glyphs_subset``, cutting from the reduced font where it holds the glyphs."""
-    from matplotlib.backends import _backend_pdf_ps
 
     def subset(fontfile, glyphs):
         glyphs = set(glyphs)
         reduced = _reduced_font(fontfile, get_glyphs_subset)
         if not glyphs <= reduced.glyph_ids.keys():
             return get_glyphs_subset(fontfile, glyphs)
-        return _composed(get_glyphs_subset(reduced, {reduced.glyph_ids[g] for g in glyphs}), reduced,
-                         _backend_pdf_ps.SubsetResults)
+        return _composed(get_glyphs_subset(reduced, {reduced.glyph_ids[g] for g in glyphs}), reduced)
 
     return subset
 
 
 @contextlib.contextmanager
-def _composed(results, reduced: ReducedFont, subset_results):
+def _composed(results, reduced: ReducedFont):
     """The subset of the reduced font, its glyph ids mapped back to the whole font's."""
+    from matplotlib.backends._backend_pdf_ps import SubsetResults
+
     with results as result:
         index = result.glyph_index_map
-        yield subset_results(result.font, {whole: index[mid] for whole, mid in reduced.glyph_ids.items()
-                                           if mid in index})
+        yield SubsetResults(result.font, {whole: index[mid] for whole, mid in reduced.glyph_ids.items()
+                                          if mid in index})
 
 
 @contextlib.contextmanager
@@ -215,11 +215,11 @@ def warm_up():
 
     from ._style import figure_style
 
+    if not _glyph_id_subsetting():
+        return
     with figure_style():
         fonts = dict.fromkeys(font_manager.findfont(font_manager.FontProperties(weight=weight, style=style))
                               for weight, style in WARM_FACES)
-    if not _glyph_id_subsetting():
-        return
     for fontfile in fonts:
         _reduced_font(fontfile, _backend_pdf_ps.get_glyphs_subset)
         yield os.fspath(fontfile)

@@ -91,18 +91,28 @@ def save_figure(fig, pdf_path: Path, png_path: Path | None = None) -> None:
     png_path : Path, optional
         The PNG to write next to it (:data:`PNG_DPI`).
     """
-    from ._fonts import pdf_font_subsets
-
     engine = fig.get_layout_engine()
     try:
-        with figure_style():
-            with pdf_font_subsets():
-                _write_pdf(fig, Path(pdf_path))
-            if png_path is not None:
-                _write_png(fig, Path(png_path), dpi=PNG_DPI)
+        _save_pdf(fig, Path(pdf_path))
+        if png_path is not None:
+            _save_png(fig, Path(png_path))
     finally:
         if fig.get_layout_engine() is not engine:   # frozen by _write_pdf: the figure's own engine back
             fig.set_layout_engine(engine)
+
+
+def _save_pdf(fig, path) -> None:
+    """The PDF of :func:`save_figure`, in the style and with its font subsets (path or file object)."""
+    from ._fonts import pdf_font_subsets
+
+    with figure_style(), pdf_font_subsets():
+        _write_pdf(fig, path)
+
+
+def _save_png(fig, path) -> None:
+    """The PNG of :func:`save_figure` (after :func:`_save_pdf`, whose layout it keeps), in the style."""
+    with figure_style():
+        _write_png(fig, path, dpi=PNG_DPI)
 
 
 def _write_pdf(fig, path) -> None:
@@ -206,18 +216,10 @@ def warm_up():
         importlib.import_module(f"gaitstats.figures.{module}")
     yield "figure modules"
     fig = _warm_up_figure()
-    _write_pdf_in_style(fig, io.BytesIO())
+    _save_pdf(fig, io.BytesIO())
     yield "PDF"
-    with figure_style():
-        _write_png(fig, io.BytesIO(), dpi=PNG_DPI)
+    _save_png(fig, io.BytesIO())
     yield "PNG"
-
-
-def _write_pdf_in_style(fig, path) -> None:
-    from ._fonts import pdf_font_subsets
-
-    with figure_style(), pdf_font_subsets():
-        _write_pdf(fig, path)
 
 
 def _warm_up_figure():
