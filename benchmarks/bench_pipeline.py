@@ -491,10 +491,15 @@ first_line = time.clock_gettime(time.CLOCK_BOOTTIME)
 start = int(open("/proc/self/stat").read().rsplit(")", 1)[1].split()[19]) / os.sysconf("SC_CLK_TCK")
 json.dump({"preamble_s": first_line - start}, open(snakemake.output[0], "w"))
 """
-# the same null jobs handed to the run's pre-imported worker, started and stopped as the workflow's Snakefile
-# does it (gaitstats.workflow.hooks: ahead, while the Snakefile is read; Snakemake's Timer cancelled at the end)
+# the same null jobs as the workflow's rules run theirs: a run: block in a thread of Snakemake
+# (--force-use-threads, as profiles/default sets it) hands each to the run's pre-imported worker,
+# started and stopped as the workflow's Snakefile does it (gaitstats.workflow.hooks: ahead, while
+# the Snakefile is read; Snakemake's Timer cancelled at the end)
 NULL_WORKER_SNAKEFILE = """
+import os, sys
+sys.path.insert(0, os.getcwd())   # null_jobs, for the forks
 from gaitstats.workflow import hooks as _hooks
+from gaitstats.workflow.worker import run_rule
 _hooks.start_ahead(workflow)
 _W = []
 onstart:
@@ -503,11 +508,15 @@ onsuccess:
     _hooks.end_run(_W)
 onerror:
     _hooks.end_run(_W)
-""" + _NULL_RULES.replace("SCRIPT", "null_worker.py")
-NULL_WORKER_SCRIPT = """
-from gaitstats.workflow.worker import run_job
-run_job("noop", snakemake, module="null_jobs")
+N = int(open("n.txt").read())
+rule all:
+    input: expand("out/{i}.json", i=range(N))
+rule null:
+    output: "out/{i}.json"
+    run:
+        run_rule("noop", input, output, params, log, config, rule, threads, module="null_jobs")
 """
+NULL_WORKER_FLAGS = ("--force-use-threads",)
 NULL_JOBS = """
 import json
 def noop(smk):
@@ -593,7 +602,6 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
     }
     work.mkdir(parents=True, exist_ok=True)
     (work / "null.py").write_text(NULL_SCRIPT)
-    (work / "null_worker.py").write_text(NULL_WORKER_SCRIPT)
     (work / "null_jobs.py").write_text(NULL_JOBS)
     walls, cpus = {}, {}
     for mode, snakefile in (("process", NULL_SNAKEFILE), ("worker", NULL_WORKER_SNAKEFILE)):
@@ -602,7 +610,8 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
             shutil.rmtree(work / "out", ignore_errors=True)
             shutil.rmtree(work / ".snakemake", ignore_errors=True)
             (work / "n.txt").write_text(str(n))
-            run = run_snakemake(work, "--cores", "1", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+            flags = NULL_WORKER_FLAGS if mode == "worker" else ()
+            run = run_snakemake(work, "--cores", "1", *flags, sample_s=opts.sample_s, timeout_s=opts.timeout_s)
             walls[mode, n], cpus[mode, n] = run["wall_s"], run["cpu_s"]
         if mode == "process":
             preambles = [json.loads(p.read_text())["preamble_s"] for p in (work / "out").glob("*.json")]
@@ -612,8 +621,8 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
         "snakemake_cost_per_script_job_s": round((walls["process", 11] - walls["process", 1]) / 10, 3),
         "snakemake_cpu_per_script_job_s": round((cpus["process", 11] - cpus["process", 1]) / 10, 3),
         "null_script_preamble_s_median": round(statistics.median(preambles), 3),
-        # the null jobs handed to a worker: the worker's start and imports are in the 1-job run,
-        # the per-job cost is Snakemake's, the script's (Python, preamble, gaitstats.workflow.worker) and a fork's
+        # the null jobs handed to a worker from run: blocks: the worker's start and imports are in the 1-job
+        # run, the per-job cost is Snakemake's (thread, bookkeeping) and a fork's
         "worker": {"null_workflow_1_job_s": round(walls["worker", 1], 3),
                    "null_workflow_1_job_cpu_s": round(cpus["worker", 1], 3),
                    "null_workflow_11_jobs_s": round(walls["worker", 11], 3),

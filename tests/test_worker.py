@@ -303,6 +303,133 @@ def test_stopping_a_job_script_stops_its_fork(server, tmp_path, how):
     assert _gone(fork), f"the fork {fork} still runs after its job script got {how.name}"
 
 
+# --- run: blocks (worker.run_rule): what the workflow's rules call, from a thread of Snakemake's process
+
+
+def _rule_job(tmp_path, name, **params):
+    """run_rule's arguments for test job ``name``, as a rule's run: block passes them."""
+    from worker_jobs import Log
+
+    out = str(tmp_path / f"{name}.json")
+    return dict(input=[], output=[out], params=params, log=Log(out + ".log", str(tmp_path / f"{name}.tsv")),
+                config={}, rule=f"test_{name}")
+
+
+def _in_thread(function, *args, **kwargs):
+    """Call ``function`` in another thread, as Snakemake calls a run: block; its result or exception."""
+    import threading
+
+    outcome = {}
+
+    def call():
+        try:
+            outcome["value"] = function(*args, **kwargs)
+        except BaseException as exc:   # noqa: BLE001 - handed back to the test
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=call)
+    thread.start()
+    thread.join(timeout=120)
+    assert not thread.is_alive()
+    return outcome
+
+
+def test_a_run_block_hands_its_job_to_a_fork_of_the_worker_from_a_thread(server, tmp_path, monkeypatch, capfd):
+    _, path = server
+    monkeypatch.setenv(worker.SOCKET_ENV, path)
+    monkeypatch.chdir(tmp_path)
+    job = _rule_job(tmp_path, "report")
+    outcome = _in_thread(worker.run_rule, "report", **job, threads=1, module="worker_jobs")
+    assert outcome == {"value": None}
+    seen = json.loads(Path(job["output"][0]).read_text())
+    assert seen["pid"] != os.getpid() and seen["ppid"] == server[0].pid   # forked from the worker
+    assert seen["cwd"] == str(tmp_path) and seen["threads"] == "1"
+    assert capfd.readouterr() == ("to stdout\n", "to stderr\n")   # Snakemake's own streams
+    record = _record(tmp_path / "report.tsv")
+    assert record["process"] == "worker" and 0 < float(record["s"]) < 60
+
+
+def test_a_run_block_without_a_worker_runs_its_job_in_a_process_of_its_own(tmp_path, monkeypatch, capfd):
+    monkeypatch.delenv(worker.SOCKET_ENV, raising=False)
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(TESTS), os.environ.get("PYTHONPATH")])))
+    monkeypatch.chdir(tmp_path)
+    job = _rule_job(tmp_path, "report")
+    outcome = _in_thread(worker.run_rule, "report", **job, threads=1, module="worker_jobs")
+    assert outcome == {"value": None}
+    seen = json.loads(Path(job["output"][0]).read_text())
+    assert seen["pid"] != os.getpid() and seen["ppid"] == os.getpid()   # a python process, not this thread
+    assert "pandas" not in seen["modules"]                               # nothing pre-imported there
+    assert capfd.readouterr() == ("to stdout\n", "to stderr\n")
+    assert _record(tmp_path / "report.tsv")["process"] == "process"
+
+
+@pytest.mark.parametrize("mode", ["worker", "process"])
+@pytest.mark.parametrize("name, params, status, in_stderr", [
+    ("fail_cleanly", {}, 1, "raw/X/subject.yaml, field 'mass_kg': expected a number, found 'heavy'"),
+    ("exit_status", {"status": 3}, 3, ""),
+])
+def test_a_failing_run_block_job_raises_job_failed_after_its_own_message(server, tmp_path, monkeypatch, capfd, mode,
+                                                                          name, params, status, in_stderr):
+    if mode == "worker":
+        monkeypatch.setenv(worker.SOCKET_ENV, server[1])
+    else:
+        monkeypatch.delenv(worker.SOCKET_ENV, raising=False)
+        monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(TESTS), os.environ.get("PYTHONPATH")])))
+    monkeypatch.chdir(tmp_path)
+    job = _rule_job(tmp_path, name, **params)
+    outcome = _in_thread(worker.run_rule, name, **job, threads=1, module="worker_jobs")
+    error = outcome["error"]
+    assert isinstance(error, worker.JobFailed)
+    assert str(error) == (f"job test_{name} ended with exit status {status}; its message is above and in "
+                          f"{job['log'][0]}.")
+    assert in_stderr in capfd.readouterr().err
+    assert _record(tmp_path / f"{name}.tsv")["process"] == mode
+
+
+RUN_BLOCK_CLIENT = (
+    "import sys, threading\n"
+    f"sys.path.insert(0, {str(TESTS)!r})\n"
+    "from gaitstats.workflow import worker\n"
+    "from worker_jobs import Log\n"
+    "process = worker.start(sys.argv[2])\n"
+    "worker.forward_interrupts()\n"
+    "out = sys.argv[1]\n"
+    "result, done = [], threading.Event()\n"
+    "def run():\n"
+    "    try:\n"
+    "        worker.run_rule('wait', [], [out], {'seconds': 120}, Log(out + '.log', out + '.tsv'), {}, 'test_wait',\n"
+    "                        module='worker_jobs')\n"
+    "    except worker.JobFailed as exc:\n"
+    "        result.append(str(exc))\n"
+    "    finally:\n"
+    "        done.set()\n"
+    "threading.Thread(target=run).start()\n"
+    "try:\n"   # (an Event: a join interrupted by KeyboardInterrupt can leave the thread looking ended)
+    "    while not done.wait(0.05):\n"
+    "        pass\n"
+    "except KeyboardInterrupt:\n"
+    "    done.wait(60)\n"
+    "    print('interrupted;', *result, flush=True)\n"
+    "worker.stop(process)\n"
+)
+
+
+def test_ctrl_c_reaches_the_fork_of_a_run_block_job(tmp_path):
+    """The fork is in the worker's session (no terminal Ctrl-C); the process's SIGINT is passed on."""
+    out = tmp_path / "wait.json"
+    proc = subprocess.Popen([sys.executable, "-c", RUN_BLOCK_CLIENT, str(out), str(tmp_path)], cwd=tmp_path,
+                            env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not out.exists() or not out.read_text():
+        assert time.monotonic() < deadline and proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    fork = int(out.read_text())
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert _gone(fork), "the fork still runs after Ctrl-C"
+    assert stdout.startswith("interrupted; job test_wait ended with exit status"), (stdout, stderr)
+
+
 def test_the_worker_stops_when_the_process_that_started_it_is_gone(tmp_path):
     code = ("import os\nfrom gaitstats.workflow import worker\n"
             f"p = worker.start({str(tmp_path)!r})\nprint(p.pid, os.environ[worker.SOCKET_ENV])\n")

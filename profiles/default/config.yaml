@@ -6,3 +6,7 @@ rerun-incomplete: true
 # end of every run; benchmarks/README.md). Without them a job whose input was rewritten with
 # identical bytes re-runs instead of being skipped; new and changed inputs re-run as before.
 max-checksum-file-size: 0
+# Each job's run: block runs in a thread of Snakemake's own process and hands the job to the
+# run's pre-imported worker (gaitstats.workflow.worker.run_rule): no Python process per job.
+# Without this, Snakemake would start a whole Snakemake process for each run: job.
+force-use-threads: true

@@ -9,6 +9,7 @@ from snakemake.io import report as _report
 from gaitstats import manifest
 from gaitstats.config import check_config
 from gaitstats.workflow import jobs, provenance
+from gaitstats.workflow import worker as _worker
 from gaitstats.workflow import impedance as _impedance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
@@ -31,6 +32,16 @@ except GaitDataError as exc:  # bad raw data or config: one clear message, no tr
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
 
 STUDIES = sorted({t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials})
+
+
+def hand_off(job, input, output, params, log, threads, rule):
+    """The run: block of every job: job function `job` of gaitstats.workflow.entrypoints.
+
+    Snakemake runs it in a thread (profiles/default: force-use-threads), which hands the
+    job to the run's pre-imported worker (or, without one, to a python process of its own)
+    and waits: no Python process is started per job (gaitstats.workflow.worker.run_rule).
+    """
+    _worker.run_rule(job, input, output, params, log, config, rule, threads)
 
 
 def subject_raw_files(subject_id):

@@ -22,5 +22,5 @@ for _set in OWN_FIGURE_JOBS:
         params:
             figures=[spec.name for spec in OWN_FIGURE_JOBS[_set]],
             software=SOFTWARE,
-        script:
-            "../scripts/render_figures.py"
+        run:
+            hand_off("render_figures", input, output, params, log, threads, rule)

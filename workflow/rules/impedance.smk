@@ -18,5 +18,5 @@ if impedance_files():
             settings=_canonical(config["impedance"]),
             software=SOFTWARE,
             what="continuous fits (eq. 3.11-3.20) per condition, PCA family (ch. 4) and discrete sets (eq. 3.2-3.8)",
-        script:
-            "../scripts/impedance.py"
+        run:
+            hand_off("derive_impedance", input, output, params, log, threads, rule)

@@ -36,8 +36,8 @@ rule write_provenance:
         config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
         excluded=excluded_trials(),
-    script:
-        "../scripts/write_provenance.py"
+    run:
+        hand_off("write_provenance", input, output, params, log, threads, rule)
 
 
 rule evaluate_findings:
@@ -59,5 +59,5 @@ rule evaluate_findings:
     params:
         findings_sha256=_findings.findings_sha256(),
         software=SOFTWARE,
-    script:
-        "../scripts/evaluate_findings.py"
+    run:
+        hand_off("evaluate_findings", input, output, params, log, threads, rule)

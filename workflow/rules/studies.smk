@@ -26,5 +26,5 @@ for _study in STUDIES:
             trials=trials_of(_study),
             figures=study_figures(_study),
             what="Shapiro-Wilk per condition, one-way repeated-measures ANOVA with Mauchly's test and Greenhouse-Geisser / Huynh-Feldt corrections, and Fisher LSD post-hoc tests",
-        script:
-            "../scripts/analyse_study.py"
+        run:
+            hand_off("analyse_study", input, output, params, log, threads, rule)

@@ -21,5 +21,5 @@ for _subject in SUBJECTS:
             subject=_subject,
             settings=subject_settings(_subject),
             software=SOFTWARE,
-        script:
-            "../scripts/process_subject.py"
+        run:
+            hand_off("process_subject", input, output, params, log, threads, rule)

@@ -1,9 +1,10 @@
 """The thesis figures the workflow draws: file name, module, study and the tables each is made from.
 
 One place for what used to be spread over the rules: from this list, ``workflow/rules/studies.smk``
-declares a study's figures as outputs of the study's job (``workflow/scripts/analyse_study.py``
-draws them after the study's tables) and ``workflow/rules/figures.smk`` makes one job for the
-figures drawn from the published coefficients (``workflow/scripts/render_figures.py``); both draw
+declares a study's figures as outputs of the study's job
+(:func:`gaitstats.workflow.entrypoints.analyse_study` draws them after the study's tables) and
+``workflow/rules/figures.smk`` makes one job for the figures drawn from the published coefficients
+(:func:`gaitstats.workflow.entrypoints.render_figures`); both draw
 with :func:`gaitstats.workflow.figures.render_figures`.  Each figure keeps its own module, PDF,
 200-dpi PNG and data CSV.
 """

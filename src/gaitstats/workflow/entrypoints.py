@@ -1,11 +1,12 @@
-"""What each Snakemake job does, one function per job script of ``workflow/scripts/``.
+"""What each Snakemake job does, one function per kind of job (the ``run:`` blocks of ``workflow/rules/``).
 
-Each takes the job's ``snakemake`` object (``smk``: input, output, params, log, config) and
-moves files: it reads what the rule declares, calls :mod:`gaitstats.workflow.jobs` and the
-other orchestration modules, and writes what the rule declares.  The scripts hand these
-functions to :func:`gaitstats.workflow.worker.run_job`, which runs them in the run's
-pre-imported worker or, without one, in the script's own process; they are here, not in the
-scripts, so that the worker can import them once.
+Each takes the job's files and settings (``smk``, a :class:`gaitstats.workflow.worker.RuleJob`:
+input, output, params, log, config) and moves files: it reads what the rule declares, calls
+:mod:`gaitstats.workflow.jobs` and the other orchestration modules, and writes what the rule
+declares.  The rules' ``run:`` blocks hand these functions to
+:func:`gaitstats.workflow.worker.run_rule`, which runs them in a fork of the run's pre-imported
+worker or, without one, in a Python process of their own; they are here, not in the rules, so that
+the worker can import them once.
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Render figure modules to PDF, PNG and the CSV of the data behind each.
 
-Used by ``workflow/scripts/analyse_study.py`` (a study's figures, drawn in the study's job
-from the tables it has just written) and ``workflow/scripts/render_figures.py`` (the
-figures drawn from the published coefficients); kept here so the scripts hold no logic.
+Used by the job functions ``analyse_study`` (a study's figures, drawn in the study's job from
+the tables it has just written) and ``render_figures`` (the figures drawn from the published
+coefficients) of :mod:`gaitstats.workflow.entrypoints`.
 """
 
 from __future__ import annotations

@@ -67,6 +67,7 @@ def start_run(workflow) -> list:
         print("gaitstats: the pre-imported worker did not start (its message is above); "
               "each job runs in a process of its own.", file=sys.stderr)
         return []
+    worker.forward_interrupts()   # the jobs' threads wait for forks that Ctrl-C does not reach
     return [process]
 
 

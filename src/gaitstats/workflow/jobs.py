@@ -32,7 +32,7 @@ the imports once, but adding a subject would then re-run the other subjects' wor
 
 Adding a subject folder therefore adds one job, and re-runs only its study's job (tables,
 statistics, figures), ``evaluate_findings`` and ``write_provenance``, the last two side by side
-(benchmarks/README.md has the timings).  This module names the files; the thin scripts in ``workflow/scripts/`` write them;
+(benchmarks/README.md has the timings).  This module names the files; the job functions of :mod:`gaitstats.workflow.entrypoints` write them;
 the rules in ``workflow/rules/`` declare them with the same functions, so the two cannot drift
 apart.
 """

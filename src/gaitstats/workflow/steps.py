@@ -1,7 +1,7 @@
 """The steps of the workflow, one function per Snakemake rule.
 
 Each function takes tables (and the subject, trial and config) and returns tables;
-the thin scripts in ``workflow/scripts/`` only read and write the files.  All the
+the job functions (:mod:`gaitstats.workflow.entrypoints`) only read and write the files.  All the
 decisions about which reader, which clock, which belt and which signals a trial
 has live here, so the rules stay free of ``if``.
 

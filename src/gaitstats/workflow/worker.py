@@ -11,12 +11,16 @@ subject and one per study, and only *where* their Python runs changes:
 
 * at the start of a local run, the Snakefile's ``onstart`` starts one worker
   (:func:`start`), which imports :data:`PRELOAD` once and listens on a UNIX socket;
-* each job's script (``workflow/scripts/*.py``) calls :func:`run_job`, which connects,
-  sends the job (its ``snakemake`` object, working folder and environment) and its three
-  standard streams; the worker forks, and the fork, a copy of the worker with everything
-  imported, runs the job's function (:mod:`gaitstats.workflow.entrypoints`) with the job's
-  streams, folder and environment, and sends back its exit status and resource use;
-* the script exits with that status, so Snakemake sees the job succeed or fail as before.
+* each job's ``run:`` block, which Snakemake runs in a thread of its own process (the
+  profile's ``force-use-threads``), calls :func:`run_rule`, which connects, sends the job
+  (its files and settings, working folder and environment) and the three standard streams;
+  the worker forks, and the fork, a copy of the worker with everything imported, runs the
+  job's function (:mod:`gaitstats.workflow.entrypoints`) with the job's streams, folder and
+  environment, and sends back its exit status and resource use;
+* :func:`run_rule` raises :class:`JobFailed` for a non-zero status, so Snakemake sees the job
+  succeed or fail.  No Python process is started per job: a ``script:`` job's process and
+  Snakemake's script preamble cost ~0.2 CPU-s a job (``benchmarks/README.md``).
+  :func:`run_job` does the same from a job script's own process (forwarding its signals).
 
 Each job still runs in a process of its own, forked from a worker that has only imported
 modules, so no job sees another job's state.  Without a worker (``GAITSTATS_WORKER=off``,
@@ -24,15 +28,17 @@ a cluster run, a single script run by hand, or a worker that cannot be reached) 
 runs in its own process exactly as before.  The products are the same either way
 (``tests/test_worker.py`` compares them byte for byte).
 
-What the job's script process does while the fork works: forward SIGINT / SIGTERM / SIGHUP
-to the fork, and wait.  If the script process dies, the fork notices its socket closing and
-stops.  If Snakemake dies, the worker notices its parent is gone and stops.
+While the fork works, the ``run:`` block's thread waits; Ctrl-C, which does not reach the
+forks (they are in the worker's session), is passed on to them by the SIGINT handler of
+:func:`forward_interrupts` (a job script's process forwards SIGINT / SIGTERM / SIGHUP itself).
+If the process waiting for a fork dies, the fork notices its socket closing and stops.  If
+Snakemake dies, the worker notices its parent is gone and stops.
 
-Each job writes its resource record (wall time from its script's start, CPU time of the
-script and of the fork, peak memory) to its ``resources`` log, a TSV with the columns of
+Each job writes its resource record (wall time from the start of its ``run:`` block, CPU
+time of the fork, peak memory) to its ``resources`` log, a TSV with the columns of
 Snakemake's ``benchmark:`` files that it can measure (:func:`write_resources`): Snakemake's
-own ``benchmark:`` directive would measure only the script's process tree, which holds none
-of the work when a worker runs it.
+own ``benchmark:`` directive would measure only the block's thread, which holds none of the
+work.
 """
 
 from __future__ import annotations
@@ -48,7 +54,8 @@ import sys
 import threading
 import time
 
-__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "enabled", "run_job", "serve", "start",
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "JobFailed", "RuleJob", "enabled",
+           "forward_interrupts", "run_job", "run_rule", "serve", "start",
            "stop", "write_resources"]
 
 #: The environment variable that tells a job's script where the worker listens (set by the
@@ -205,11 +212,18 @@ def _exit_status(exc: SystemExit) -> int:
     return 1
 
 
-def _run_in_worker(path: str, module: str, name: str, smk) -> tuple[int, float, int] | None:
-    """Hand the job to the worker at ``path``; None if there is no worker to take it."""
+def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None = None,
+                   running: set | None = None) -> tuple[int, float, int] | None:
+    """Hand the job to the worker at ``path``; None if there is no worker to take it.
+
+    ``env`` is the job's environment (default: this process's).  With ``running``, the
+    fork's pid is in that set while it runs (:func:`run_rule`, whose thread cannot take
+    signals); without, this process forwards SIGINT, SIGTERM and SIGHUP to the fork.
+    """
     try:
         # the job object apart: the fork unpickles it after taking this process's sys.path
-        request = pickle.dumps({"module": module, "name": name, "cwd": os.getcwd(), "env": dict(os.environ),
+        request = pickle.dumps({"module": module, "name": name, "cwd": os.getcwd(),
+                                "env": dict(os.environ) if env is None else env,
                                 "path": list(sys.path),
                                 "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL)},
                                protocol=pickle.HIGHEST_PROTOCOL)
@@ -235,12 +249,17 @@ def _run_in_worker(path: str, module: str, name: str, smk) -> tuple[int, float, 
         except ProcessLookupError:
             pass
 
-    for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(signum, forward)
+    if running is None:
+        for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+            signal.signal(signum, forward)
+    else:
+        running.add(pid)
     try:
         status = _receive(conn, _STATUS.size)
     finally:
         conn.close()
+        if running is not None:
+            running.discard(pid)
     if status is None:
         print(f"gaitstats: the worker's process {pid} running this job ended without reporting a status "
               "(killed, or crashed in compiled code); run again with GAITSTATS_WORKER=off to see the "
@@ -248,6 +267,109 @@ def _run_in_worker(path: str, module: str, name: str, smk) -> tuple[int, float, 
         return 1, 0.0, 0
     code, user_s, system_s, rss_kb = _STATUS.unpack(status)
     return code, user_s + system_s, rss_kb
+
+
+# ---------------------------------------------------------------------------------------
+# The job's side, from a rule's ``run:`` block (the workflow's rules)
+
+
+#: The forks that :func:`run_rule` is waiting for (:func:`forward_interrupts` passes Ctrl-C on).
+_RUNNING: set[int] = set()
+
+
+class RuleJob:
+    """What a job function gets from a ``run:`` block: the job's files, params, log and config.
+
+    The attributes a job's ``snakemake`` object has that :mod:`gaitstats.workflow.entrypoints`
+    uses (``input``, ``output``, ``params``, ``log``, ``config``, ``rule``); picklable.
+    """
+
+    def __init__(self, *, input, output, params, log, config, rule: str):   # noqa: A002 - Snakemake's names
+        self.input, self.output, self.params, self.log = input, output, params, log
+        self.config, self.rule = config, rule
+
+
+class JobFailed(Exception):
+    """A job that :func:`run_rule` handed off ended with a non-zero status (its message is above it)."""
+
+
+def run_rule(name: str, input, output, params, log, config, rule: str, threads: int = 1, *,   # noqa: A002
+             module: str = ENTRYPOINTS) -> None:
+    """Run job function ``<module>.<name>`` for a rule's ``run:`` block: in the worker, else in a process.
+
+    Snakemake runs a ``run:`` block in a thread of its own process (the profile's
+    ``force-use-threads``), so no Python process is started for the job: the thread hands
+    the job to the run's worker, whose fork runs it with Snakemake's streams and folder and
+    the environment Snakemake gives a job of ``threads`` threads, and waits.  Without a
+    worker (``GAITSTATS_WORKER=off``, a cluster job, a worker that cannot be reached) the job
+    runs in a ``python`` process of its own, as a ``script:`` job would; never in the thread,
+    where it would share the interpreter with the other jobs.
+
+    Writes the job's resource record (:func:`write_resources`; wall time from this call).
+
+    Raises
+    ------
+    JobFailed
+        The job ended with a non-zero status; the job printed its own message (and wrote it to
+        its log) before.
+    """
+    started = time.time()
+    smk = RuleJob(input=input, output=output, params=params, log=log, config=config, rule=rule)
+    env = dict(os.environ)
+    env.update({variable: str(threads) for variable in _THREAD_VARIABLES})   # as snakemake.shell sets them
+    path = env.pop(SOCKET_ENV, None)
+    outcome = _run_in_worker(path, module, name, smk, env=env, running=_RUNNING) if path else None
+    if outcome is None:
+        status = _run_in_process(module, name, smk, env)    # writes its own resource record
+    else:
+        status, cpu_s, rss_kb = outcome
+        resources_log = getattr(log, "resources", None)
+        if resources_log:
+            write_resources(resources_log, wall_s=time.time() - started, cpu_s=cpu_s, max_rss_mb=rss_kb / 1024,
+                            where="worker")
+    if status != 0:
+        logs = ", ".join(str(p) for p in log if not str(p).endswith(".tsv"))
+        raise JobFailed(f"job {rule} ended with exit status {status}; its message is above"
+                        + (f" and in {logs}" if logs else "") + ".")
+
+
+def _run_in_process(module: str, name: str, smk, env: dict) -> int:
+    """Run the job in a ``python`` process of its own (:func:`run_job` there); its exit status."""
+    import subprocess
+
+    request = pickle.dumps({"module": module, "name": name, "smk": smk}, protocol=pickle.HIGHEST_PROTOCOL)
+    process = subprocess.Popen([sys.executable, "-m", "gaitstats.workflow.worker", "--job"], stdin=subprocess.PIPE,
+                               env=env)
+    process.communicate(request)
+    return process.returncode
+
+
+def forward_interrupts() -> None:
+    """Pass Ctrl-C (SIGINT) on to the forks of the jobs :func:`run_rule` waits for.
+
+    The forks run in the worker's session, which the terminal's Ctrl-C does not reach, and
+    :func:`run_rule` waits in a thread, which cannot take signals: so this process's SIGINT
+    handler (installed here, in the main thread) forwards it, then does what the handler it
+    replaces did (Python's ``KeyboardInterrupt``, which Snakemake handles).  A job run in a
+    process of its own is in this process's group and gets the terminal's Ctrl-C itself.
+    """
+    previous = signal.getsignal(signal.SIGINT)
+    if getattr(previous, "_gaitstats_forwards", False):
+        return
+
+    def interrupt(signum, frame):
+        for pid in list(_RUNNING):
+            try:
+                os.kill(pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+        if callable(previous):
+            previous(signum, frame)
+        elif previous != signal.SIG_IGN:
+            raise KeyboardInterrupt
+
+    interrupt._gaitstats_forwards = True
+    signal.signal(signal.SIGINT, interrupt)
 
 
 def _receive(conn: socket.socket, size: int) -> bytes | None:
@@ -543,7 +665,10 @@ def stop(process) -> None:
     shutil.rmtree(getattr(process, "gaitstats_folder", ""), ignore_errors=True)
 
 
-if __name__ == "__main__":     # python -m gaitstats.workflow.worker SOCKET PARENT_PID
+if __name__ == "__main__" and sys.argv[1:] == ["--job"]:   # one job, pickled on stdin (_run_in_process)
+    _request = pickle.load(sys.stdin.buffer)
+    run_job(_request["name"], _request["smk"], module=_request["module"])   # exits with the job's status
+elif __name__ == "__main__":   # python -m gaitstats.workflow.worker SOCKET PARENT_PID
     serve(sys.argv[1], parent_pid=int(sys.argv[2]))
     _flush()
     os._exit(0)   # nothing left to finalise: skip tearing down numpy, pandas, matplotlib (0.1-0.3 s)

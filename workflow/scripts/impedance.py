@@ -1,8 +1,0 @@
-"""results/impedance/ for the configured reference (gaitstats.workflow.entrypoints).
-
-Run in the run's pre-imported worker when there is one (gaitstats.workflow.worker).
-"""
-
-from gaitstats.workflow.worker import run_job
-
-run_job("derive_impedance", snakemake)
