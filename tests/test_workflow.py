@@ -197,6 +197,20 @@ def test_a_config_change_reruns_exactly_the_jobs_that_read_it(tmp_path):
     assert planned(lambda c: c["studies"]["continuous_vs_discrete"].update(lyapunov=False)) == set()
 
 
+def _worker_processes_in(folder: Path) -> list[int]:
+    """Live gaitstats worker processes and forks working in ``folder``."""
+    pids = []
+    for proc_dir in Path("/proc").glob("[0-9]*"):
+        try:
+            if (b"gaitstats.workflow.worker" in (proc_dir / "cmdline").read_bytes()
+                    and Path(os.readlink(proc_dir / "cwd")).is_relative_to(folder)
+                    and (proc_dir / "stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"):
+                pids.append(int(proc_dir.name))
+        except (OSError, ValueError, IndexError):
+            pass
+    return pids
+
+
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
 
@@ -219,6 +233,11 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
         assert proc.poll() is None, "the run finished before it could be interrupted"
         os.killpg(proc.pid, signal.SIGINT)   # Ctrl-C: snakemake and its running jobs, mid-way
         proc.wait(timeout=120)
+        # the jobs' forks (in the worker's session, which a Ctrl-C does not reach) and the worker stopped too
+        deadline = time.monotonic() + 20
+        while _worker_processes_in(work) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert _worker_processes_in(work) == []
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
