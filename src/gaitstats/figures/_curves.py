@@ -103,7 +103,7 @@ def select_rows(table: pd.DataFrame, conditions: Mapping, *, what: str, figure: 
     ignored.  An empty result raises :class:`GaitDataError` naming the first condition
     no row satisfies (with the values the table holds).
     """
-    mask = pd.Series(True, index=table.index)
+    mask = np.ones(len(table), dtype=bool)   # each condition is tested on the rows the ones before kept
     for column, value in conditions.items():
         if value is None:
             continue
@@ -111,16 +111,17 @@ def select_rows(table: pd.DataFrame, conditions: Mapping, *, what: str, figure: 
             raise GaitDataError(f"figure {figure}: {what}: the table has no column {column!r} "
                                 f"(needed for {column} = {value!r}); found {list(table.columns)}.")
         values = value if isinstance(value, (list, tuple)) else [value]
-        this = pd.Series(False, index=table.index)
+        kept = table[column][mask]
+        this = np.zeros(len(kept), dtype=bool)
         for v in values:
-            this |= matches(table[column], v)
-        if not (mask & this).any():
-            held = sorted(map(str, table.loc[mask, column].dropna().unique()))
+            this |= matches(kept, v).to_numpy(dtype=bool)
+        if not this.any():
+            held = sorted(map(str, kept.dropna().unique()))
             raise GaitDataError(
                 f"figure {figure}: {what}: no rows with {column} = {value!r} "
                 f"(among rows with {_describe(conditions, column)}: {column} holds {held})."
             )
-        mask &= this
+        mask[mask] = this
     return table[mask]
 
 
@@ -140,7 +141,7 @@ def subjects_with(table: pd.DataFrame, conditions: Mapping) -> list[str]:
     for column, value in conditions.items():
         values = value if isinstance(value, (list, tuple)) else [value]
         for v in values:
-            have = set(table.loc[matches(table[column], v), "subject"].astype(str))
+            have = set(table.loc[matches(table[column], v), "subject"].astype(str).unique())
             subjects = have if subjects is None else subjects & have
     return sorted(subjects or ())
 
@@ -167,7 +168,7 @@ def series_subject(table: pd.DataFrame, series: Sequence[Mapping], subject=None,
     common = None
     for conditions in series:
         rows = select_rows(table, conditions, what=what, figure=figure)
-        have = set(rows["subject"].astype(str))
+        have = set(rows["subject"].astype(str).unique())
         common = have if common is None else common & have
     candidates = sorted((common or set()) - {str(x) for x in exclude})
     return one_subject(candidates, subject, what=what, figure=figure)

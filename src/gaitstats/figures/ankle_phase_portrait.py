@@ -86,7 +86,7 @@ def figure_data(inputs, *, study: str | None = "continuous_vs_discrete", schemes
         if len(trials) != 1:
             raise GaitDataError(f"figure {figure}: controller {s!r} (subject {who}) has {len(trials)} portrait "
                                 f"trials {sorted(trials)}; expected one.")
-        halves = set(rows["half"].astype(str))
+        halves = set(rows["half"].astype(str).unique())
         if not {"A", "B"} <= halves:
             raise GaitDataError(f"figure {figure}: controller {s!r}: the portrait needs both halves A and B; "
                                 f"found {sorted(halves)}.")
@@ -130,9 +130,12 @@ def build(data: pd.DataFrame):
             rows = data[data["figure_panel"] == panel]
             path = rows[rows["is_toe_off"] == 0]
             toe = rows[rows["is_toe_off"] == 1]
-            for (half, _), cycle in path.groupby(["half", "cycle"], sort=True):
-                ax.plot(cycle["ankle_angle_deg"], cycle["ankle_velocity_deg_per_s"],
-                        color=HALF_COLORS.get(str(half), "0.4"), linewidth=0.5, alpha=0.55)
+            angle = path["ankle_angle_deg"].to_numpy(float)
+            velocity = path["ankle_velocity_deg_per_s"].to_numpy(float)
+            # one line per cycle of each half, in (half, cycle) order; the arrays, not a frame per cycle
+            cycles = path.groupby(["half", "cycle"], sort=True).indices
+            for (half, _), at in sorted(cycles.items(), key=lambda item: item[0]):
+                ax.plot(angle[at], velocity[at], color=HALF_COLORS.get(str(half), "0.4"), linewidth=0.5, alpha=0.55)
             for half, points in toe.groupby("half", sort=True):
                 ax.scatter(points["ankle_angle_deg"], points["ankle_velocity_deg_per_s"], s=14, zorder=3,
                            facecolor=HALF_COLORS.get(str(half), "0.4"), edgecolor="black", linewidth=0.5)
