@@ -43,6 +43,7 @@ its figure 5.8 (§5.5), :func:`gaitstats.stats.significance.significance_mark`.
 
 from __future__ import annotations
 
+import contextvars
 import hashlib
 import math
 from collections.abc import Mapping, Sequence
@@ -375,6 +376,31 @@ def _label(sel: Mapping) -> str:
     return str(sel.get("label") or _where_text(sel.get("where")) or sel.get("study", "value"))
 
 
+#: Within one :func:`evaluate_findings`: each table's columns as arrays, and each study's cycle
+#: rows, made once (a check reads the same columns of the same tables as many others).
+_MEMO: contextvars.ContextVar[dict | None] = contextvars.ContextVar("gaitstats_findings_memo", default=None)
+
+
+def _memoised(key, anchor, make):
+    """``make()``, kept for the rest of the evaluation under ``key`` (with ``anchor``, the object it is of)."""
+    memo = _MEMO.get()
+    if memo is None:
+        return make()
+    if key not in memo:
+        memo[key] = (anchor, make())   # the anchor keeps id(anchor) in the key from being reused
+    return memo[key][1]
+
+
+def _column(table: pd.DataFrame, column: str) -> tuple[bool, np.ndarray]:
+    """Whether ``column`` of ``table`` is numeric, and its values (floats, or the text of each)."""
+    def make():
+        values = table[column]
+        if pd.api.types.is_numeric_dtype(values):
+            return True, values.to_numpy(dtype=float)
+        return False, values.astype(str).to_numpy(dtype=object)
+    return _memoised(("column", id(table), column), table, make)
+
+
 def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFrame, str]:
     kind, study = sel.get("table"), sel.get("study")
     if kind not in _TABLES:
@@ -392,7 +418,7 @@ def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFra
     if kind == "cycles":
         if "study" not in table.columns:
             raise _Absent(f"{name} has no study column")
-        table = table[table["study"] == study]
+        table = _memoised(("cycles", id(table), study), table, lambda table=table: table[table["study"] == study])
         if table.empty:
             raise _Absent(f"{name}: no cycles of study {study}")
     return table, name
@@ -410,11 +436,12 @@ def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
         if column not in table.columns:
             raise _Absent(f"{name} has no column {column!r}")
         values = wanted if isinstance(wanted, list) else [wanted]
-        column_values = table[column].iloc[positions]
-        if pd.api.types.is_numeric_dtype(column_values):
-            keep = np.isclose(column_values.to_numpy(dtype=float)[:, None], np.asarray(values, dtype=float)).any(axis=1)
+        numeric, column_values = _column(table, column)
+        column_values = column_values[positions]
+        if numeric:
+            keep = np.isclose(column_values[:, None], np.asarray(values, dtype=float)).any(axis=1)
         else:
-            keep = column_values.astype(str).isin([str(v) for v in values]).to_numpy()
+            keep = np.isin(column_values, np.asarray([str(v) for v in values], dtype=object))
         positions = positions[keep]
     if where:
         rows = table.iloc[positions]
@@ -737,6 +764,14 @@ def evaluate_findings(findings: Sequence[Mapping], tables: Mapping[str, pd.DataF
         this_run, holds, note``; ``holds`` is True, False or None (not measurable, or its
         table absent: ``note`` says which).
     """
+    token = _MEMO.set({})
+    try:
+        return _evaluate(findings, tables)
+    finally:
+        _MEMO.reset(token)
+
+
+def _evaluate(findings: Sequence[Mapping], tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     results: dict[str, dict] = {}
     rows = []
     pending = list(findings)
