@@ -49,6 +49,11 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    [<= 2 x that + 3 s].  With ``--pairs N`` it is timed N times (the subject removed and its
    study re-run in between, untimed; ``runs_wall_s``), and the median is judged against the
    median of the N cold runs (``of_cold_wall_s``): one run of it differs from the next by up to 30 %.
+   ``floor_s``: the least it can take with Snakemake's start and exit as they were, measured in
+   the last timed run (``timeline``, as for the cold run): Snakemake's start to its first job,
+   the chain of jobs that each need the one before at their CPU time (the subject's, its
+   study's, the larger of the findings and provenance: ``chain_cpu_s``, from their resource
+   records; no wait for the worker, no gap between jobs), and its exit after the last job.
 4. ``scaling``: brace-only raw folders written by
    ``gaitstats.simulate.brace.write_brace_study(..., walking_s=60)`` for N participants
    (10, 30, 100; ``--quick``: 3, 6, 12), run cold with ``--cores 2``.  Wall time of the
@@ -350,8 +355,8 @@ def summarise(run: dict) -> dict:
 def job_records(work: Path) -> dict:
     """Per rule kind, from the resource record each job writes (results/benchmarks/, gaitstats.workflow.worker).
 
-    ``s`` is the job's wall time from its script's start, ``cpu_time`` the CPU seconds of its
-    script and (with the worker) of the fork that ran it, ``max_rss`` its peak resident
+    ``s`` is the job's wall time from its ``run:`` block's start, ``cpu_time`` the CPU seconds of
+    the fork that ran it (without the worker: of its own process), ``max_rss`` its peak resident
     memory (MB), ``process`` where its function ran (``worker`` or ``process``).  Older trees
     wrote the same folder with Snakemake's ``benchmark:`` directive (same three columns).
     """
@@ -375,9 +380,9 @@ def job_records(work: Path) -> dict:
 def timeline(work: Path, run: dict, cores: int) -> dict:
     """Where a run's wall time goes, from the jobs' resource records (results/benchmarks/).
 
-    A job runs from its script's start (the record's file time minus its ``s``) to its
-    record's writing.  ``to_first_job_s``: Snakemake's start-up, from launching it to the first
-    job's script; ``after_last_job_s``: from the last record to Snakemake's exit; in between,
+    A job of this run runs from its ``run:`` block's start (the record's file time minus its
+    ``s``) to its record's writing.  ``to_first_job_s``: Snakemake's start-up, from launching it
+    to the first job's block; ``after_last_job_s``: from the last record to Snakemake's exit; in between,
     how long ``cores``, fewer or no jobs ran at once (a job waiting for the worker counts as
     running), and the core-seconds left idle.
     """
@@ -386,7 +391,8 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
         header, values = tsv.read_text().splitlines()[:2]
         row = dict(zip(header.split("\t"), values.split("\t")))
         end = tsv.stat().st_mtime
-        jobs.append((end - float(row["s"]), end))
+        if end >= run["launched_epoch_s"]:   # a job of this run (a re-run leaves the others' records)
+            jobs.append((end - float(row["s"]), end))
     if not jobs:
         return {}
     first, last = min(a for a, _ in jobs), max(b for _, b in jobs)
@@ -401,7 +407,7 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
             "after_last_job_s": round(run["ended_epoch_s"] - last, 2),
             "seconds_with_n_jobs_running": {str(n): round(t, 2) for n, t in sorted(running.items())},
             "idle_core_s_in_span": round(max(cores * span - busy, 0.0), 2),
-            "note": "job = its script's start to its record; includes Python's start and the wait for the worker"}
+            "note": "job = its run: block's start to its record; includes the wait for the worker"}
 
 
 def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tuple[dict, dict]:
@@ -419,7 +425,7 @@ def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tu
         "snakemake_process_s": round(run["snakemake_process_cpu_s"], 2),
         "jobs_s": round(jobs_cpu, 2),
         "other_s": round(run["cpu_s"] - run["snakemake_process_cpu_s"] - jobs_cpu, 2),
-        "note": "jobs: their records (script + fork); other: the worker's imports, the jobs' shells, the sampler's "
+        "note": "jobs: their records (the forks); other: the worker's imports and warm-up, the sampler's "
                 "share is not included (it runs in this process)"}
     return run, summary
 
@@ -797,8 +803,7 @@ def add_subject(raw: Path, source: str, new_id: str) -> None:
     manifest.write_text(re.sub(rf"(?m)^id: {re.escape(source)}$", f"id: {new_id}", text, count=1))
 
 
-def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None,
-                cold_wall_s: float | None = None) -> dict:
+def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = None) -> dict:
     """Add one brace subject and re-run, ``opts.pairs`` times; the median wall time over ``cold_wall_s``.
 
     ``cold_wall_s`` is the median of the cold runs (the pairs), else the first cold run's.
@@ -820,21 +825,35 @@ def incremental(work: Path, cold_run: dict, opts, overhead: dict | None = None,
         shutil.rmtree(raw / new_id)
         run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
         add_subject(raw, source, new_id)
-        walls.append(run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)["wall_s"])
+        run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+        walls.append(run["wall_s"])
     wall = statistics.median(walls)
+    # the last timed run's chain of jobs, each needing the one before: the subject's job, its study's job, then
+    # the findings beside the provenance; CPU-s of each from its resource record
+    records = work / "results" / "benchmarks"
+
+    def job_cpu(kind: str, name: str) -> float:
+        header, values = (records / kind / f"{name}.tsv").read_text().splitlines()[:2]
+        return float(dict(zip(header.split("\t"), values.split("\t")))["cpu_time"])
+    chain = {"process_subject": job_cpu("process_subject", new_id), "analyse_study": job_cpu("analyse_study", "brace"),
+             "evaluate_findings": job_cpu("evaluate_findings", "findings"),
+             "write_provenance": job_cpu("write_provenance", "provenance")}
+    chain_cpu_s = chain["process_subject"] + chain["analyse_study"] + max(chain["evaluate_findings"],
+                                                                          chain["write_provenance"])
     ratio = wall / (cold_wall_s or cold_run["wall_s"])
     alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
     bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
              + GOALS["incremental_over_subject_script_plus_s"])
-    # the least such a re-run can cost: Snakemake's start-up (null workflow) and the per-job floor of each job
-    # that ran, one after the other (each needs the one before), plus the subject's own work
-    # with the worker: its start and imports (the null workflow's 1-job run) and a worker job's cost per job
-    ov = (overhead or {}).get("worker", {})
-    per_job = ov.get("cost_per_job_s")
+    # the least such a re-run can cost with Snakemake's start and exit as they were (the last timed run's
+    # timeline): its start to the first job, the chain of jobs at their CPU time (no wait for the worker, no
+    # gap between jobs), its exit after the last job
+    line = timeline(work, run, 2)
+    floor = line["to_first_job_s"] + chain_cpu_s + line["after_last_job_s"]
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
             "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
-            "floor_s": round(ov["null_workflow_1_job_s"] + (len(ran) - 2) * per_job + alone["wall_s"], 2) if ov else None,
+            "floor_s": round(floor, 2), "floor_over_cold": round(floor / (cold_wall_s or cold_run["wall_s"]), 3),
+            "chain_cpu_s": {k: round(v, 2) for k, v in chain.items()}, "timeline": line,
             "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": wall <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],
@@ -938,7 +957,7 @@ def main() -> None:
                 progress("incremental run")
                 pairs = doc.get("versus_script", {}).get("pairs")
                 cold_wall = statistics.median(r["workflow_wall_s"] for r in pairs["runs"]) if pairs else None
-                doc["incremental"] = incremental(base / "cold_2", cold_run, opts, doc["per_job_overhead"], cold_wall)
+                doc["incremental"] = incremental(base / "cold_2", cold_run, opts, cold_wall)
             if "cores" not in opts.skip:
                 progress("cold run, --cores 1")
                 one_run, one_summary = cold(base / "cold_1", raw, 1, opts)
