@@ -4,7 +4,7 @@ from snakemake.utils import min_version
 
 min_version("9.0")
 
-# One pre-imported worker per local run: each job's script hands its work to a fork of it,
+# One pre-imported worker per local run: each job's run: block hands its work to a fork of it,
 # so the jobs do not each import numpy, pandas, scipy and matplotlib
 # (gaitstats.workflow.worker; GAITSTATS_WORKER=off runs every job in its own process).
 # It starts here, so that its imports overlap with Snakemake reading the rest of the

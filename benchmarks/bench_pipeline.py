@@ -21,14 +21,15 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    and ``pandas.read_csv``, no checks) and ``readers`` (the project's readers via
    ``gaitstats.workflow.validation.read_trial_file``, with the checks validation runs).  The goal
    [<= 5x] is judged against ``readers``.  Where the time goes: per rule, the number of
-   jobs, total and mean wall time, from two sources -- the job script's process (sampled,
-   below) and the Snakemake log (``[date]`` ... ``jobid: N`` ... ``Finished jobid: N``;
-   1 s resolution, includes Snakemake's own per-job work).  The per-job fixed overhead is
-   timed separately: ``python -c pass``, ``python -c "import gaitstats.workflow.steps, pandas,
-   scipy.signal"``, the import line of each job script, and a null workflow (a rule whose
-   script does nothing, run for 1 and for 11 jobs) whose difference / 10 is Snakemake's
-   whole cost per script job; the null script also reports how long after its process
-   started its first line ran (interpreter + Snakemake preamble).
+   jobs, total and mean wall time, from two sources -- the jobs' resource records (below) and
+   the Snakemake log (``[date]`` ... ``jobid: N`` ... ``Finished jobid: N``; 1 s resolution,
+   includes Snakemake's own per-job work).  The per-job fixed overhead is timed separately:
+   ``python -c pass``, ``python -c "import gaitstats.workflow.steps, pandas, scipy.signal"``,
+   the import lines of each job function, and a null workflow (a rule whose job does nothing,
+   run for 1 and for 11 jobs) whose difference / 10 is Snakemake's whole cost per job, as a
+   ``script:`` and, with the worker, as a ``run:`` block like the workflow's; the null script
+   also reports how long after its process started its first line ran (interpreter +
+   Snakemake preamble).
 2. ``versus_script``: the same analysis as one plain Python process on one core
    (``benchmarks/single_process.py``: every subject, study, figure and provenance record
    with gaitstats' own functions) on a fresh copy of the same raw folder.  Workflow wall /
@@ -65,14 +66,12 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
 
 Per-job memory and time come from the resource record each job writes
 (``results/benchmarks/<kind>/<name>.tsv``, ``gaitstats.workflow.worker.write_resources``: wall
-time from the start of the job's script, CPU of the script and of the worker's fork that ran it,
-peak memory); Snakemake's ``benchmark:`` directive would time only the script's process tree,
-which holds none of the work when the worker runs it.  A thread also samples the process tree
-of the ``snakemake`` process every ``--sample-s`` (0.05 s) with psutil: the snakemake
-process's own CPU time (``snakemake_process_cpu_s``), and each job script
-(``python .snakemake/scripts/tmpXXXX.<script>.py``; its wall time is last-seen minus its start in
-``/proc/<pid>/stat``, +- one interval; its peak RSS is ``VmHWM``), which with the worker is only
-the script handing its job over.  The cold run is made twice, with the worker (the default) and
+time from the start of the job's ``run:`` block, CPU of the worker's fork that ran it (or of the
+job's own process), peak memory); Snakemake's ``benchmark:`` directive would time only the
+block's thread, which holds none of the work.  A thread also samples the process tree of the
+``snakemake`` process every ``--sample-s`` (0.05 s) with psutil: the snakemake process's own CPU
+time (``snakemake_process_cpu_s``), and the job scripts of older trees
+(``python .snakemake/scripts/tmpXXXX.<script>.py``; none since the jobs are ``run:`` blocks).  The cold run is made twice, with the worker (the default) and
 with ``GAITSTATS_WORKER=off`` (each job in its own process), and both are compared with the one
 process.  The per-job fixed cost is timed for both: a null workflow of 1 and of 11 jobs, with
 and without a worker.  The sampler costs ~1-3 % of one core.
@@ -90,6 +89,7 @@ import argparse
 import concurrent.futures
 import datetime as dt
 import json
+import math
 import os
 import platform
 import re
@@ -832,8 +832,11 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # the findings beside the provenance; CPU-s of each from its resource record
     records = work / "results" / "benchmarks"
 
-    def job_cpu(kind: str, name: str) -> float:
-        header, values = (records / kind / f"{name}.tsv").read_text().splitlines()[:2]
+    def job_cpu(kind: str, name: str) -> float:   # 0 for a job that did not run (or wrote no record)
+        path = records / kind / f"{name}.tsv"
+        if not path.exists() or path.stat().st_mtime < run["launched_epoch_s"]:
+            return 0.0
+        header, values = path.read_text().splitlines()[:2]
         return float(dict(zip(header.split("\t"), values.split("\t")))["cpu_time"])
     chain = {"process_subject": job_cpu("process_subject", new_id), "analyse_study": job_cpu("analyse_study", "brace"),
              "evaluate_findings": job_cpu("evaluate_findings", "findings"),
@@ -848,7 +851,7 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # timeline): its start to the first job, the chain of jobs at their CPU time (no wait for the worker, no
     # gap between jobs), its exit after the last job
     line = timeline(work, run, 2)
-    floor = line["to_first_job_s"] + chain_cpu_s + line["after_last_job_s"]
+    floor = line["to_first_job_s"] + chain_cpu_s + line["after_last_job_s"] if line else math.nan
     return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
             "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],

@@ -430,6 +430,65 @@ def test_ctrl_c_reaches_the_fork_of_a_run_block_job(tmp_path):
     assert stdout.startswith("interrupted; job test_wait ended with exit status"), (stdout, stderr)
 
 
+WAITING_CLIENT = (
+    "import os, socket, sys, threading\n"
+    f"sys.path.insert(0, {str(TESTS)!r})\n"
+    "from gaitstats.workflow import worker\n"
+    "from worker_jobs import Log\n"
+    "busy = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)\n"   # a worker still importing: never forks
+    "busy.bind(sys.argv[2])\n"
+    "busy.listen(8)\n"
+    "os.environ[worker.SOCKET_ENV] = sys.argv[2]\n"
+    "worker.forward_interrupts()\n"
+    "out = sys.argv[1]\n"
+    "result, done = [], threading.Event()\n"
+    "def run():\n"
+    "    try:\n"
+    "        worker.run_rule('report', [], [out], {}, Log(out + '.log', out + '.tsv'), {}, 'test_report',\n"
+    "                        module='worker_jobs')\n"
+    "    except worker.JobFailed as exc:\n"
+    "        result.append(str(exc))\n"
+    "    finally:\n"
+    "        done.set()\n"
+    "threading.Thread(target=run).start()\n"
+    "print('waiting', flush=True)\n"
+    "try:\n"
+    "    while not done.wait(0.05):\n"
+    "        pass\n"
+    "except KeyboardInterrupt:\n"
+    "    done.wait(60)\n"
+    "    print('interrupted;', *result, flush=True)\n"
+)
+
+
+def test_ctrl_c_while_a_job_waits_for_the_worker_to_fork_it_stops_it_there(tmp_path):
+    """The worker may still be importing: the job is neither forked later nor run in a process of its own."""
+    out = tmp_path / "report.json"
+    proc = subprocess.Popen([sys.executable, "-c", WAITING_CLIENT, str(out), str(tmp_path / "busy.sock")],
+                            cwd=tmp_path, env=_env(PYTHONPATH=str(TESTS)), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline() == "waiting\n"
+    time.sleep(0.5)   # the job's thread has connected and waits for a fork
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert stdout == "interrupted; job test_report was stopped by Ctrl-C.\n", (stdout, stderr)
+    assert not out.exists() and not (tmp_path / "report.json.tsv").exists()   # the job never ran
+
+
+@pytest.mark.parametrize("setting", ["ignored", "thread"])
+def test_forward_interrupts_leaves_an_ignored_sigint_and_other_threads_alone(setting):
+    code = ("import signal, threading\n"
+            "from gaitstats.workflow import worker\n"
+            + ("signal.signal(signal.SIGINT, signal.SIG_IGN)\nworker.forward_interrupts()\n"
+               "assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN\n" if setting == "ignored" else
+               "before = signal.getsignal(signal.SIGINT)\n"
+               "t = threading.Thread(target=worker.forward_interrupts)\nt.start()\nt.join()\n"
+               "assert signal.getsignal(signal.SIGINT) is before\n")
+            + "print('ok')\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.stdout == "ok\n", proc.stderr
+
+
 def test_the_worker_stops_when_the_process_that_started_it_is_gone(tmp_path):
     code = ("import os\nfrom gaitstats.workflow import worker\n"
             f"p = worker.start({str(tmp_path)!r})\nprint(p.pid, os.environ[worker.SOCKET_ENV])\n")

@@ -3,7 +3,7 @@
 A :class:`GaitDataError` always carries a message that names the file (and the
 line, column or field where that makes sense), says what was expected and what
 was found, and where possible how to fix it.  The command-line interface and the
-Snakemake scripts print that message on one line instead of a traceback.
+Snakemake jobs print that message on one line instead of a traceback.
 """
 
 from __future__ import annotations

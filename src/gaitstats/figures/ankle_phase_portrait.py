@@ -133,8 +133,7 @@ def build(data: pd.DataFrame):
             angle = path["ankle_angle_deg"].to_numpy(float)
             velocity = path["ankle_velocity_deg_per_s"].to_numpy(float)
             # one line per cycle of each half, in (half, cycle) order; the arrays, not a frame per cycle
-            cycles = path.groupby(["half", "cycle"], sort=True).indices
-            for (half, _), at in sorted(cycles.items(), key=lambda item: item[0]):
+            for (half, _), at in path.groupby(["half", "cycle"], sort=True).indices.items():   # sorted, as groupby
                 ax.plot(angle[at], velocity[at], color=HALF_COLORS.get(str(half), "0.4"), linewidth=0.5, alpha=0.55)
             for half, points in toe.groupby("half", sort=True):
                 ax.scatter(points["ankle_angle_deg"], points["ankle_velocity_deg_per_s"], s=14, zorder=3,

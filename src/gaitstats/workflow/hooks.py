@@ -39,6 +39,7 @@ def start_ahead(workflow) -> None:
     if process is not None:
         _AHEAD.append(process)
         atexit.register(_stop_unused)
+        worker.forward_interrupts()   # also for jobs that find it without onstart (--no-hooks)
 
 
 def _stop_unused() -> None:

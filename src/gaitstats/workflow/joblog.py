@@ -1,7 +1,8 @@
-"""Helpers for the Snakemake scripts: logging, one-line failures, table I/O.
+"""Helpers for the Snakemake jobs: logging, one-line failures, table I/O.
 
-A script runs its body inside :func:`job_log`.  Warnings go to the job's log file;
-a :class:`~gaitstats.errors.GaitDataError` (bad data) is written to the log and
+A job function (:mod:`gaitstats.workflow.entrypoints`) runs its body inside
+:func:`job_log`.  Warnings go to the job's log file; a
+:class:`~gaitstats.errors.GaitDataError` (bad data) is written to the log and
 ends the job with that one message instead of a traceback.
 """
 

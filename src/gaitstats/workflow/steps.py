@@ -866,7 +866,7 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
     return pd.concat(out, ignore_index=True)
 
 
-# --------------------------------------------------------------------------- glue for the scripts
+# --------------------------------------------------------------------------- glue for the job functions
 def stats_conditions(config: Mapping, study: str) -> list:
     """The within-subject levels the statistics compare: the declared levels minus the baseline."""
     cfg = config["studies"][study]

@@ -24,7 +24,7 @@ subject and one per study, and only *where* their Python runs changes:
 
 Each job still runs in a process of its own, forked from a worker that has only imported
 modules, so no job sees another job's state.  Without a worker (``GAITSTATS_WORKER=off``,
-a cluster run, a single script run by hand, or a worker that cannot be reached) the job
+a cluster run, a job function run by hand, or a worker that cannot be reached) the job
 runs in its own process exactly as before.  The products are the same either way
 (``tests/test_worker.py`` compares them byte for byte).
 
@@ -58,8 +58,8 @@ __all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "Job
            "forward_interrupts", "run_job", "run_rule", "serve", "start",
            "stop", "write_resources"]
 
-#: The environment variable that tells a job's script where the worker listens (set by the
-#: Snakefile for the jobs of one run; a script run by hand has none and runs in-process).
+#: The environment variable that tells a job where the worker listens (set by the Snakefile
+#: for the jobs of one run; without it a job runs in a process of its own).
 SOCKET_ENV = "GAITSTATS_WORKER_SOCKET"
 
 #: ``GAITSTATS_WORKER=off`` (or ``0``, ``no``, ``false``) runs every job in its own process.
@@ -116,7 +116,7 @@ def enabled(environ=os.environ) -> bool:
 # The job's side
 
 
-#: Where the job functions are (one per job script).
+#: Where the job functions are (one per kind of job).
 ENTRYPOINTS = "gaitstats.workflow.entrypoints"
 
 
@@ -127,8 +127,9 @@ def run_job(name: str, smk, *, module: str = ENTRYPOINTS) -> None:
     ----------
     name : str
         Function of ``module``.
-    smk : snakemake.script.Snakemake
-        The ``snakemake`` object of the job's script (anything picklable with a ``log``).
+    smk : snakemake.script.Snakemake or RuleJob
+        The ``snakemake`` object of a job script, or :func:`run_rule`'s job (anything
+        picklable with a ``log``).
     module : str
         Module of the job functions (:mod:`gaitstats.workflow.entrypoints`).
 
@@ -158,10 +159,11 @@ def run_job(name: str, smk, *, module: str = ENTRYPOINTS) -> None:
 def write_resources(path, *, wall_s: float, cpu_s: float, max_rss_mb: float, where: str) -> None:
     """Write one job's resource record: a TSV with Snakemake's benchmark columns it can measure.
 
-    Columns: ``s`` (wall time from the start of the job's script process), ``h:m:s``,
-    ``max_rss`` (MB, the larger of the script's and the fork's peak resident memory; a fork's
+    Columns: ``s`` (wall time from the start of the job: its ``run:`` block, or its own
+    process), ``h:m:s``, ``max_rss`` (MB, the peak resident memory of the fork or process that
+    ran it, and of a job script's process if there is one; a fork's
     includes the worker's imported modules, as a job's own process would), ``cpu_time``
-    (CPU-s of the script process and of the fork) and ``process`` (``worker`` or ``process``:
+    (CPU-s of the fork or process, and of a job script's process) and ``process`` (``worker`` or ``process``:
     where the job's function ran).
     """
     hours, rest = divmod(int(wall_s), 3600)
@@ -213,12 +215,13 @@ def _exit_status(exc: SystemExit) -> int:
 
 
 def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None = None,
-                   running: set | None = None) -> tuple[int, float, int] | None:
+                   interrupts: _Interrupts | None = None) -> tuple[int, float, int] | None:
     """Hand the job to the worker at ``path``; None if there is no worker to take it.
 
-    ``env`` is the job's environment (default: this process's).  With ``running``, the
-    fork's pid is in that set while it runs (:func:`run_rule`, whose thread cannot take
-    signals); without, this process forwards SIGINT, SIGTERM and SIGHUP to the fork.
+    ``env`` is the job's environment (default: this process's).  With ``interrupts``
+    (:func:`run_rule`, whose thread cannot take signals), the connection and then the
+    fork's pid are registered there for Ctrl-C to reach; without, this process forwards
+    SIGINT, SIGTERM and SIGHUP to the fork itself.
     """
     try:
         # the job object apart: the fork unpickles it after taking this process's sys.path
@@ -231,15 +234,19 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
         return None
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
+        if interrupts is not None and not interrupts.waiting(conn):   # Ctrl-C came first
+            conn.close()
+            return _INTERRUPTED_STATUS, 0.0, 0
         conn.connect(path)
         socket.send_fds(conn, [_HEADER.pack(len(request))], [0, 1, 2])
         conn.sendall(request)
         pid_bytes = _receive(conn, _PID.size)
     except OSError:
-        conn.close()
-        return None
+        pid_bytes = None
     if pid_bytes is None:        # the worker closed the connection before forking: run here
         conn.close()
+        if interrupts is not None and interrupts.forget(conn):   # ... unless Ctrl-C closed it
+            return _INTERRUPTED_STATUS, 0.0, 0
         return None
     (pid,) = _PID.unpack(pid_bytes)
 
@@ -249,17 +256,17 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
         except ProcessLookupError:
             pass
 
-    if running is None:
+    if interrupts is None:
         for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
             signal.signal(signum, forward)
     else:
-        running.add(pid)
+        interrupts.forked(conn, pid)
     try:
         status = _receive(conn, _STATUS.size)
     finally:
         conn.close()
-        if running is not None:
-            running.discard(pid)
+        if interrupts is not None:
+            interrupts.ended(pid)
     if status is None:
         print(f"gaitstats: the worker's process {pid} running this job ended without reporting a status "
               "(killed, or crashed in compiled code); run again with GAITSTATS_WORKER=off to see the "
@@ -273,8 +280,72 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
 # The job's side, from a rule's ``run:`` block (the workflow's rules)
 
 
-#: The forks that :func:`run_rule` is waiting for (:func:`forward_interrupts` passes Ctrl-C on).
-_RUNNING: set[int] = set()
+#: The exit status of a job stopped by Ctrl-C before its fork ran it (as a shell reports SIGINT).
+_INTERRUPTED_STATUS = 128 + signal.SIGINT
+
+
+class _Interrupts:
+    """The hand-offs :func:`run_rule` is waiting on, for Ctrl-C to reach (:func:`forward_interrupts`).
+
+    A job is first a connection waiting for the worker to fork it (the worker may still be
+    importing, or busy with a warm-up step), then a fork.  Ctrl-C shuts the waiting
+    connections down (the worker then forks nothing for them, or the fork finds its job's
+    side gone and stops) and passes SIGINT to the forks; a hand-off that starts after it is
+    not made.  Thread-safe: the job threads register, the main thread's handler interrupts.
+    """
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._waiting: set = set()
+        self._forks: set[int] = set()
+        self.interrupted = False
+
+    def waiting(self, conn) -> bool:
+        """Register ``conn`` before it connects; False if Ctrl-C came already (do not hand off)."""
+        with self._lock:
+            if not self.interrupted:
+                self._waiting.add(conn)
+            return not self.interrupted
+
+    def forget(self, conn) -> bool:
+        """``conn`` got no fork; whether that was Ctrl-C's doing."""
+        with self._lock:
+            self._waiting.discard(conn)
+            return self.interrupted
+
+    def forked(self, conn, pid: int) -> None:
+        """``conn``'s job runs in fork ``pid`` (which gets SIGINT at once if Ctrl-C came meanwhile)."""
+        with self._lock:
+            self._waiting.discard(conn)
+            self._forks.add(pid)
+            if self.interrupted:
+                _signal(pid, signal.SIGINT)
+
+    def ended(self, pid: int) -> None:
+        with self._lock:
+            self._forks.discard(pid)
+
+    def interrupt(self) -> None:
+        """Ctrl-C: no more hand-offs, the waiting connections shut, SIGINT to every fork."""
+        with self._lock:
+            self.interrupted = True
+            for conn in self._waiting:
+                try:
+                    conn.shutdown(socket.SHUT_RDWR)
+                except OSError:
+                    pass
+            for pid in self._forks:
+                _signal(pid, signal.SIGINT)
+
+
+def _signal(pid: int, signum: int) -> None:
+    try:
+        os.kill(pid, signum)
+    except ProcessLookupError:
+        pass
+
+
+_INTERRUPTS = _Interrupts()
 
 
 class RuleJob:
@@ -318,26 +389,40 @@ def run_rule(name: str, input, output, params, log, config, rule: str, threads: 
     env = dict(os.environ)
     env.update({variable: str(threads) for variable in _THREAD_VARIABLES})   # as snakemake.shell sets them
     path = env.pop(SOCKET_ENV, None)
-    outcome = _run_in_worker(path, module, name, smk, env=env, running=_RUNNING) if path else None
+    outcome = _run_in_worker(path, module, name, smk, env=env, interrupts=_INTERRUPTS) if path else None
     if outcome is None:
-        status = _run_in_process(module, name, smk, env)    # writes its own resource record
+        status = _run_in_process(module, name, smk, env, rule=rule)    # writes its own resource record
     else:
         status, cpu_s, rss_kb = outcome
         resources_log = getattr(log, "resources", None)
-        if resources_log:
+        if resources_log and not (status == _INTERRUPTED_STATUS and rss_kb == 0):   # a job that never ran: none
             write_resources(resources_log, wall_s=time.time() - started, cpu_s=cpu_s, max_rss_mb=rss_kb / 1024,
                             where="worker")
-    if status != 0:
-        logs = ", ".join(str(p) for p in log if not str(p).endswith(".tsv"))
-        raise JobFailed(f"job {rule} ended with exit status {status}; its message is above"
-                        + (f" and in {logs}" if logs else "") + ".")
+    if status == 0:
+        return
+    if status < 0:   # a process of its own, ended by a signal
+        raise JobFailed(f"job {rule} was stopped by signal {signal.Signals(-status).name}.")
+    if status == _INTERRUPTED_STATUS and _INTERRUPTS.interrupted:
+        raise JobFailed(f"job {rule} was stopped by Ctrl-C.")
+    logs = ", ".join(str(p) for p in log if not str(p).endswith(".tsv"))
+    raise JobFailed(f"job {rule} ended with exit status {status}; its message is above"
+                    + (f" and in {logs}" if logs else "") + ".")
 
 
-def _run_in_process(module: str, name: str, smk, env: dict) -> int:
-    """Run the job in a ``python`` process of its own (:func:`run_job` there); its exit status."""
+def _run_in_process(module: str, name: str, smk, env: dict, *, rule: str) -> int:
+    """Run the job in a ``python`` process of its own (:func:`run_job` there); its exit status.
+
+    The process gets this process's ``sys.path``, as a fork of the worker does.
+    """
     import subprocess
 
-    request = pickle.dumps({"module": module, "name": name, "smk": smk}, protocol=pickle.HIGHEST_PROTOCOL)
+    try:
+        request = pickle.dumps({"module": module, "name": name, "path": list(sys.path),
+                                "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL)},
+                               protocol=pickle.HIGHEST_PROTOCOL)
+    except Exception as exc:   # noqa: BLE001 - said as the job's failure, with the reason
+        raise JobFailed(f"job {rule}: its input, output, params or log cannot be handed to a process "
+                        f"({type(exc).__name__}: {exc}).") from None
     process = subprocess.Popen([sys.executable, "-m", "gaitstats.workflow.worker", "--job"], stdin=subprocess.PIPE,
                                env=env)
     process.communicate(request)
@@ -352,21 +437,24 @@ def forward_interrupts() -> None:
     handler (installed here, in the main thread) forwards it, then does what the handler it
     replaces did (Python's ``KeyboardInterrupt``, which Snakemake handles).  A job run in a
     process of its own is in this process's group and gets the terminal's Ctrl-C itself.
+    Jobs still waiting for the worker to fork them (it may be importing, or in a warm-up
+    step) are not handed off (:class:`_Interrupts`).  Nothing is installed off the main
+    thread (where Python allows no handler) or where SIGINT is ignored (a run in the
+    background of a script, whose jobs must not stop at a Ctrl-C meant for the foreground).
     """
+    if threading.current_thread() is not threading.main_thread():
+        return
     previous = signal.getsignal(signal.SIGINT)
-    if getattr(previous, "_gaitstats_forwards", False):
+    if previous == signal.SIG_IGN or getattr(previous, "_gaitstats_forwards", False):
         return
 
     def interrupt(signum, frame):
-        for pid in list(_RUNNING):
-            try:
-                os.kill(pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
+        _INTERRUPTS.interrupt()
         if callable(previous):
             previous(signum, frame)
-        elif previous != signal.SIG_IGN:
-            raise KeyboardInterrupt
+        else:   # SIG_DFL (or a handler not set from Python): the default action, as before
+            signal.signal(signal.SIGINT, signal.SIG_DFL)
+            os.kill(os.getpid(), signal.SIGINT)
 
     interrupt._gaitstats_forwards = True
     signal.signal(signal.SIGINT, interrupt)
@@ -445,10 +533,18 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> No
             sys.stdout.flush()
             sys.stderr.flush()
             pid = os.fork()
-            if pid == 0:
-                listener.close()
-                conn.settimeout(None)
-                os._exit(_child(conn))
+            if pid == 0:   # the fork: whatever happens, it ends here, never in serve()'s clean-up below
+                code = 1
+                try:
+                    listener.close()
+                    conn.settimeout(None)
+                    code = _child(conn)
+                except KeyboardInterrupt:   # Ctrl-C before or after the job's function
+                    code = _INTERRUPTED_STATUS
+                except BaseException:       # noqa: BLE001 - e.g. its job's side gone before it started
+                    code = 1
+                finally:
+                    os._exit(code)
             conn.close()
     except _Stop:
         pass
@@ -575,6 +671,7 @@ def _child(conn: socket.socket) -> int:
         code = 1
     else:
         code = _call(request["module"], request["name"], smk)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)   # the job is done: a late Ctrl-C must not cut its report short
     _flush()
     usage = resource.getrusage(resource.RUSAGE_SELF)
     try:
@@ -596,7 +693,7 @@ def _flush() -> None:
 
 
 def _watch_for_hang_up(conn: socket.socket) -> None:
-    """Stop this fork if the job's script process goes away (killed by Snakemake or by hand)."""
+    """Stop this fork if the process waiting for it goes away (Snakemake, or a job script; killed or crashed)."""
     def watch():
         try:
             gone = conn.recv(1) == b""
@@ -667,7 +764,8 @@ def stop(process) -> None:
 
 if __name__ == "__main__" and sys.argv[1:] == ["--job"]:   # one job, pickled on stdin (_run_in_process)
     _request = pickle.load(sys.stdin.buffer)
-    run_job(_request["name"], _request["smk"], module=_request["module"])   # exits with the job's status
+    sys.path[:] = _request["path"]   # before the job object, whose classes it may need
+    run_job(_request["name"], pickle.loads(_request["smk"]), module=_request["module"])   # exits with its status
 elif __name__ == "__main__":   # python -m gaitstats.workflow.worker SOCKET PARENT_PID
     serve(sys.argv[1], parent_pid=int(sys.argv[2]))
     _flush()

@@ -13,7 +13,6 @@ jobs: 100                        # cluster jobs queued or running at once
 cores: 8                         # CPUs of the widest cluster job (a group); caps threads too
 latency-wait: 60                 # s to wait for outputs to appear on a shared file system
 rerun-incomplete: true
-force-use-threads: true          # run: blocks in threads (profiles/default says why)
 printshellcmds: true
 slurm-init-seconds-before-status-checks: 20   # s before the first sacct; plugin default 40
 slurm-logdir: results/logs/slurm               # sbatch logs; kept only for failed jobs
