@@ -386,32 +386,40 @@ def test_a_failing_run_block_job_raises_job_failed_after_its_own_message(server,
     assert _record(tmp_path / f"{name}.tsv")["process"] == mode
 
 
-RUN_BLOCK_CLIENT = (
-    "import sys, threading\n"
-    f"sys.path.insert(0, {str(TESTS)!r})\n"
-    "from gaitstats.workflow import worker\n"
-    "from worker_jobs import Log\n"
-    "process = worker.start(sys.argv[2])\n"
-    "worker.forward_interrupts()\n"
-    "out = sys.argv[1]\n"
-    "result, done = [], threading.Event()\n"
-    "def run():\n"
-    "    try:\n"
-    "        worker.run_rule('wait', [], [out], {'seconds': 120}, Log(out + '.log', out + '.tsv'), {}, 'test_wait',\n"
-    "                        module='worker_jobs')\n"
-    "    except worker.JobFailed as exc:\n"
-    "        result.append(str(exc))\n"
-    "    finally:\n"
-    "        done.set()\n"
-    "threading.Thread(target=run).start()\n"
-    "try:\n"   # (an Event: a join interrupted by KeyboardInterrupt can leave the thread looking ended)
-    "    while not done.wait(0.05):\n"
-    "        pass\n"
-    "except KeyboardInterrupt:\n"
-    "    done.wait(60)\n"
-    "    print('interrupted;', *result, flush=True)\n"
-    "worker.stop(process)\n"
-)
+def _interrupted_client(setup: str, job: str, params: dict, *, before: str = "", after: str = "") -> str:
+    """A process that runs ``run_rule(job)`` in a thread, as Snakemake does, after ``setup``, with
+    :func:`worker.forward_interrupts` installed; on Ctrl-C it prints what the thread raised."""
+    return (
+        "import os, socket, sys, threading\n"
+        f"sys.path.insert(0, {str(TESTS)!r})\n"
+        "from gaitstats.workflow import worker\n"
+        "from worker_jobs import Log\n"
+        + setup
+        + "worker.forward_interrupts()\n"
+        "out = sys.argv[1]\n"
+        "result, done = [], threading.Event()\n"
+        "def run():\n"
+        "    try:\n"
+        f"        worker.run_rule({job!r}, [], [out], {params!r}, Log(out + '.log', out + '.tsv'), {{}}, 'test_{job}',\n"
+        "                        module='worker_jobs')\n"
+        "    except worker.JobFailed as exc:\n"
+        "        result.append(str(exc))\n"
+        "    finally:\n"
+        "        done.set()\n"
+        "threading.Thread(target=run).start()\n"
+        + before
+        + "try:\n"   # (an Event: a join interrupted by KeyboardInterrupt can leave the thread looking ended)
+        "    while not done.wait(0.05):\n"
+        "        pass\n"
+        "except KeyboardInterrupt:\n"
+        "    done.wait(60)\n"
+        "    print('interrupted;', *result, flush=True)\n"
+        + after
+    )
+
+
+RUN_BLOCK_CLIENT = _interrupted_client("process = worker.start(sys.argv[2])\n", "wait", {"seconds": 120},
+                                       after="worker.stop(process)\n")
 
 
 def test_ctrl_c_reaches_the_fork_of_a_run_block_job(tmp_path):
@@ -430,35 +438,12 @@ def test_ctrl_c_reaches_the_fork_of_a_run_block_job(tmp_path):
     assert stdout.startswith("interrupted; job test_wait ended with exit status"), (stdout, stderr)
 
 
-WAITING_CLIENT = (
-    "import os, socket, sys, threading\n"
-    f"sys.path.insert(0, {str(TESTS)!r})\n"
-    "from gaitstats.workflow import worker\n"
-    "from worker_jobs import Log\n"
+WAITING_CLIENT = _interrupted_client(
     "busy = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)\n"   # a worker still importing: never forks
     "busy.bind(sys.argv[2])\n"
     "busy.listen(8)\n"
-    "os.environ[worker.SOCKET_ENV] = sys.argv[2]\n"
-    "worker.forward_interrupts()\n"
-    "out = sys.argv[1]\n"
-    "result, done = [], threading.Event()\n"
-    "def run():\n"
-    "    try:\n"
-    "        worker.run_rule('report', [], [out], {}, Log(out + '.log', out + '.tsv'), {}, 'test_report',\n"
-    "                        module='worker_jobs')\n"
-    "    except worker.JobFailed as exc:\n"
-    "        result.append(str(exc))\n"
-    "    finally:\n"
-    "        done.set()\n"
-    "threading.Thread(target=run).start()\n"
-    "print('waiting', flush=True)\n"
-    "try:\n"
-    "    while not done.wait(0.05):\n"
-    "        pass\n"
-    "except KeyboardInterrupt:\n"
-    "    done.wait(60)\n"
-    "    print('interrupted;', *result, flush=True)\n"
-)
+    "os.environ[worker.SOCKET_ENV] = sys.argv[2]\n",
+    "report", {}, before="print('waiting', flush=True)\n")
 
 
 def test_ctrl_c_while_a_job_waits_for_the_worker_to_fork_it_stops_it_there(tmp_path):

@@ -220,23 +220,19 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
 
     ``env`` is the job's environment (default: this process's).  With ``interrupts``
     (:func:`run_rule`, whose thread cannot take signals), the connection and then the
-    fork's pid are registered there for Ctrl-C to reach; without, this process forwards
-    SIGINT, SIGTERM and SIGHUP to the fork itself.
+    fork's pid are registered there for Ctrl-C to reach, and :class:`_NotStarted` is raised
+    when Ctrl-C came before the fork; without, this process forwards SIGINT, SIGTERM and
+    SIGHUP to the fork itself.
     """
     try:
-        # the job object apart: the fork unpickles it after taking this process's sys.path
-        request = pickle.dumps({"module": module, "name": name, "cwd": os.getcwd(),
-                                "env": dict(os.environ) if env is None else env,
-                                "path": list(sys.path),
-                                "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL)},
-                               protocol=pickle.HIGHEST_PROTOCOL)
+        request = _pickled_job(module, name, smk, cwd=os.getcwd(), env=dict(os.environ) if env is None else env)
     except Exception:            # noqa: BLE001 - an object the worker cannot take: run here
         return None
     conn = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
     try:
         if interrupts is not None and not interrupts.waiting(conn):   # Ctrl-C came first
             conn.close()
-            return _INTERRUPTED_STATUS, 0.0, 0
+            raise _NotStarted
         conn.connect(path)
         socket.send_fds(conn, [_HEADER.pack(len(request))], [0, 1, 2])
         conn.sendall(request)
@@ -246,15 +242,12 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
     if pid_bytes is None:        # the worker closed the connection before forking: run here
         conn.close()
         if interrupts is not None and interrupts.forget(conn):   # ... unless Ctrl-C closed it
-            return _INTERRUPTED_STATUS, 0.0, 0
+            raise _NotStarted
         return None
     (pid,) = _PID.unpack(pid_bytes)
 
     def forward(signum, _frame):
-        try:
-            os.kill(pid, signum)
-        except ProcessLookupError:
-            pass
+        _signal(pid, signum)
 
     if interrupts is None:
         for signum in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
@@ -280,8 +273,12 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
 # The job's side, from a rule's ``run:`` block (the workflow's rules)
 
 
-#: The exit status of a job stopped by Ctrl-C before its fork ran it (as a shell reports SIGINT).
+#: The exit status of a fork stopped by Ctrl-C outside its job's function (as a shell reports SIGINT).
 _INTERRUPTED_STATUS = 128 + signal.SIGINT
+
+
+class _NotStarted(Exception):
+    """Ctrl-C came before the worker forked the job: it was not run (:class:`_Interrupts`)."""
 
 
 class _Interrupts:
@@ -389,13 +386,16 @@ def run_rule(name: str, input, output, params, log, config, rule: str, threads: 
     env = dict(os.environ)
     env.update({variable: str(threads) for variable in _THREAD_VARIABLES})   # as snakemake.shell sets them
     path = env.pop(SOCKET_ENV, None)
-    outcome = _run_in_worker(path, module, name, smk, env=env, interrupts=_INTERRUPTS) if path else None
+    try:
+        outcome = _run_in_worker(path, module, name, smk, env=env, interrupts=_INTERRUPTS) if path else None
+    except _NotStarted:   # no record: the job never ran
+        raise JobFailed(f"job {rule} was stopped by Ctrl-C.") from None
     if outcome is None:
         status = _run_in_process(module, name, smk, env, rule=rule)    # writes its own resource record
     else:
         status, cpu_s, rss_kb = outcome
         resources_log = getattr(log, "resources", None)
-        if resources_log and not (status == _INTERRUPTED_STATUS and rss_kb == 0):   # a job that never ran: none
+        if resources_log:
             write_resources(resources_log, wall_s=time.time() - started, cpu_s=cpu_s, max_rss_mb=rss_kb / 1024,
                             where="worker")
     if status == 0:
@@ -417,9 +417,7 @@ def _run_in_process(module: str, name: str, smk, env: dict, *, rule: str) -> int
     import subprocess
 
     try:
-        request = pickle.dumps({"module": module, "name": name, "path": list(sys.path),
-                                "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL)},
-                               protocol=pickle.HIGHEST_PROTOCOL)
+        request = _pickled_job(module, name, smk)
     except Exception as exc:   # noqa: BLE001 - said as the job's failure, with the reason
         raise JobFailed(f"job {rule}: its input, output, params or log cannot be handed to a process "
                         f"({type(exc).__name__}: {exc}).") from None
@@ -458,6 +456,14 @@ def forward_interrupts() -> None:
 
     interrupt._gaitstats_forwards = True
     signal.signal(signal.SIGINT, interrupt)
+
+
+def _pickled_job(module: str, name: str, smk, **fields) -> bytes:
+    """The request for a fork or a process: the job object pickled apart, to be unpickled there
+    after taking this process's ``sys.path`` (plus ``fields``)."""
+    return pickle.dumps({"module": module, "name": name, "path": list(sys.path),
+                         "smk": pickle.dumps(smk, protocol=pickle.HIGHEST_PROTOCOL), **fields},
+                        protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def _receive(conn: socket.socket, size: int) -> bytes | None:
