@@ -1,5 +1,6 @@
 """The Snakefile's start and end of a run (gaitstats.workflow.hooks)."""
 
+import gc
 import os
 import subprocess
 import sys
@@ -7,7 +8,29 @@ import textwrap
 import threading
 from types import SimpleNamespace
 
+import pytest
+
 from gaitstats.workflow import hooks, worker
+
+
+@pytest.fixture(autouse=True)
+def _unfrozen():
+    """start_run / end_run freeze the heap of the process they run in: here, pytest's."""
+    yield
+    gc.unfreeze()
+
+
+def test_start_and_end_of_a_run_take_the_heap_out_of_the_garbage_collections(monkeypatch):
+    """What Snakemake's process holds is frozen (gc.freeze) at the start of the run and at its end, so that
+    neither the collections during the run nor the interpreter's last one at exit walk it."""
+    monkeypatch.setenv(worker.SWITCH_ENV, "off")
+    before = [[]]                                  # a container the collector tracks
+    hooks.start_run(_main())
+    assert gc.get_freeze_count() > 0 and not any(o is before for o in gc.get_objects())
+    during = [[]]
+    assert any(o is during for o in gc.get_objects())
+    hooks.end_run([])
+    assert not any(o is during for o in gc.get_objects())
 
 
 def test_end_of_run_cancels_pending_timers_so_the_process_can_exit():

@@ -267,6 +267,16 @@ def test_a_job_ends_with_the_same_status_and_message_in_the_worker_as_alone(serv
     assert ends["worker"] == ends["process"] == (status, "", traceback, True)
 
 
+def test_a_fork_leaves_the_heap_it_inherits_out_of_its_garbage_collections(server, tmp_path):
+    """The worker's imports are frozen before each fork (gc.freeze): the fork's full collections do not walk,
+    and so copy, them; what the job itself creates is collected as in any process."""
+    _, path = server
+    proc, out, _ = _job(tmp_path, "heap", socket_path=path)
+    assert proc.returncode == 0, proc.stderr
+    seen = json.loads(out.read_text())
+    assert seen["frozen"] > 50_000 and seen["enabled"]     # numpy, pandas, scipy, matplotlib: ~10^5 objects
+
+
 def test_jobs_forked_from_one_worker_do_not_share_state(server, tmp_path):
     _, path = server
     for value in (1, 2):

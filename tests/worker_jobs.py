@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import json
 import os
 import sys
@@ -37,6 +38,12 @@ def report(smk) -> None:
                    "marker": os.environ.get("GAITSTATS_TEST_MARKER"),
                    "modules": sorted(m for m in ("pandas", "scipy.signal", "matplotlib.pyplot") if m in sys.modules),
                    "threads": os.environ.get("OPENBLAS_NUM_THREADS")}, out)
+
+
+def heap(smk) -> None:
+    """Write what this process's garbage collector leaves alone (the permanent generation)."""
+    with open(smk.output[0], "w", encoding="utf-8") as out:
+        json.dump({"frozen": gc.get_freeze_count(), "enabled": gc.isenabled()}, out)
 
 
 def leak(smk) -> None:

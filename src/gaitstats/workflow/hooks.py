@@ -12,11 +12,17 @@ worker started ahead is only *offered*: ``onstart`` takes it for a local run
 (:func:`start_run`) and stops it otherwise; a run that never gets to ``onstart`` (a dry run,
 nothing to be done, ``--lint``, ``--report``, an error in the DAG) stops it when the Snakemake
 process exits, having cost a fraction of a CPU-second in the background.
+
+Both ``onstart`` and the end of a run also move the objects Snakemake's process holds into
+the garbage collector's permanent generation (:func:`freeze_heap`): its collections during the
+run then skip the modules and the DAG, and the interpreter's last collection at exit skips
+them all (0.35-0.4 s at the end of every run, on one core, after the last job).
 """
 
 from __future__ import annotations
 
 import atexit
+import gc
 import sys
 import threading
 
@@ -60,6 +66,7 @@ def _take_ahead():
 
 def start_run(workflow) -> list:
     """Start the run's worker if this run executes jobs here; the workers started (0 or 1)."""
+    freeze_heap()
     if not (worker.enabled() and workflow.local_exec and workflow.is_main_process):
         _stop_unused()
         return []
@@ -73,10 +80,24 @@ def start_run(workflow) -> list:
 
 
 def end_run(workers) -> None:
-    """Stop the run's workers, and let Snakemake exit at once (:func:`cancel_scheduler_timers`)."""
+    """Stop the run's workers, and let Snakemake exit at once (:func:`cancel_scheduler_timers`,
+    :func:`freeze_heap`)."""
     for process in workers:
         worker.stop(process)
     cancel_scheduler_timers()
+    freeze_heap()
+
+
+def freeze_heap() -> int:
+    """Move every object this process holds to the garbage collector's permanent generation.
+
+    Snakemake's process is short-lived and keeps its modules and DAG to the end: a collection
+    that walks them frees nothing.  Frozen, they are still freed when their last reference
+    goes; only reference cycles among them are not collected.  Returns how many objects are
+    frozen (``gc.get_freeze_count``).
+    """
+    gc.freeze()
+    return gc.get_freeze_count()
 
 
 def cancel_scheduler_timers() -> int:

@@ -43,6 +43,7 @@ work.
 
 from __future__ import annotations
 
+import gc
 import importlib
 import os
 import pickle
@@ -538,6 +539,10 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> No
                 continue
             sys.stdout.flush()
             sys.stderr.flush()
+            # The fork's garbage collector leaves what it inherits alone: its full collections
+            # would otherwise walk (and so copy, page by page) the worker's imported heap.
+            # 1.2-2.4 CPU-s less over the demo's forks (benchmarks/README.md).
+            gc.freeze()
             pid = os.fork()
             if pid == 0:   # the fork: whatever happens, it ends here, never in serve()'s clean-up below
                 code = 1
