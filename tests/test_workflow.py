@@ -64,7 +64,10 @@ def test_dry_run_lists_one_job_per_subject_and_per_study(tmp_path):
             if len(line.split()) == 2 and line.split()[1].isdigit()}
     subjects = {f"process_{s}": 1 for s in ("AMP01", "BR01", "BR02")}
     studies = {f"analyse_{s}": 1 for s in ("brace", "continuous_vs_discrete")}   # tables, statistics, figures
-    figures = {"render_coefficient_figures": 1}                                  # no study data
+    figures = {f"render_{name}": 1 for name in ("fig3_1_ankle_impedance_by_set",          # no study data:
+                                                "fig3_5_continuous_parameter_functions",  # a job each
+                                                "fig4_2_slope_basis_and_weights",
+                                                "figA_2_joint_parameters_across_slopes")}
     total = jobs.pop("total")
     assert jobs == {**subjects, **studies, **figures, "write_provenance": 1, "evaluate_findings": 1,
                     "derive_impedance": 1, "all": 1}

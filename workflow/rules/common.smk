@@ -112,7 +112,7 @@ def healthy_reference_file():
 
 # Job priorities: a study's tables and figures run as soon as its subjects are done, the
 # subjects with the most raw data start first, and the coefficient figures (which need no
-# data) fill a free core at the end.  Snakemake runs the ready job of highest priority first.
+# data, a job each) fill the free cores at the end.  Snakemake runs the ready job of highest priority first.
 # The impedance fits need only their reference table and are the longest job of the demo
 # (10-12 s): they start first, on one core, beside the subjects, instead of ending the run
 # alone on one core.
@@ -213,17 +213,19 @@ def study_figures(study):
     ]
 
 
-#: The figures drawn by a job of their own, by set: the coefficient figures (no study data),
-#: and a study's figure whose tables its study does not write under this config (e.g. the
-#: phase portrait with lyapunov: false), which then fails for a missing input, as it did
-#: when every figure had its own job.
+#: The figures drawn by a job of their own, one job per figure (by figure name): the
+#: coefficient figures (no study data), and a study's figure whose tables its study does not
+#: write under this config (e.g. the phase portrait with lyapunov: false), which then fails
+#: for a missing input.  One job each, not one for them all: a job costs ~0.1 s in the
+#: worker, and four short jobs fill the cores beside the run's last chain (the brace study,
+#: then the findings) where one 2.6-s job ended the run alone on one core
+#: (benchmarks/README.md).
 OWN_FIGURE_JOBS = {
-    name: [
-        spec for spec in specs if name not in STUDIES or not _drawn_in_study_job(spec)
-    ]
+    spec.name: [spec]
     for name, specs in FIGURE_SETS.items()
+    for spec in specs
+    if name not in STUDIES or not _drawn_in_study_job(spec)
 }
-OWN_FIGURE_JOBS = {name: specs for name, specs in OWN_FIGURE_JOBS.items() if specs}
 
 
 def _study_figure_outputs(study):
@@ -234,7 +236,7 @@ def _study_figure_outputs(study):
 
 
 def figure_set_inputs(name):
-    """The tables the figures of one figure job are drawn from."""
+    """The tables the figure(s) of figure job ``name`` (OWN_FIGURE_JOBS) are drawn from."""
     return sorted(
         {
             p

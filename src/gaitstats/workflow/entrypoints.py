@@ -60,7 +60,7 @@ def analyse_study(smk) -> None:
 
 
 def render_figures(smk) -> None:
-    """Draw the figures of one figure job (``render_<set>_figures``)."""
+    """Draw the figure of one figure job (``render_<figure>``)."""
     from gaitstats.workflow.figures import render_figures as draw
 
     with job_log(smk.log[0]):

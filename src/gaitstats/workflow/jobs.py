@@ -14,8 +14,8 @@ own bookkeeping of ~0.1 s per job.  So the workflow runs
   Lyapunov table and the statistics of each tested metric, and then the study's thesis
   figures, drawn from the table files the job has just written (see
   :mod:`gaitstats.figures.catalog`; each figure keeps its PDF, PNG and data CSV);
-* one job for the figures drawn from the published coefficients alone
-  (``render_coefficient_figures``); one (``write_provenance``) for the methods text and the
+* one job for each figure drawn from the published coefficients alone
+  (``render_<figure>``, four short jobs that fill the cores at the end of a run); one (``write_provenance``) for the methods text and the
   provenance records, which read every result of the run; one (``evaluate_findings``) for the
   check of the thesis findings, which reads the result tables and runs beside the last figures
   and ``write_provenance`` instead of before it; and, with an impedance reference, one for the
