@@ -424,8 +424,15 @@ def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFra
     return table, name
 
 
-def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
+def _filter(table: pd.DataFrame, sel: Mapping, name: str, columns: Sequence[str] | None = None) -> pd.DataFrame:
+    """The rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep.
+
+    With ``columns``, only those of them the table has: the rows are cut once, with only the
+    columns the check reads (a findings table's other columns cost a copy each, for nothing).
+    """
     rows = table
+    if columns is not None:
+        columns = [table.columns.get_loc(c) for c in dict.fromkeys(columns) if c in table.columns]
     where = dict(sel.get("where") or {})
     if "metric" in sel and sel.get("table") in ("metrics",) and "metric" in table.columns:
         where["metric"] = sel["metric"]
@@ -443,9 +450,9 @@ def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
         else:
             keep = np.isin(column_values, np.asarray([str(v) for v in values], dtype=object))
         positions = positions[keep]
-    if where:
-        rows = table.iloc[positions]
-    if rows.empty:
+    if where or columns is not None:
+        rows = table.iloc[positions, columns if columns is not None else slice(None)]
+    if len(rows.index) == 0:
         raise _Absent(f"{name}: no rows with {_where_text(where)}")
     return rows
 
@@ -497,8 +504,9 @@ def _aggregate(values: pd.Series, how: str, what: str) -> float:
 def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
     """One number per group of the selection (group ``per``, or a single group ``all``)."""
     table, name = _table(tables, sel)
-    rows = _filter(table, sel, name)
     kind, per = sel["table"], sel.get("per")
+    field = sel.get("field", "mean" if kind in ("curves", "metrics") else "p")
+    rows = _filter(table, sel, name, columns=[per, "cycle_pct", field, "subject", "trial", "outlier"])
     if per is not None and per not in rows.columns:
         raise _Absent(f"{name} has no column {per!r}")
     if kind == "curves":
@@ -512,7 +520,7 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
         reduced = {}
         for group, curve in rows.groupby(by, sort=False):
             curve = curve.sort_values("cycle_pct")
-            value = _reduce_curve(curve["cycle_pct"].to_numpy(float), curve[sel.get("field", "mean")].to_numpy(float),
+            value = _reduce_curve(curve["cycle_pct"].to_numpy(float), curve[field].to_numpy(float),
                                   how, float(sel.get("level", 0.0)))
             key = group[0] if per else "all"
             if key in reduced:
@@ -525,7 +533,6 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
             rows = usable.groupby(["subject", "trial"], sort=False).head(int(sel["first_cycles"]))
         if kind == "cycles" and sel.get("aggregate", "one") == "one":
             raise GaitDataError(f"{name}: a cycles selection needs an 'aggregate' (e.g. sd).")
-        field = sel.get("field", "mean" if kind == "metrics" else "p")
         if field not in rows.columns:
             raise _Absent(f"{name} has no column {field!r}")
         how = sel.get("aggregate", "one")
