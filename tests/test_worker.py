@@ -92,8 +92,55 @@ def test_a_job_runs_in_a_fork_of_the_worker_with_its_streams_folder_and_environm
     seen = json.loads(out.read_text())
     assert seen["ppid"] == process.pid                     # forked from the worker
     assert seen["cwd"] == str(tmp_path) and seen["marker"] == "seen"
-    assert seen["modules"] == ["matplotlib.pyplot", "pandas", "scipy.signal"]   # imported once, by the worker
+    assert seen["modules"] == ["pandas", "scipy.signal"]   # imported once, by the worker
     assert _record(resources)["process"] == "worker"
+
+
+def _children(pid):
+    return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+
+
+def _study_server(worker_pid, within_s=30.0):
+    """The worker's study server: its one child once the job forks have ended (and been reaped)."""
+    deadline = time.monotonic() + within_s
+    while len(children := _children(worker_pid)) != 1 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert len(children) == 1, f"the worker's children: {children}"
+    return children[0]
+
+
+def _parent(pid):
+    return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[1])
+
+
+def _study_socket(path):
+    return str(Path(path).parent / worker.STUDY_SERVER[0])
+
+
+def test_the_study_server_is_forked_from_the_worker_with_statistics_and_figures_imported(server, tmp_path):
+    """The worker forks its study server once numpy, pandas and scipy.stats are imported; the server's forks
+    have statsmodels and matplotlib, and not the subject jobs' scipy.signal."""
+    process, path = server
+    proc, out, resources = _job(tmp_path, "report", socket_path=_study_socket(path))
+    assert proc.returncode == 0, proc.stderr
+    seen = json.loads(out.read_text())
+    assert seen["ppid"] != process.pid and _parent(seen["ppid"]) == process.pid   # a fork of the study server
+    assert seen["modules"] == ["matplotlib.pyplot", "pandas"]
+    assert _record(resources)["process"] == "worker"
+
+
+def test_run_rule_sends_the_study_jobs_to_the_study_server_and_the_others_to_the_worker(tmp_path):
+    path = tmp_path / "worker.sock"
+    study = tmp_path / worker.STUDY_SERVER[0]
+    entry = worker.ENTRYPOINTS
+    assert worker._servers(None, entry, "analyse_study") == []
+    assert worker._servers(str(path), entry, "analyse_study") == [str(path)]   # no study server (yet): the worker
+    study.touch()
+    for name in ("analyse_study", "render_figures", "evaluate_findings", "write_provenance"):
+        assert worker._servers(str(path), entry, name) == [str(study), str(path)]   # the worker if it is gone
+    for name in ("process_subject", "derive_impedance"):
+        assert worker._servers(str(path), entry, name) == [str(path)]
+    assert worker._servers(str(path), "worker_jobs", "analyse_study") == [str(path)]   # only the workflow's jobs
 
 
 def test_the_worker_computes_with_one_blas_thread_as_a_snakemake_job_does(server):
@@ -110,8 +157,9 @@ def test_the_worker_is_one_thread_when_it_forks(server, tmp_path):
     process, path = server
     proc, _, _ = _job(tmp_path, "report", socket_path=path)     # the worker has preloaded when it answers
     assert proc.returncode == 0, proc.stderr
-    status = dict(line.split(":", 1) for line in Path(f"/proc/{process.pid}/status").read_text().splitlines())
-    assert int(status["Threads"]) == 1
+    for pid in (process.pid, _study_server(process.pid)):
+        status = dict(line.split(":", 1) for line in Path(f"/proc/{pid}/status").read_text().splitlines())
+        assert int(status["Threads"]) == 1
 
 
 def test_a_worker_whose_preload_started_a_thread_does_not_fork_and_jobs_run_in_their_own_process(tmp_path):
@@ -194,8 +242,10 @@ def test_sigterm_in_the_middle_of_a_warm_up_step_stops_the_worker_at_once(tmp_pa
 
 
 def test_the_worker_warms_up_the_figures(server, tmp_path):
-    assert worker.WARM_UP == ("gaitstats.figures._style:warm_up",)
+    """In its study server: the subject jobs draw no figure."""
+    assert worker.WARM_UP == worker.STUDY_SERVER[2] == ("gaitstats.figures._style:warm_up",)
     process, path = server
+    path = _study_socket(path)
     deadline, fonts = time.monotonic() + 60, []
     while len(fonts) < 3 and time.monotonic() < deadline:   # the worker warms up when no job is waiting
         time.sleep(0.2)
@@ -490,14 +540,29 @@ def test_the_worker_stops_when_the_process_that_started_it_is_gone(tmp_path):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True)
     pid, path = out.stdout.split()
     assert _gone(int(pid), within_s=20), "the worker outlived the process that started it"
-    assert not Path(path).exists()
+    assert not Path(path).parent.exists()   # both sockets and the folder removed
+
+
+def test_the_study_server_stops_when_the_worker_is_gone(tmp_path):
+    process = worker.start(str(tmp_path))
+    try:
+        path = os.environ.pop(worker.SOCKET_ENV)
+        study = _study_server(process.pid)
+        process.kill()          # no clean-up of its own
+        process.wait()
+        assert _gone(study, within_s=20), "the study server outlived the worker"
+        assert not Path(_study_socket(path)).exists()
+    finally:
+        worker.stop(process)
 
 
 def test_stop_ends_the_worker_and_removes_its_folder(tmp_path):
     process = worker.start(str(tmp_path))
     path = os.environ[worker.SOCKET_ENV]
+    study = _study_server(process.pid)   # forked after the shared imports
     worker.stop(process)
     assert process.poll() is not None
+    assert _gone(study, within_s=1)      # stopped, and waited for, by the worker itself
     assert worker.SOCKET_ENV not in os.environ
     assert not Path(path).parent.exists()
 
@@ -509,16 +574,16 @@ def test_the_switch_turns_the_worker_off():
 
 
 def _workers():
-    """Worker processes on this machine but the one this test process started (the fixture's)."""
-    pids = []
+    """Worker processes on this machine but the one this test process started (the fixture's) and its forks."""
+    parents = {}
     for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
         try:
-            ppid = int((cmdline.parent / "stat").read_text().rsplit(")", 1)[1].split()[1])
-            if b"gaitstats.workflow.worker" in cmdline.read_bytes() and ppid != os.getpid():
-                pids.append(int(cmdline.parent.name))
+            if b"gaitstats.workflow.worker" in cmdline.read_bytes():
+                parents[int(cmdline.parent.name)] = _parent(int(cmdline.parent.name))
         except (OSError, ValueError, IndexError):
             pass
-    return pids
+    ours = {pid for pid, ppid in parents.items() if ppid == os.getpid()}
+    return [pid for pid, ppid in parents.items() if pid not in ours and ppid not in ours]
 
 
 def test_the_workflow_gives_the_same_products_with_and_without_the_worker(tiny_run, tmp_path):

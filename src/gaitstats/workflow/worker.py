@@ -10,11 +10,15 @@ adding a subject would re-run other subjects' work.  So the jobs stay as they ar
 subject and one per study, and only *where* their Python runs changes:
 
 * at the start of a local run, the Snakefile's ``onstart`` starts one worker
-  (:func:`start`), which imports :data:`PRELOAD` once and listens on a UNIX socket;
+  (:func:`start`), which listens on a UNIX socket, imports :data:`SHARED` (numpy, pandas,
+  ``scipy.stats``), forks its *study server* beside it (:data:`STUDY_SERVER`: statsmodels,
+  matplotlib, the figure warm-up, on a second socket), and imports :data:`PRELOAD`
+  (``scipy.signal``, the subject steps): the two prepare at once, on both cores;
 * each job's ``run:`` block, which Snakemake runs in a thread of its own process (the
   profile's ``force-use-threads``), calls :func:`run_rule`, which connects, sends the job
-  (its files and settings, working folder and environment) and the three standard streams;
-  the worker forks, and the fork, a copy of the worker with everything imported, runs the
+  (its files and settings, working folder and environment) and the three standard streams
+  (a study, figure, findings or provenance job, :data:`STUDY_JOBS`, to the study server);
+  the server forks, and the fork, a copy of the server with everything imported, runs the
   job's function (:mod:`gaitstats.workflow.entrypoints`) with the job's streams, folder and
   environment, and sends back its exit status and resource use;
 * :func:`run_rule` raises :class:`JobFailed` for a non-zero status, so Snakemake sees the job
@@ -55,7 +59,7 @@ import sys
 import threading
 import time
 
-__all__ = ["ENTRYPOINTS", "PRELOAD", "SOCKET_ENV", "SWITCH_ENV", "WARM_UP", "JobFailed", "RuleJob", "enabled",
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SHARED", "SOCKET_ENV", "STUDY_JOBS", "STUDY_SERVER", "SWITCH_ENV", "WARM_UP", "JobFailed", "RuleJob", "enabled",
            "forward_interrupts", "run_job", "run_rule", "serve", "start",
            "stop", "write_resources"]
 
@@ -66,32 +70,50 @@ SOCKET_ENV = "GAITSTATS_WORKER_SOCKET"
 #: ``GAITSTATS_WORKER=off`` (or ``0``, ``no``, ``false``) runs every job in its own process.
 SWITCH_ENV = "GAITSTATS_WORKER"
 
-#: What the worker imports once, before the first fork: what the jobs import (each job
-#: imports the rest itself, as it would in its own process).
+#: What the worker imports first, before it forks its study server (:data:`STUDY_SERVER`):
+#: what the jobs of both servers import.
+SHARED = ("numpy", "pandas", "pyarrow.parquet", "scipy.stats")
+
+#: What the worker imports then, before its first fork: what the subject and impedance jobs
+#: import (each job imports the rest itself, as it would in its own process).
 PRELOAD = (
-    "numpy",
-    "pandas",
-    "pyarrow.parquet",
     "scipy.signal",
-    "scipy.stats",
-    "statsmodels.stats.anova",
-    "matplotlib.pyplot",
     "snakemake.iocontainers",
     "gaitstats.workflow.entrypoints",
     "gaitstats.workflow.jobs",
     "gaitstats.workflow.steps",
-    "gaitstats.workflow.figures",
     "gaitstats.workflow.impedance",
-    "gaitstats.workflow.provenance",
-    "gaitstats.findings",
 )
 
-#: What the worker prepares after its imports, one step at a time and only while no job is
+#: The jobs (functions of :data:`ENTRYPOINTS`) that :func:`run_rule` hands to the study server.
+STUDY_JOBS = frozenset({"analyse_study", "render_figures", "evaluate_findings", "write_provenance"})
+
+#: The worker's second server, forked from it once :data:`SHARED` is imported, beside it in
+#: the same folder: the socket's name, what it imports (statistics, figures, findings) and
+#: the warm-up it runs while no job is waiting.  Both prepare at once, on both cores: the
+#: first subject jobs do not wait for matplotlib, and the study jobs that follow them find
+#: the figure warm-up done (benchmarks/README.md).
+STUDY_SERVER = (
+    "study.sock",
+    (
+        "statsmodels.stats.anova",
+        "matplotlib.pyplot",
+        "snakemake.iocontainers",
+        "gaitstats.workflow.entrypoints",
+        "gaitstats.workflow.jobs",
+        "gaitstats.workflow.figures",
+        "gaitstats.workflow.provenance",
+        "gaitstats.findings",
+    ),
+    ("gaitstats.figures._style:warm_up",),
+)
+
+#: What a server prepares after its imports, one step at a time and only while no job is
 #: waiting (``"module:function"``, a generator function: each ``next`` is one step).  Its
 #: forks inherit what is done; a job forked before the end does the rest itself if it needs it.
-WARM_UP = (
-    "gaitstats.figures._style:warm_up",   # reduced fonts, figure modules, a first figure: ~0.5 s in 6 steps
-)
+#: The study server's (:data:`STUDY_SERVER`): reduced fonts, figure modules, a first figure,
+#: ~0.5 s in 6 steps.
+WARM_UP = STUDY_SERVER[2]
 
 #: Thread counts of the numerical libraries, as Snakemake sets them for a 1-thread job
 #: (``snakemake.shell``): the worker is started with them, so a job forked from it computes
@@ -388,7 +410,11 @@ def run_rule(name: str, input, output, params, log, config, rule: str, threads: 
     env.update({variable: str(threads) for variable in _THREAD_VARIABLES})   # as snakemake.shell sets them
     path = env.pop(SOCKET_ENV, None)
     try:
-        outcome = _run_in_worker(path, module, name, smk, env=env, interrupts=_INTERRUPTS) if path else None
+        outcome = None
+        for server in _servers(path, module, name):
+            outcome = _run_in_worker(server, module, name, smk, env=env, interrupts=_INTERRUPTS)
+            if outcome is not None:
+                break
     except _NotStarted:   # no record: the job never ran
         raise JobFailed(f"job {rule} was stopped by Ctrl-C.") from None
     if outcome is None:
@@ -408,6 +434,17 @@ def run_rule(name: str, input, output, params, log, config, rule: str, threads: 
     logs = ", ".join(str(p) for p in log if not str(p).endswith(".tsv"))
     raise JobFailed(f"job {rule} ended with exit status {status}; its message is above"
                     + (f" and in {logs}" if logs else "") + ".")
+
+
+def _servers(path: str | None, module: str, name: str) -> list[str]:
+    """The sockets to try for job ``<module>.<name>``, in order: the study server's for a study
+    job (:data:`STUDY_JOBS`), then the worker's (a study server that is gone)."""
+    if not path:
+        return []
+    study = os.path.join(os.path.dirname(path), STUDY_SERVER[0])
+    if module == ENTRYPOINTS and name in STUDY_JOBS and os.path.exists(study):
+        return [study, path]
+    return [path]
 
 
 def _run_in_process(module: str, name: str, smk, env: dict, *, rule: str) -> int:
@@ -490,17 +527,30 @@ class _Stop(BaseException):
     """Raised by the worker's SIGTERM handler: stop serving now."""
 
 
-def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> None:
+def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(), study=None,
+          listener=None) -> None:
     """Listen on UNIX socket ``path``, import ``preload``, then fork one process per job.
 
     Binds before importing, so a job that connects early waits in the socket's backlog
     instead of importing everything itself.  While no job is waiting, runs the steps of
     ``warm_up`` (:data:`WARM_UP`), one at a time.  Stops when SIGTERM arrives or when process
     ``parent_pid`` (the Snakemake that started it) is gone, and removes the socket.
+
+    With ``study`` (:data:`STUDY_SERVER`: a socket name, its preload and warm-up), also binds
+    that socket beside ``path``, imports ``shared``, and forks a second server there, which
+    serves on its own (it stops when this one is gone); this one stops it, and waits for
+    it, when it stops.  ``listener`` is a socket already bound to ``path``.
     """
-    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    listener.bind(path)
-    listener.listen(64)
+    if listener is None:
+        listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        listener.bind(path)
+        listener.listen(64)
+    study_listener, study_pid = None, None
+    if study is not None:
+        study_path = os.path.join(os.path.dirname(path), study[0])
+        study_listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        study_listener.bind(study_path)
+        study_listener.listen(64)
     server_pid = os.getpid()
 
     stopping = []
@@ -514,15 +564,13 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> No
     try:
         signal.signal(signal.SIGTERM, on_term)
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
-        for module in preload:
-            if stopping:
-                raise _Stop
-            try:
-                importlib.import_module(module)
-            except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
-                if stopping:           # the _Stop, wrapped by the import (e.g. in a RuntimeError)
-                    raise _Stop from None
-                print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
+        if study_listener is not None:
+            _preload(shared, stopping)
+            if _started_threads("preloaded modules"):
+                return
+            study_pid = _fork_server(study_path, study_listener, listener, study)
+            study_listener.close()
+        _preload(preload, stopping)
         if _started_threads("preloaded modules"):
             return
         steps = _WarmUp(warm_up, stopping)
@@ -562,6 +610,11 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> No
     finally:
         signal.signal(signal.SIGTERM, signal.SIG_IGN)   # a second SIGTERM must not cut the clean-up short
         listener.close()
+        if study_listener is not None:
+            study_listener.close()
+            if study_pid is None:   # stopped before it was forked: its socket is this server's to remove
+                _unlink(study_path)
+        _stop_server(study_pid)
         for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
             try:   # the folder only if start() made it for this worker (and it is empty)
                 if remove is os.unlink or os.path.basename(target).startswith(_FOLDER_PREFIX):
@@ -569,6 +622,72 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=WARM_UP) -> No
             except OSError:
                 pass
         _reap()
+
+
+def _preload(modules, stopping) -> None:
+    """Import ``modules``; one that fails is reported (the job importing it fails with the real error)."""
+    for module in modules:
+        if stopping:
+            raise _Stop
+        try:
+            importlib.import_module(module)
+        except Exception as exc:   # noqa: BLE001 - the job importing it will fail with the real error
+            if stopping:           # the _Stop, wrapped by the import (e.g. in a RuntimeError)
+                raise _Stop from None
+            print(f"gaitstats worker: could not preload {module}: {exc}", file=sys.stderr, flush=True)
+
+
+def _fork_server(path: str, listener, other, server) -> int:
+    """Fork a server on ``listener`` (bound to ``path``) that stops when this process is gone; its pid.
+
+    ``server`` is (socket name, preload, warm-up); ``other`` is this process's own listener,
+    which the new server closes.
+    """
+    sys.stdout.flush()
+    sys.stderr.flush()
+    parent = os.getpid()
+    pid = os.fork()
+    if pid == 0:   # the study server: whatever happens, it ends here
+        code = 0
+        try:
+            other.close()
+            serve(path, parent_pid=parent, preload=server[1], warm_up=server[2], listener=listener)
+            _flush()
+        except BaseException:   # noqa: BLE001
+            code = 1
+        finally:
+            os._exit(code)
+    return pid
+
+
+def _stop_server(pid: int | None) -> None:
+    """Stop the server :func:`_fork_server` started, and wait for it (its CPU time then counts in ours)."""
+    if pid is None:
+        return
+    try:
+        os.kill(pid, signal.SIGTERM)
+    except ProcessLookupError:
+        pass
+    deadline = time.monotonic() + 5.0
+    while True:
+        try:
+            done, _ = os.waitpid(pid, os.WNOHANG)
+        except ChildProcessError:   # reaped already (it ended before)
+            return
+        if done:
+            return
+        if time.monotonic() > deadline:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            return
+        time.sleep(0.01)
+
+
+def _unlink(path: str) -> None:
+    try:
+        os.unlink(path)
+    except OSError:
+        pass
 
 
 #: How long the worker waits for a job before it runs a warm-up step.
@@ -778,6 +897,6 @@ if __name__ == "__main__" and sys.argv[1:] == ["--job"]:   # one job, pickled on
     sys.path[:] = _request["path"]   # before the job object, whose classes it may need
     run_job(_request["name"], pickle.loads(_request["smk"]), module=_request["module"])   # exits with its status
 elif __name__ == "__main__":   # python -m gaitstats.workflow.worker SOCKET PARENT_PID
-    serve(sys.argv[1], parent_pid=int(sys.argv[2]))
+    serve(sys.argv[1], parent_pid=int(sys.argv[2]), shared=SHARED, preload=PRELOAD, study=STUDY_SERVER)
     _flush()
     os._exit(0)   # nothing left to finalise: skip tearing down numpy, pandas, matplotlib (0.1-0.3 s)
