@@ -129,6 +129,49 @@ def test_the_study_server_is_forked_from_the_worker_with_statistics_and_figures_
     assert _record(resources)["process"] == "worker"
 
 
+def test_a_study_job_runs_in_a_fork_of_the_study_server_and_in_the_worker_once_the_server_is_gone(
+        tmp_path, monkeypatch, capfd):
+    """run_rule end to end: the job goes to the study server, once; with the server killed (its socket left
+    behind, refusing connections) the same job goes to the worker."""
+    monkeypatch.setattr(worker, "ENTRYPOINTS", "worker_jobs")
+    monkeypatch.setattr(worker, "STUDY_JOBS", frozenset({"report"}))
+    process = worker.start(str(tmp_path))
+    try:
+        monkeypatch.setenv(worker.SOCKET_ENV, os.environ.pop(worker.SOCKET_ENV))
+        monkeypatch.chdir(tmp_path)
+        study = _study_server(process.pid)
+        for expected_parent in (study, "killed", process.pid):
+            if expected_parent == "killed":
+                os.kill(study, signal.SIGKILL)
+                assert _gone(study)
+                continue
+            job = _rule_job(tmp_path, "report")
+            outcome = _in_thread(worker.run_rule, "report", **job, threads=1, module="worker_jobs")
+            assert outcome == {"value": None}
+            seen = json.loads(Path(job["output"][0]).read_text())
+            assert seen["ppid"] == expected_parent
+            assert capfd.readouterr() == ("to stdout\n", "to stderr\n")   # run once
+    finally:
+        worker.stop(process)
+
+
+def test_sigterm_as_the_study_server_is_forked_stops_it_and_leaves_nothing_behind(tmp_path):
+    """A SIGTERM that arrives as the fork returns (before the worker knows the server's pid) waits for it."""
+    folder = tmp_path / (worker._FOLDER_PREFIX + "fork")
+    folder.mkdir()
+    code = ("import os, signal, sys\nfrom gaitstats.workflow import worker\nreal = os.fork\n"
+            "def fork():\n    pid = real()\n    if pid:\n        print(pid, flush=True)\n"
+            "        os.kill(os.getpid(), signal.SIGTERM)\n    return pid\n"
+            "os.fork = fork\n"
+            f"worker.serve({str(folder / 'worker.sock')!r}, parent_pid=os.getppid(), preload=(), "
+            "study=('study.sock', (), ()))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    (study,) = map(int, proc.stdout.split())
+    assert _gone(study, within_s=0.05)   # stopped and waited for by the worker, not left to notice it alone
+    assert not folder.exists()           # both sockets and the folder removed
+
+
 def test_run_rule_sends_the_study_jobs_to_the_study_server_and_the_others_to_the_worker(tmp_path):
     path = tmp_path / "worker.sock"
     study = tmp_path / worker.STUDY_SERVER[0]
@@ -450,7 +493,10 @@ def _interrupted_client(setup: str, job: str, params: dict, *, before: str = "",
     """A process that runs ``run_rule(job)`` in a thread, as Snakemake does, after ``setup``, with
     :func:`worker.forward_interrupts` installed; on Ctrl-C it prints what the thread raised."""
     return (
-        "import os, socket, sys, threading\n"
+        "import os, signal, socket, sys, threading\n"
+        # Python's own Ctrl-C handler, as in a terminal: a test run started in the background (`cmd &`
+        # without job control) passes SIGINT on ignored, and forward_interrupts leaves an ignored SIGINT alone
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         f"sys.path.insert(0, {str(TESTS)!r})\n"
         "from gaitstats.workflow import worker\n"
         "from worker_jobs import Log\n"

@@ -541,16 +541,16 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
     serves on its own (it stops when this one is gone); this one stops it, and waits for
     it, when it stops.  ``listener`` is a socket already bound to ``path``.
     """
-    if listener is None:
-        listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        listener.bind(path)
-        listener.listen(64)
     study_listener, study_pid = None, None
-    if study is not None:
+    if study is not None:   # first: start() waits for ``path``, and a study job must then find both
         study_path = os.path.join(os.path.dirname(path), study[0])
         study_listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         study_listener.bind(study_path)
         study_listener.listen(64)
+    if listener is None:
+        listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        listener.bind(path)
+        listener.listen(64)
     server_pid = os.getpid()
 
     stopping = []
@@ -563,19 +563,27 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
 
     try:
         signal.signal(signal.SIGTERM, on_term)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})   # a study server: blocked across its fork
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
         if study_listener is not None:
             _preload(shared, stopping)
             if _started_threads("preloaded modules"):
                 return
-            study_pid = _fork_server(study_path, study_listener, listener, study)
+            gc.freeze()   # as before a job's fork: the server's collections leave the shared heap alone
+            # SIGTERM waits until the server's pid is known here, and until the server has its own handler
+            blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+            try:
+                study_pid = _fork_server(study_path, study_listener, listener, study)
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
             study_listener.close()
         _preload(preload, stopping)
         if _started_threads("preloaded modules"):
             return
         steps = _WarmUp(warm_up, stopping)
         while _alive(parent_pid) and not stopping:
-            _reap()
+            if study_pid in _reap():   # the study server ended by itself: nothing to stop later
+                study_pid = None
             listener.settimeout(_IDLE_S if steps else 0.5)
             try:
                 conn, _ = listener.accept()
@@ -612,9 +620,8 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
         listener.close()
         if study_listener is not None:
             study_listener.close()
-            if study_pid is None:   # stopped before it was forked: its socket is this server's to remove
-                _unlink(study_path)
-        _stop_server(study_pid)
+            _stop_server(study_pid)   # None: never forked, or ended (and reaped) already
+            _unlink(study_path)       # the server removes it itself, unless it died or was never forked
         for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
             try:   # the folder only if start() made it for this worker (and it is empty)
                 if remove is os.unlink or os.path.basename(target).startswith(_FOLDER_PREFIX):
@@ -668,7 +675,7 @@ def _stop_server(pid: int | None) -> None:
         os.kill(pid, signal.SIGTERM)
     except ProcessLookupError:
         pass
-    deadline = time.monotonic() + 5.0
+    deadline = time.monotonic() + 3.0   # within stop()'s 5 s for the worker itself
     while True:
         try:
             done, _ = os.waitpid(pid, os.WNOHANG)
@@ -757,14 +764,17 @@ def _alive(parent_pid: int) -> bool:
     return os.getppid() == parent_pid
 
 
-def _reap() -> None:
+def _reap() -> list[int]:
+    """Collect the ended children (forks, the study server); their pids."""
+    reaped = []
     while True:
         try:
             pid, _ = os.waitpid(-1, os.WNOHANG)
         except ChildProcessError:
-            return
+            return reaped
         if pid == 0:
-            return
+            return reaped
+        reaped.append(pid)
 
 
 def _child(conn: socket.socket) -> int:
