@@ -622,10 +622,11 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
             study_listener.close()
             _stop_server(study_pid)   # None: never forked, or ended (and reaped) already
             _unlink(study_path)       # the server removes it itself, unless it died or was never forked
-        for remove, target in ((os.unlink, path), (os.rmdir, os.path.dirname(path))):
-            try:   # the folder only if start() made it for this worker (and it is empty)
-                if remove is os.unlink or os.path.basename(target).startswith(_FOLDER_PREFIX):
-                    remove(target)
+        _unlink(path)
+        folder = os.path.dirname(path)
+        if os.path.basename(folder).startswith(_FOLDER_PREFIX):   # only if start() made it for this worker
+            try:                                                  # (and it is empty)
+                os.rmdir(folder)
             except OSError:
                 pass
         _reap()
@@ -671,10 +672,7 @@ def _stop_server(pid: int | None) -> None:
     """Stop the server :func:`_fork_server` started, and wait for it (its CPU time then counts in ours)."""
     if pid is None:
         return
-    try:
-        os.kill(pid, signal.SIGTERM)
-    except ProcessLookupError:
-        pass
+    _signal(pid, signal.SIGTERM)
     deadline = time.monotonic() + 3.0   # within stop()'s 5 s for the worker itself
     while True:
         try:
@@ -684,7 +682,7 @@ def _stop_server(pid: int | None) -> None:
         if done:
             return
         if time.monotonic() > deadline:
-            os.kill(pid, signal.SIGKILL)
+            _signal(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
             return
         time.sleep(0.01)
