@@ -131,6 +131,53 @@ def test_per_group_values_compare_every_member():
     assert F.evaluate_check(check, tables)["holds"] is True
 
 
+def test_groups_are_those_of_pandas_groupby():
+    """_groups (arrays) against DataFrame.groupby(sort=False): order, members, names, missing keys left out."""
+    rng = np.random.default_rng(7)
+    n = 400
+    table = pd.DataFrame({"subject": rng.choice(["S3", "S1", None, "S2"], n),
+                          "speed": rng.choice([0.5, 1.0, np.nan, 1.25], n),
+                          "trial": rng.choice([3, 1, 2], n), "value": rng.normal(size=n)})
+    positions = np.flatnonzero(rng.random(n) < 0.7)
+    for columns in (["subject"], ["speed"], ["trial", "subject"], ["subject", "speed", "trial"]):
+        expected = [(key if isinstance(key, tuple) else (key,), rows.index.to_numpy())
+                    for key, rows in table.iloc[positions].groupby(columns, sort=False)]
+        found = F._groups(table, positions, columns)
+        assert [k for k, _ in found] == [k for k, _ in expected]
+        assert [type(v) for k, _ in found for v in k] == [type(v) for k, _ in expected for v in k]
+        for (_, rows), (_, want) in zip(found, expected):
+            np.testing.assert_array_equal(rows, want)
+    assert F._groups(table, positions, [])[0][0] == ()
+
+
+def _cycles():
+    """Two trials of one study, the first with an outlier cycle; velocity = cycle number."""
+    return pd.DataFrame({"study": "continuous_vs_discrete", "subject": "AMP01",
+                         "trial": ["t1"] * 4 + ["t2"] * 3, "cycle": [1, 2, 3, 4, 1, 2, 3],
+                         "outlier": [False, True, False, False, False, False, False],
+                         "peak_velocity": [1.0, 100.0, 3.0, 4.0, 10.0, 20.0, 30.0]})
+
+
+def test_first_cycles_skip_outliers_and_count_per_trial():
+    sel = {"table": "cycles", "study": "continuous_vs_discrete", "field": "peak_velocity", "first_cycles": 2,
+           "aggregate": "sd", "label": "first two"}
+    check = {"type": "threshold", "value": sel, "min": 0}
+    result = F.evaluate_check(check, {"cycles": _cycles()})
+    # t1: cycles 1 and 3 (2 is an outlier), t2: cycles 1 and 2 -> 1, 3, 10, 20
+    assert result["run"] == f"first two: {np.std([1.0, 3.0, 10.0, 20.0], ddof=1):.4g}"
+    sel["aggregate"] = "count"
+    assert F.evaluate_check(check, {"cycles": _cycles()})["run"] == "first two: 4"
+
+
+def test_a_missing_curve_field_is_absent_and_a_text_field_is_refused():
+    tables = {"curves/reference_angle_sets": _curves({"A": 5.0}).assign(note="x")}
+    sel = {"table": "curves", "study": "reference_angle_sets", "signal": "ankle_angle_deg", "reduce": "max"}
+    result = F.evaluate_check({"type": "threshold", "max": 9, "value": {**sel, "field": "peak"}}, tables)
+    assert result["holds"] is None and result["note"] == "results/curves/reference_angle_sets.csv has no column 'peak'"
+    with pytest.raises(GaitDataError, match="column 'note' holds text"):
+        F.evaluate_check({"type": "threshold", "max": 9, "value": {**sel, "field": "note"}}, tables)
+
+
 # --- monotonic, levels ---------------------------------------------------------------------------
 
 def _slopes(values):

@@ -424,21 +424,14 @@ def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFra
     return table, name
 
 
-def _filter(table: pd.DataFrame, sel: Mapping, name: str, columns: Sequence[str] | None = None) -> pd.DataFrame:
-    """The rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep.
-
-    With ``columns``, only those of them the table has: the rows are cut once, with only the
-    columns the check reads (a findings table's other columns cost a copy each, for nothing).
-    """
-    rows = table
-    if columns is not None:
-        columns = [table.columns.get_loc(c) for c in dict.fromkeys(columns) if c in table.columns]
+def _positions(table: pd.DataFrame, sel: Mapping, name: str) -> np.ndarray:
+    """The positions of the rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep."""
     where = dict(sel.get("where") or {})
     if "metric" in sel and sel.get("table") in ("metrics",) and "metric" in table.columns:
         where["metric"] = sel["metric"]
     if "signal" in sel:
         where["signal"] = sel["signal"]
-    positions = np.arange(len(table))   # the rows kept so far; the table is cut once, at the end
+    positions = np.arange(len(table))   # the rows kept so far, one condition after the other
     for column, wanted in where.items():
         if column not in table.columns:
             raise _Absent(f"{name} has no column {column!r}")
@@ -450,11 +443,67 @@ def _filter(table: pd.DataFrame, sel: Mapping, name: str, columns: Sequence[str]
         else:
             keep = np.isin(column_values, np.asarray([str(v) for v in values], dtype=object))
         positions = positions[keep]
-    if where or columns is not None:
-        rows = table.iloc[positions, columns if columns is not None else slice(None)]
-    if len(rows.index) == 0:
+    if len(positions) == 0:
         raise _Absent(f"{name}: no rows with {_where_text(where)}")
-    return rows
+    return positions
+
+
+def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
+    """The rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep (:func:`_positions`)."""
+    positions = _positions(table, sel, name)
+    return table if len(positions) == len(table) else table.iloc[positions]
+
+
+def _codes(table: pd.DataFrame, column: str) -> tuple[np.ndarray, list]:
+    """Each row's group in ``column`` (-1 where the value is missing), and each group's value.
+
+    The values are those ``DataFrame.groupby`` names its groups by (Python scalars).
+    """
+    def make():
+        codes, uniques = pd.factorize(table[column], sort=False, use_na_sentinel=True)
+        return codes, uniques.tolist()
+    return _memoised(("codes", id(table), column), table, make)
+
+
+def _groups(table: pd.DataFrame, positions: np.ndarray, columns: Sequence[str]) -> list[tuple[tuple, np.ndarray]]:
+    """The rows at ``positions`` grouped by ``columns``: (values, positions) per group.
+
+    As ``table.iloc[positions].groupby(columns, sort=False)``: groups in the order of their
+    first row, each group's rows in table order, rows with a missing value in a group
+    column left out.  No columns: one group of all rows, named ``()``.
+    """
+    if not columns:
+        return [((), positions)]
+    combined = np.zeros(len(positions), dtype=np.int64)
+    keep = np.ones(len(positions), dtype=bool)
+    decoded = []
+    for column in columns:
+        codes, uniques = _codes(table, column)
+        rows = codes[positions]
+        keep &= rows >= 0
+        combined = combined * (len(uniques) + 1) + rows   # one integer per combination of values
+        decoded.append((codes, uniques))
+    positions, combined = positions[keep], combined[keep]
+    _, first, group = np.unique(combined, return_index=True, return_inverse=True)
+    by_group = np.argsort(group, kind="stable")          # each group's rows together, in table order
+    ends = np.cumsum(np.bincount(group, minlength=len(first)))
+    members = np.split(positions[by_group], ends[:-1])
+    out = []
+    for g in np.argsort(first, kind="stable"):           # groups in the order of their first row
+        row = members[g][0]
+        out.append((tuple(uniques[codes[row]] for codes, uniques in decoded), members[g]))
+    return out
+
+
+def _numbers(table: pd.DataFrame, column: str, name: str) -> np.ndarray:
+    """The floats of a numeric column (its values for the check to compute with)."""
+    if column not in table.columns:
+        raise _Absent(f"{name} has no column {column!r}")
+    numeric, values = _column(table, column)
+    if not numeric:
+        raise GaitDataError(f"{name}: column {column!r} holds text where a check needs numbers "
+                            f"(first value {values[0]!r}).")
+    return values
 
 
 def _reduce_curve(pct: np.ndarray, values: np.ndarray, how: str, level: float) -> float:
@@ -484,44 +533,50 @@ def _reduce_curve(pct: np.ndarray, values: np.ndarray, how: str, level: float) -
     raise GaitDataError(f"curve reduce must be one of {list(CURVE_REDUCERS)}; found {how!r}.")
 
 
-def _aggregate(values: pd.Series, how: str, what: str) -> float:
-    values = values.dropna().astype(float)
-    if values.empty:
+def _aggregate(values: np.ndarray, how: str, what: str) -> float:
+    """One number from a group's values (floats; missing values left out), as pandas reduces a Series."""
+    values = values[~np.isnan(values)]
+    if len(values) == 0:
         raise _Absent(f"{what}: no values")
     if how == "one":
         if len(values) != 1:
             raise GaitDataError(f"{what}: {len(values)} rows where one was expected; add 'per' or 'aggregate'.")
-        return float(values.iloc[0])
+        return float(values[0])
     if how == "count":
         return float(len(values))
     if how == "range":
         return float(values.max() - values.min())
     if how == "sd":
-        return float(values.std(ddof=1)) if len(values) > 1 else math.nan
-    return float(getattr(values, how)())
+        return float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
+    return float(getattr(np, how)(values))   # mean, min, max
 
 
 def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
-    """One number per group of the selection (group ``per``, or a single group ``all``)."""
+    """One number per group of the selection (group ``per``, or a single group ``all``).
+
+    Works on the table's columns as arrays (:func:`_column`, :func:`_groups`): a selection
+    cuts no frame, and groups without ``groupby`` (the 127 checks of the demo 0.42 -> 0.1 s).
+    """
     table, name = _table(tables, sel)
     kind, per = sel["table"], sel.get("per")
     field = sel.get("field", "mean" if kind in ("curves", "metrics") else "p")
-    rows = _filter(table, sel, name, columns=[per, "cycle_pct", field, "subject", "trial", "outlier"])
-    if per is not None and per not in rows.columns:
+    positions = _positions(table, sel, name)
+    if per is not None and per not in table.columns:
         raise _Absent(f"{name} has no column {per!r}")
     if kind == "curves":
         lo, hi = sel.get("window_pct", [0, 100])
-        rows = rows[(rows["cycle_pct"] >= lo) & (rows["cycle_pct"] <= hi)]
-        if rows.empty:
+        pct = _numbers(table, "cycle_pct", name)
+        positions = positions[(pct[positions] >= lo) & (pct[positions] <= hi)]
+        if len(positions) == 0:
             raise _Absent(f"{name}: no points in {lo}-{hi} %")
-        how = sel.get("reduce", "mean")
+        values = _numbers(table, field, name)
+        how, level = sel.get("reduce", "mean"), float(sel.get("level", 0.0))
         by = [per] if per else []
-        by += [c for c in ("subject", "trial") if c in rows.columns and c != per]
+        by += [c for c in ("subject", "trial") if c in table.columns and c != per]
         reduced = {}
-        for group, curve in rows.groupby(by, sort=False):
-            curve = curve.sort_values("cycle_pct")
-            value = _reduce_curve(curve["cycle_pct"].to_numpy(float), curve[field].to_numpy(float),
-                                  how, float(sel.get("level", 0.0)))
+        for group, rows in _groups(table, positions, by):
+            rows = rows[np.argsort(pct[rows], kind="stable")]
+            value = _reduce_curve(pct[rows], values[rows], how, level)
             key = group[0] if per else "all"
             if key in reduced:
                 raise GaitDataError(f"{name}: several trials for {per or 'the selection'}={key}; narrow 'where'.")
@@ -529,20 +584,25 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
         out = pd.Series(reduced, dtype=float)
     else:
         if kind == "cycles" and sel.get("first_cycles") is not None:
-            usable = rows[~rows["outlier"].astype(bool)] if "outlier" in rows.columns else rows
-            rows = usable.groupby(["subject", "trial"], sort=False).head(int(sel["first_cycles"]))
+            if "outlier" in table.columns:
+                positions = positions[~table["outlier"].to_numpy()[positions].astype(bool)]
+            for column in ("subject", "trial"):
+                if column not in table.columns:
+                    raise _Absent(f"{name} has no column {column!r}")
+            first = int(sel["first_cycles"])
+            positions = np.sort(np.concatenate(
+                [rows[:first] for _, rows in _groups(table, positions, ["subject", "trial"])] or [positions[:0]]))
         if kind == "cycles" and sel.get("aggregate", "one") == "one":
             raise GaitDataError(f"{name}: a cycles selection needs an 'aggregate' (e.g. sd).")
-        if field not in rows.columns:
-            raise _Absent(f"{name} has no column {field!r}")
+        values = _numbers(table, field, name)
         how = sel.get("aggregate", "one")
         if how not in _AGGREGATES:
             raise GaitDataError(f"aggregate must be one of {list(_AGGREGATES)}; found {how!r}.")
         if per:
-            out = pd.Series({k: _aggregate(g[field], how, f"{name} {per}={k}")
-                             for k, g in rows.groupby(per, sort=False)}, dtype=float)
+            out = pd.Series({group[0]: _aggregate(values[rows], how, f"{name} {per}={group[0]}")
+                             for group, rows in _groups(table, positions, [per])}, dtype=float)
         else:
-            out = pd.Series({"all": _aggregate(rows[field], how, f"{name} ({_label(sel)})")}, dtype=float)
+            out = pd.Series({"all": _aggregate(values[positions], how, f"{name} ({_label(sel)})")}, dtype=float)
     return out * float(sel.get("scale", 1.0))
 
 
