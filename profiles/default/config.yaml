@@ -10,3 +10,9 @@ max-checksum-file-size: 0
 # run's pre-imported worker (gaitstats.workflow.worker.run_rule): no Python process per job.
 # Without this, Snakemake would start a whole Snakemake process for each run: job.
 force-use-threads: true
+# The scheduler's integer programme (when more jobs are ready than cores) solved in-process by
+# HiGHS (highspy, in environment.lock) instead of a CBC process forked from Snakemake's 170-MB
+# process, which also writes its problem to /tmp: the demo's 24 solves took 0.33 s of
+# Snakemake's main thread with CBC and 0.15 s with HiGHS (cProfile of a cold run;
+# benchmarks/README.md). Same objective, same constraints.
+scheduler-ilp-solver: HiGHS
