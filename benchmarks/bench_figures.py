@@ -15,7 +15,12 @@ time of each part is kept:
   subsetting: the difference to ``pdf_s`` bounds what font embedding costs;
 * ``artists``: the number of artists drawn, which drives the rest.
 
-Goal (issue #19): median ``total_s`` (data + build + PDF + PNG) ≤ 0.5 s.  Prints one JSON document.
+Goal (issue #19): median ``total_s`` (data + build + PDF + PNG) ≤ 0.5 s.  The goal is a time, not
+a ratio, so the VM's speed decides it as much as the code does: a speed probe (``speed.py``) is timed
+after each figure's repeats (``speed_probe_s``; ``noise``: all probes, and their spread, slowest /
+fastest - 1), and ``verdict`` is met or not met only when the median is further from the goal than
+that spread, else within the noise.
+Prints one JSON document.
 """
 
 from __future__ import annotations
@@ -31,6 +36,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from speed import noise_summary, speed_probe, verdict
 
 ROOT = Path(__file__).resolve().parents[1]
 GOAL_MEDIAN_S = 0.5
@@ -84,6 +91,7 @@ def time_figure(spec, out: Path, repeats: int) -> dict:
         best = {k: min(v, best.get(k, v)) for k, v in parts.items()}
     best = {k: round(v, 4) for k, v in best.items()}
     best.update(figure=spec.name, artists=_count_artists(fig))
+    best["speed_probe_s"] = round(speed_probe(spec.name), 4)   # right after its repeats
     return best
 
 
@@ -104,11 +112,15 @@ def main(argv=None) -> int:
     finally:
         shutil.rmtree(work, ignore_errors=True)
     median = statistics.median(f["total_s"] for f in figures)
+    noise = noise_summary()
     # the bound: the same figures with fonts that need no TrueType subsetting (two draw passes remain)
     bound = statistics.median(f["total_s"] - f["pdf_s"] + f["pdf_no_subsetting_s"] for f in figures)
     print(json.dumps({"goal_median_total_s": GOAL_MEDIAN_S, "median_total_s": round(median, 4),
                       "median_total_without_font_embedding_s": round(bound, 4),
-                      "meets_goal": median <= GOAL_MEDIAN_S, "load_average_1min": round(os.getloadavg()[0], 2),
+                      "meets_goal": median <= GOAL_MEDIAN_S,
+                      # undecided when the VM's speed moved by more than the median's distance to the goal
+                      "verdict": verdict([median], GOAL_MEDIAN_S, spread=noise["spread"]),
+                      "noise": noise, "load_average_1min": round(os.getloadavg()[0], 2),
                       "figures": figures}, indent=1))
     return 0 if median <= GOAL_MEDIAN_S else 1
 

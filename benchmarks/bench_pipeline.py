@@ -106,6 +106,7 @@ from pathlib import Path
 
 import psutil
 import yaml
+from speed import noise_summary, probed, speed_probe, verdict
 
 ROOT = Path(__file__).resolve().parents[1]
 DEMO_RAW = ROOT / "raw"
@@ -412,8 +413,11 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
 
 def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tuple[dict, dict]:
     copy_workflow(work, raw, all_cycles=opts.quick)
+    before = speed_probe(f"before {work.name}")
     run = run_snakemake(work, "--cores", str(cores), sample_s=opts.sample_s, timeout_s=opts.timeout_s, env=env)
+    run.update(probed(work.name, before))
     summary = summarise(run)
+    summary.update({k: run[k] for k in ("speed_probe_s", "speed_probe_mean_s")})
     records = job_records(work)
     summary["per_rule_from_job_records"] = records
     summary["cpu_utilisation_of_cores"] = round(run["cpu_s"] / (run["wall_s"] * cores), 3)
@@ -640,12 +644,15 @@ def fixed_overhead(work: Path, repeats: int, opts) -> dict:
 
 # --------------------------------------------------------------------------- single process
 
-def single_process(work: Path, raw: Path, opts, *, subject: str | None = None, copy: bool = True) -> dict:
+def single_process(work: Path, raw: Path, opts, *, subject: str | None = None, copy: bool = True,
+                   probe: bool = True) -> dict:
     """benchmarks/single_process.py in a fresh copy of the project with ``raw`` (made first unless
-    ``copy`` is false): wall, CPU, phases, figures."""
+    ``copy`` is false): wall, CPU, phases, figures, and the speed probes around it (unless ``probe``
+    is false: two probes at once, from two threads, would time each other)."""
     if copy:
         copy_workflow(work, raw, all_cycles=opts.quick)
     env = dict(os.environ, MPLBACKEND="Agg")
+    before = speed_probe(f"before {work.name}") if probe else None
     cpu_before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     proc = subprocess.run([str(PYTHON), str(ROOT / "benchmarks" / "single_process.py"),
@@ -653,12 +660,13 @@ def single_process(work: Path, raw: Path, opts, *, subject: str | None = None, c
                           cwd=work, env=env, capture_output=True, text=True, timeout=opts.timeout_s)
     wall = time.perf_counter() - start
     cpu_after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    speed = probed(work.name, before) if probe else {}
     if proc.returncode != 0:
         raise RuntimeError(f"single_process.py in {work} exited {proc.returncode}: {proc.stderr[-2000:]}")
     detail = json.loads(proc.stdout.splitlines()[-1])
     return {"wall_s": round(wall, 2),
             "cpu_s": round((cpu_after.ru_utime - cpu_before.ru_utime) + (cpu_after.ru_stime - cpu_before.ru_stime), 2),
-            "phases": detail["phases"], "figures_s": detail["figures_s"],
+            "phases": detail["phases"], "figures_s": detail["figures_s"], **speed,
             "median_figure_s": round(statistics.median(detail["figures_s"].values()), 3) if detail["figures_s"] else None}
 
 
@@ -688,7 +696,8 @@ def versus_script(base: Path, raw: Path, cold_run: dict, opts, off_run: dict | N
             "wall_bound_over_script": round(run["cpu_s"] / 2 / script["wall_s"], 3),
             "products_identical": not (same["different"] or same["only_old"] or same["only_new"]),
             "products_compared": len(same["identical"]) + len(same["different"]),
-            "products_different": same["different"] + same["only_old"] + same["only_new"]}
+            "products_different": same["different"] + same["only_old"] + same["only_new"],
+            "workflow_speed_probe_s": run.get("speed_probe_mean_s"), "script_speed_probe_s": script.get("speed_probe_mean_s")}
     main = out["worker"]
     out.update({"workflow_wall_s": main["workflow_wall_s"], "workflow_cpu_s": main["workflow_cpu_s"],
                 "wall_over_script": main["wall_over_script"], "cpu_over_script": main["cpu_over_script"],
@@ -702,26 +711,46 @@ def more_pairs(base: Path, raw: Path, first: dict, opts, progress=print) -> dict
     """``opts.pairs`` - 1 more (workflow cold, one process) pairs, run one after the other, and the medians.
 
     On a shared VM one run of each can differ by 30 % from the next for reasons that are not the
-    code; the medians of interleaved pairs are the ratios to judge the goals by.
+    code; the medians of interleaved pairs are the ratios to judge the goals by, and each goal
+    gets a :func:`verdict` from all pairs: met or not met only when every pair agrees.  Each run
+    keeps the speed probes taken around it (:func:`speed_probe`).
     """
-    walls, cpus = [first["wall_over_script"]], [first["cpu_over_script"]]
+    worker = first["worker"]
     runs = [{"workflow_wall_s": first["workflow_wall_s"], "workflow_cpu_s": first["workflow_cpu_s"],
-             "script_wall_s": first["script"]["wall_s"], "script_cpu_s": first["script"]["cpu_s"]}]
+             "script_wall_s": first["script"]["wall_s"], "script_cpu_s": first["script"]["cpu_s"],
+             "workflow_speed_probe_s": worker.get("workflow_speed_probe_s"),
+             "script_speed_probe_s": worker.get("script_speed_probe_s")}]
     for k in range(2, opts.pairs + 1):
         progress(f"pair {k} of {opts.pairs}: cold run and one process")
         run, _ = cold(base / f"pair_{k}", raw, 2, opts)
         script = single_process(base / f"pair_{k}_script", raw, opts)
-        walls.append(run["wall_s"] / script["wall_s"])
-        cpus.append(run["cpu_s"] / script["cpu_s"])
         runs.append({"workflow_wall_s": round(run["wall_s"], 2), "workflow_cpu_s": round(run["cpu_s"], 2),
-                     "script_wall_s": script["wall_s"], "script_cpu_s": script["cpu_s"]})
+                     "script_wall_s": script["wall_s"], "script_cpu_s": script["cpu_s"],
+                     "workflow_speed_probe_s": run["speed_probe_mean_s"],
+                     "script_speed_probe_s": script["speed_probe_mean_s"]})
         shutil.rmtree(base / f"pair_{k}", ignore_errors=True)
         shutil.rmtree(base / f"pair_{k}_script", ignore_errors=True)
-    wall, cpu = statistics.median(walls), statistics.median(cpus)
-    return {"runs": runs, "wall_over_script": [round(x, 3) for x in walls], "cpu_over_script": [round(x, 3) for x in cpus],
-            "median_wall_over_script": round(wall, 3), "median_cpu_over_script": round(cpu, 3),
-            "meets_goal_wall": wall <= GOALS["cold_wall_over_script"],
-            "meets_goal_cpu": cpu <= GOALS["cold_cpu_over_script"]}
+    return pair_ratios(runs)
+
+
+def pair_ratios(runs: list[dict]) -> dict:
+    """The ratios of (workflow, one process) pairs, their medians, and a :func:`verdict` on each goal.
+
+    ``one_process_spread`` (slowest / fastest - 1 of the one process, the same work each time)
+    is the VM's noise on this measurement.
+    """
+    walls = [r["workflow_wall_s"] / r["script_wall_s"] for r in runs]
+    cpus = [r["workflow_cpu_s"] / r["script_cpu_s"] for r in runs]
+    script = [r["script_wall_s"] for r in runs]
+    return {"runs": runs, "wall_over_script": [round(x, 3) for x in walls],
+            "cpu_over_script": [round(x, 3) for x in cpus],
+            "median_wall_over_script": round(statistics.median(walls), 3),
+            "median_cpu_over_script": round(statistics.median(cpus), 3),
+            "meets_goal_wall": statistics.median(walls) <= GOALS["cold_wall_over_script"],
+            "meets_goal_cpu": statistics.median(cpus) <= GOALS["cold_cpu_over_script"],
+            "one_process_spread": round(max(script) / min(script) - 1, 3),
+            "verdict_wall": verdict(walls, GOALS["cold_wall_over_script"]),
+            "verdict_cpu": verdict(cpus, GOALS["cold_cpu_over_script"])}
 
 
 def scripts_at_once(base: Path, raw: Path, versus: dict, opts) -> dict:
@@ -736,7 +765,7 @@ def scripts_at_once(base: Path, raw: Path, versus: dict, opts) -> dict:
     for k in (1, 2):
         copy_workflow(base / f"at_once_{k}", raw, all_cycles=opts.quick)
     with concurrent.futures.ThreadPoolExecutor(2) as pool:
-        runs = list(pool.map(lambda k: single_process(base / f"at_once_{k}", raw, opts, copy=False), (1, 2)))
+        runs = list(pool.map(lambda k: single_process(base / f"at_once_{k}", raw, opts, copy=False, probe=False), (1, 2)))
     for k in (1, 2):
         shutil.rmtree(base / f"at_once_{k}", ignore_errors=True)
     # RUSAGE_CHILDREN is per process, so each run's CPU above includes both children: use their own walls
@@ -806,27 +835,33 @@ def add_subject(raw: Path, source: str, new_id: str) -> None:
 def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = None) -> dict:
     """Add one brace subject and re-run, ``opts.pairs`` times; the median wall time over ``cold_wall_s``.
 
-    ``cold_wall_s`` is the median of the cold runs (the pairs), else the first cold run's.
+    ``cold_wall_s`` is the median of the cold runs (the pairs), else the first cold run's.  Each
+    goal also gets a :func:`verdict` from every timed run.
     """
     raw = work / "raw"
     brace = sorted(p.parent.name for p in raw.glob("*/subject.yaml")
                    if "study: brace" in p.read_text())
     source, new_id = brace[0], "BR99"
     add_subject(raw, source, new_id)
+    before = speed_probe("before incremental")
     run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+    run.update(probed("incremental", before))
     # a study's figures are drawn in its job (analyse_brace); render_brace_figures is the job of older trees
     allowed = {f"process_{new_id}", "analyse_brace", "render_brace_figures", "evaluate_findings", "write_provenance",
                "all"}
     ran = [job["rule"] for job in run["log"]]
     unexpected = [rule for rule in ran if rule not in allowed]
     summary = summarise(run)
-    walls = [run["wall_s"]]
+    walls, probes = [run["wall_s"]], [run["speed_probe_mean_s"]]
     for _ in range(1, opts.pairs):   # again: the subject removed (its study re-run, not timed), then added and timed
         shutil.rmtree(raw / new_id)
         run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
         add_subject(raw, source, new_id)
+        before = speed_probe("before incremental")
         run = run_snakemake(work, "--cores", "2", sample_s=opts.sample_s, timeout_s=opts.timeout_s)
+        run.update(probed("incremental", before))
         walls.append(run["wall_s"])
+        probes.append(run["speed_probe_mean_s"])
     wall = statistics.median(walls)
     # the last timed run's chain of jobs, each needing the one before: the subject's job, its study's job, then
     # the findings beside the provenance; CPU-s of each from its resource record
@@ -852,7 +887,11 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # gap between jobs), its exit after the last job
     line = timeline(work, run, 2)
     floor = line["to_first_job_s"] + chain_cpu_s + line["after_last_job_s"] if line else math.nan
-    return {"added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
+    # judged on every timed run, as on their median: met or not only when they all agree
+    cold_wall = cold_wall_s or cold_run["wall_s"]
+    speed = {"speed_probe_s": probes, "verdict": verdict([w / cold_wall for w in walls], GOALS["incremental_over_cold"]),
+             "verdict_vs_subject": verdict(walls, bound)}
+    return {**speed, "added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
             "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
             "floor_s": round(floor, 2), "floor_over_cold": round(floor / (cold_wall_s or cold_run["wall_s"]), 3),
@@ -950,8 +989,7 @@ def main() -> None:
                 # the floor of one process per job (GAITSTATS_WORKER=off), as measured before the worker
                 doc["versus_script"]["bound_worker_off"] = script_bound(doc["versus_script"], doc["per_job_overhead"],
                                                                         len(script_of))
-                if opts.pairs > 1:
-                    doc["versus_script"]["pairs"] = more_pairs(base, raw, doc["versus_script"], opts, progress)
+                doc["versus_script"]["pairs"] = more_pairs(base, raw, doc["versus_script"], opts, progress)
                 progress("the one process twice at once")
                 doc["versus_script"]["two_at_once"] = scripts_at_once(base, raw, doc["versus_script"], opts)
                 doc["versus_script"]["bound_worker"] = worker_bound(doc["versus_script"], cold_summary["timeline"],
@@ -1007,6 +1045,7 @@ def main() -> None:
             doc["kantz"] = json.loads(proc.stdout)
     finally:
         doc["machine"]["load_average_at_end"] = os.getloadavg()
+        doc["noise"] = noise_summary()
         doc["benchmark_wall_s"] = round(time.perf_counter() - started, 1)
         if not (opts.keep or opts.work):
             shutil.rmtree(base, ignore_errors=True)
