@@ -169,6 +169,15 @@ def test_first_cycles_skip_outliers_and_count_per_trial():
     assert F.evaluate_check(check, {"cycles": _cycles()})["run"] == "first two: 4"
 
 
+def test_nullable_columns_are_numbers_with_their_missing_values_left_out():
+    brace = pd.DataFrame({"subject": ["S1", "S1", "S2"], "brace": ["SA", "SA", "SA"],
+                          "peak_top_N": pd.array([10, pd.NA, 30], dtype="Int64")})
+    check = {"type": "threshold", "min": 0,
+             "value": {"table": "metrics", "study": "brace", "field": "peak_top_N", "per": "subject",
+                       "aggregate": "mean", "where": {"brace": "SA"}}}
+    assert F.evaluate_check(check, {"metrics/brace": brace})["run"] == "brace=SA: S1 10, S2 30"
+
+
 def test_a_missing_curve_field_is_absent_and_a_text_field_is_refused():
     tables = {"curves/reference_angle_sets": _curves({"A": 5.0}).assign(note="x")}
     sel = {"table": "curves", "study": "reference_angle_sets", "signal": "ankle_angle_deg", "reduce": "max"}

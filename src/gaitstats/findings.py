@@ -396,7 +396,7 @@ def _column(table: pd.DataFrame, column: str) -> tuple[bool, np.ndarray]:
     def make():
         values = table[column]
         if pd.api.types.is_numeric_dtype(values):
-            return True, values.to_numpy(dtype=float)
+            return True, values.to_numpy(dtype=float, na_value=np.nan)   # also nullable (Int64, boolean) columns
         return False, values.astype(str).to_numpy(dtype=object)
     return _memoised(("column", id(table), column), table, make)
 
