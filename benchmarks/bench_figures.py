@@ -3,9 +3,9 @@
     .venv/bin/python benchmarks/bench_figures.py --results /path/to/results   # a finished run's results/
     .venv/bin/python benchmarks/bench_figures.py                              # runs the demo first (~1 min)
 
-Each figure is rendered ``--repeats`` times (first pass excluded: imports, font caches)
-exactly as the workflow does (``gaitstats.figures._style.save_figure``), and the best
-time of each part is kept:
+Every figure is rendered once per round, ``--repeats`` rounds (5) after a warm-up round (imports,
+font caches), exactly as the workflow renders it (``gaitstats.figures._style.save_figure``), and
+the best time of each part over the rounds is kept (each round's total in ``total_s_each_round``):
 
 * ``data_s``: reading the input tables and ``figure_data``;
 * ``build_s``: ``build`` (artists only);
@@ -15,12 +15,12 @@ time of each part is kept:
   subsetting: the difference to ``pdf_s`` bounds what font embedding costs;
 * ``artists``: the number of artists drawn, which drives the rest.
 
-Goal (issue #19): median ``total_s`` (data + build + PDF + PNG) ≤ 0.5 s.  The goal is a time, not
-a ratio, so the VM's speed decides it as much as the code does: a speed probe (``speed.py``) is timed
-after each figure's repeats (``speed_probe_s``; ``noise``: all probes, and their spread, slowest /
-fastest - 1), and ``verdict`` is met or not met only when the median is further from the goal than
-that spread, else within the noise.
-Prints one JSON document.
+Goal (issue #19): median ``total_s`` (data + build + PDF + PNG) ≤ 0.5 s.  The goal is a time, not a
+ratio, so the VM's speed decides it as much as the code does (the same figure takes 0.41 s in one
+minute and 0.76 s in the next).  The rounds spread each figure's repeats over the whole run, so its
+best meets the machine at its usual speed; ``median_of_each_figures_median_s`` is the typical round.
+``verdict`` (``speed.py``) is met or not met when both medians agree, else within the noise; a speed
+probe closes each round (``noise``).  Prints one JSON document.
 """
 
 from __future__ import annotations
@@ -57,48 +57,64 @@ def _count_artists(fig) -> int:
     return sum(1 for _ in fig.findobj())
 
 
-def time_figure(spec, out: Path, repeats: int) -> dict:
+def time_figure(spec, out: Path) -> dict:
+    """One rendering of a figure as ``save_figure`` makes it, timed part by part (module docstring)."""
     import matplotlib
     import pandas as pd
 
     from gaitstats.figures import _style, catalog
 
     mod = importlib.import_module(f"gaitstats.figures.{spec.module}")
-    best = {}
-    for _ in range(repeats + 1):
-        parts = {}
-        start = time.perf_counter()
-        data = mod.figure_data({n: pd.read_csv(p) for n, p in catalog.figure_inputs(spec).items()} or None)
-        parts["data_s"] = time.perf_counter() - start
-        start = time.perf_counter()
-        fig = mod.build(data)
-        parts["build_s"] = time.perf_counter() - start
-        start = time.perf_counter()
-        _style.save_figure(fig, out / "f.pdf")
-        parts["pdf_s"] = time.perf_counter() - start
-        start = time.perf_counter()
-        fig.set_layout_engine("none")   # the layout solved for the PDF, as save_figure keeps it
-        _style._save_png(fig, out / "f.png")
-        parts["png_s"] = time.perf_counter() - start
-        fig = mod.build(data)
-        start = time.perf_counter()
-        with _style.figure_style(), matplotlib.rc_context({"pdf.fonttype": 3}):
-            _style._write_pdf(fig, out / "f3.pdf")   # as save_figure writes it, but Type 3 fonts
-        parts["pdf_no_subsetting_s"] = time.perf_counter() - start
-        parts["total_s"] = parts["data_s"] + parts["build_s"] + parts["pdf_s"] + parts["png_s"]
-        if _ == 0:
-            continue  # warm-up
-        best = {k: min(v, best.get(k, v)) for k, v in parts.items()}
-    best = {k: round(v, 4) for k, v in best.items()}
-    best.update(figure=spec.name, artists=_count_artists(fig))
-    best["speed_probe_s"] = round(speed_probe(spec.name), 4)   # right after its repeats
-    return best
+    parts = {}
+    start = time.perf_counter()
+    data = mod.figure_data({n: pd.read_csv(p) for n, p in catalog.figure_inputs(spec).items()} or None)
+    parts["data_s"] = time.perf_counter() - start
+    start = time.perf_counter()
+    fig = mod.build(data)
+    parts["build_s"] = time.perf_counter() - start
+    start = time.perf_counter()
+    _style.save_figure(fig, out / "f.pdf")
+    parts["pdf_s"] = time.perf_counter() - start
+    start = time.perf_counter()
+    fig.set_layout_engine("none")   # the layout solved for the PDF, as save_figure keeps it
+    _style._save_png(fig, out / "f.png")
+    parts["png_s"] = time.perf_counter() - start
+    parts["artists"] = _count_artists(fig)
+    fig = mod.build(data)
+    start = time.perf_counter()
+    with _style.figure_style(), matplotlib.rc_context({"pdf.fonttype": 3}):
+        _style._write_pdf(fig, out / "f3.pdf")   # as save_figure writes it, but Type 3 fonts
+    parts["pdf_no_subsetting_s"] = time.perf_counter() - start
+    parts["total_s"] = parts["data_s"] + parts["build_s"] + parts["pdf_s"] + parts["png_s"]
+    return parts
+
+
+def time_figures(specs, out: Path, repeats: int) -> list[dict]:
+    """Every figure ``repeats`` times, round by round (after one warm-up round), each part's best kept.
+
+    Round by round, not one figure's repeats one after the other: the VM's speed moves by up to
+    45 % from one half-minute to the next, so a figure's repeats spread over the whole benchmark
+    meet the machine at more than one speed.  A speed probe closes each round.
+    """
+    rounds: list[list[dict]] = []
+    for k in range(repeats + 1):
+        rounds.append([time_figure(spec, out) for spec in specs])
+        speed_probe("warm-up round" if k == 0 else f"round {k}")
+    figures = []
+    for i, spec in enumerate(specs):
+        timed = [r[i] for r in rounds[1:]]
+        best = {key: round(min(t[key] for t in timed), 4) for key in timed[0] if key != "artists"}
+        best.update(figure=spec.name, artists=timed[0]["artists"],
+                    total_s_each_round=[round(t["total_s"], 4) for t in timed],
+                    median_total_s=round(statistics.median(t["total_s"] for t in timed), 4))
+        figures.append(best)
+    return figures
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", type=Path, help="results/ of a finished run (default: run the demo first)")
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5, help="timed rounds (after one warm-up round)")
     args = parser.parse_args(argv)
     work = Path(tempfile.mkdtemp(prefix="gaitstats-bench-figures-"))
     try:
@@ -108,19 +124,20 @@ def main(argv=None) -> int:
 
         out = work / "out"
         out.mkdir()
-        figures = [time_figure(spec, out, args.repeats) for spec in catalog.FIGURES]
+        figures = time_figures(catalog.FIGURES, out, args.repeats)
     finally:
         shutil.rmtree(work, ignore_errors=True)
     median = statistics.median(f["total_s"] for f in figures)
-    noise = noise_summary()
+    typical = statistics.median(f["median_total_s"] for f in figures)
     # the bound: the same figures with fonts that need no TrueType subsetting (two draw passes remain)
     bound = statistics.median(f["total_s"] - f["pdf_s"] + f["pdf_no_subsetting_s"] for f in figures)
     print(json.dumps({"goal_median_total_s": GOAL_MEDIAN_S, "median_total_s": round(median, 4),
                       "median_total_without_font_embedding_s": round(bound, 4),
+                      "median_of_each_figures_median_s": round(typical, 4),
                       "meets_goal": median <= GOAL_MEDIAN_S,
-                      # undecided when the VM's speed moved by more than the median's distance to the goal
-                      "verdict": verdict([median], GOAL_MEDIAN_S, spread=noise["spread"]),
-                      "noise": noise, "load_average_1min": round(os.getloadavg()[0], 2),
+                      # the best and the typical round agree, or the VM decided it
+                      "verdict": verdict([median, typical], GOAL_MEDIAN_S),
+                      "noise": noise_summary(), "load_average_1min": round(os.getloadavg()[0], 2),
                       "figures": figures}, indent=1))
     return 0 if median <= GOAL_MEDIAN_S else 1
 

@@ -9,8 +9,7 @@ so a borderline goal can be decided by the hour it was measured in rather than b
   on this VM (two one-process runs of 24.66 s each had probes of 0.149 and 0.126 s; a workflow
   run 11 % slower than the one before had a probe 54 % slower; quick run of 2026-12-24).
 * :func:`verdict` calls a goal met or not met only when every repeat of the measurement (each
-  pair of runs) is on the same side of it, or, for a single time, when the time is further from
-  the goal than the probes' spread; otherwise it is "within the noise".
+  pair of runs) is on the same side of it; otherwise it is "within the noise".
 
 Used by ``bench_pipeline.py`` and ``bench_figures.py`` (run as scripts from this folder).
 """
@@ -58,30 +57,26 @@ def probed(label: str, seconds_before: float) -> dict:
             "speed_probe_mean_s": round((seconds_before + after) / 2, 4)}
 
 
-def verdict(values: list[float], goal: float, *, spread: float = 0.0) -> str:
-    """``met`` / ``not met`` when the measurements agree about an upper-bound ``goal``, else ``within the noise``.
+def verdict(values: list[float], goal: float) -> str:
+    """``met`` / ``not met`` when every repeat of a measurement is on one side of an upper-bound ``goal``.
 
     Parameters
     ----------
     values : list of float
-        The repeats of one measurement (a ratio of each pair of runs; or one time).
+        The repeats of one measurement: the ratio of each pair of runs, each timed incremental
+        run, or a median taken two ways (``bench_figures.py``: best and typical round).
     goal : float
-        The upper bound the values should not exceed.
-    spread : float, optional
-        How far the VM's speed moved meanwhile (``noise_summary()["spread"]``, 0.3 = 30 %): also
-        undecided when the median is within that fraction of the goal.  0: the values alone decide.
+        The upper bound the values should not exceed (a value at it meets it).
 
     Returns
     -------
     str
-        ``"met"``, ``"not met"`` or ``"within the noise"``.
+        ``"met"``, ``"not met"``, or ``"within the noise"`` when the repeats disagree.
     """
     good = [v <= goal for v in values]
-    if any(good) and not all(good):
-        return "within the noise"
-    if abs(statistics.median(values) - goal) <= spread * goal:
-        return "within the noise"
-    return "met" if all(good) else "not met"
+    if all(good):
+        return "met"
+    return "not met" if not any(good) else "within the noise"
 
 
 def noise_summary() -> dict:

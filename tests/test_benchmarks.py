@@ -29,14 +29,6 @@ def test_a_goal_is_decided_only_when_every_pair_agrees(bench):
     assert speed.verdict([0.7], 0.6) == "not met"                  # one pair decides alone
 
 
-def test_one_time_is_undecided_when_nearer_the_goal_than_the_vm_moved(bench):
-    speed, _ = bench
-    assert speed.verdict([0.55], 0.5, spread=0.2) == "within the noise"   # 10 % off the goal, speed moved 20 %
-    assert speed.verdict([0.45], 0.5, spread=0.2) == "within the noise"
-    assert speed.verdict([0.65], 0.5, spread=0.2) == "not met"            # 30 % off
-    assert speed.verdict([0.35], 0.5, spread=0.2) == "met"
-
-
 def test_pair_ratios_judge_every_pair_and_measure_the_one_process_spread(bench):
     _, pipeline = bench
     runs = [{"workflow_wall_s": 20.0, "workflow_cpu_s": 39.0, "script_wall_s": 30.0, "script_cpu_s": 30.0},
