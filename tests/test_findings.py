@@ -169,6 +169,32 @@ def test_first_cycles_skip_outliers_and_count_per_trial():
     assert F.evaluate_check(check, {"cycles": _cycles()})["run"] == "first two: 4"
 
 
+def test_numbers_in_an_object_column_are_read_as_numbers():
+    """Concatenating an empty cycle table makes every column object: its numbers still count."""
+    header = pd.DataFrame(columns=["study", "subject", "trial", "outlier", "peak_velocity"])
+    cycles = pd.concat([header, _cycles()], ignore_index=True)
+    assert cycles["peak_velocity"].dtype == object
+    sel = {"table": "cycles", "study": "continuous_vs_discrete", "field": "peak_velocity", "first_cycles": 2,
+           "aggregate": "sd", "label": "first two"}
+    result = F.evaluate_check({"type": "threshold", "value": sel, "min": 0}, {"cycles": cycles})
+    assert result["run"] == f"first two: {np.std([1.0, 3.0, 10.0, 20.0], ddof=1):.4g}"
+
+
+def test_two_sides_of_one_trial_are_two_curves_and_the_check_is_not_measured_on_both():
+    both = pd.concat([_curves({"A": 5.0}).assign(side="left"), _curves({"A": 4.0}).assign(side="right")])
+    sel = {"table": "curves", "study": "reference_angle_sets", "signal": "ankle_angle_deg", "reduce": "max",
+           "per": "set"}
+    result = F.evaluate_check({"type": "threshold", "max": 9, "value": sel}, {"curves/reference_angle_sets": both})
+    assert result["holds"] is None and "several curves (trials or sides) for set=A" in result["note"]
+    sel["where"] = {"side": "right"}
+    result = F.evaluate_check({"type": "threshold", "max": 9, "value": sel}, {"curves/reference_angle_sets": both})
+    assert result["run"] == "side=right: A 4"
+    # without a side column the two curves share every cycle_pct: not measured, rather than merged
+    result = F.evaluate_check({"type": "threshold", "max": 9, "value": {**sel, "where": {}}},
+                              {"curves/reference_angle_sets": both.drop(columns="side")})
+    assert result["holds"] is None and "several points at one cycle_pct" in result["note"]
+
+
 def test_nullable_columns_are_numbers_with_their_missing_values_left_out():
     brace = pd.DataFrame({"subject": ["S1", "S1", "S2"], "brace": ["SA", "SA", "SA"],
                           "peak_top_N": pd.array([10, pd.NA, 30], dtype="Int64")})
@@ -183,7 +209,7 @@ def test_a_missing_curve_field_is_absent_and_a_text_field_is_refused():
     sel = {"table": "curves", "study": "reference_angle_sets", "signal": "ankle_angle_deg", "reduce": "max"}
     result = F.evaluate_check({"type": "threshold", "max": 9, "value": {**sel, "field": "peak"}}, tables)
     assert result["holds"] is None and result["note"] == "results/curves/reference_angle_sets.csv has no column 'peak'"
-    with pytest.raises(GaitDataError, match="column 'note' holds text"):
+    with pytest.raises(GaitDataError, match="column 'note' holds 'x' where a check needs numbers"):
         F.evaluate_check({"type": "threshold", "max": 9, "value": {**sel, "field": "note"}}, tables)
 
 

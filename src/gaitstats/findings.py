@@ -495,15 +495,35 @@ def _groups(table: pd.DataFrame, positions: np.ndarray, columns: Sequence[str]) 
     return out
 
 
-def _numbers(table: pd.DataFrame, column: str, name: str) -> np.ndarray:
-    """The floats of a numeric column (its values for the check to compute with)."""
+def _numbers(table: pd.DataFrame, column: str, name: str, positions: np.ndarray) -> np.ndarray:
+    """The floats of ``column`` at ``positions``: a numeric column's values, or text that reads as numbers.
+
+    Missing values are NaN.  A column that is not numeric as a whole (e.g. the object column that
+    concatenating an empty cycle table gives) is read row by row, as ``Series.astype(float)`` reads it;
+    a value that is not a number is refused, naming the column.
+    """
     if column not in table.columns:
         raise _Absent(f"{name} has no column {column!r}")
     numeric, values = _column(table, column)
-    if not numeric:
-        raise GaitDataError(f"{name}: column {column!r} holds text where a check needs numbers "
-                            f"(first value {values[0]!r}).")
-    return values
+    if numeric:
+        return values[positions]
+    cut = table[column].iloc[positions]
+    present = cut.notna().to_numpy()
+    out = np.full(len(cut), np.nan)
+    try:
+        out[present] = cut[present].astype(float).to_numpy()
+    except (TypeError, ValueError):
+        bad = next(v for v in cut[present] if not _reads_as_number(v))
+        raise GaitDataError(f"{name}: column {column!r} holds {bad!r} where a check needs numbers.") from None
+    return out
+
+
+def _reads_as_number(value: Any) -> bool:
+    try:
+        float(value)
+    except (TypeError, ValueError):
+        return False
+    return True
 
 
 def _reduce_curve(pct: np.ndarray, values: np.ndarray, how: str, level: float) -> float:
@@ -565,21 +585,29 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
         raise _Absent(f"{name} has no column {per!r}")
     if kind == "curves":
         lo, hi = sel.get("window_pct", [0, 100])
-        pct = _numbers(table, "cycle_pct", name)
-        positions = positions[(pct[positions] >= lo) & (pct[positions] <= hi)]
+        pct = _numbers(table, "cycle_pct", name, positions)
+        inside = (pct >= lo) & (pct <= hi)
+        positions, pct = positions[inside], pct[inside]
         if len(positions) == 0:
             raise _Absent(f"{name}: no points in {lo}-{hi} %")
-        values = _numbers(table, field, name)
+        values = _numbers(table, field, name, positions)
         how, level = sel.get("reduce", "mean"), float(sel.get("level", 0.0))
-        by = [per] if per else []
-        by += [c for c in ("subject", "trial") if c in table.columns and c != per]
+        by = [per] if per else []   # one curve per group: a trial's two sides are two curves
+        by += [c for c in ("subject", "trial", "side") if c in table.columns and c != per]
         reduced = {}
         for group, rows in _groups(table, positions, by):
+            rows = np.searchsorted(positions, rows)   # into pct and values (positions are ascending)
             rows = rows[np.argsort(pct[rows], kind="stable")]
+            # a check reads one curve per group: this run's data holding more (e.g. both sides of a
+            # trial) makes it unmeasurable here, said in its note, not a number of mixed curves
+            if np.any(np.diff(pct[rows]) == 0):
+                raise _Absent(f"{name}: several points at one cycle_pct in the curve of {dict(zip(by, group))}; "
+                              "the check reads one curve per group")
             value = _reduce_curve(pct[rows], values[rows], how, level)
             key = group[0] if per else "all"
             if key in reduced:
-                raise GaitDataError(f"{name}: several trials for {per or 'the selection'}={key}; narrow 'where'.")
+                raise _Absent(f"{name}: several curves (trials or sides) for {per or 'the selection'}={_key(key)}; "
+                              "the check reads one")
             reduced[key] = value
         out = pd.Series(reduced, dtype=float)
     else:
@@ -594,15 +622,16 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
                 [rows[:first] for _, rows in _groups(table, positions, ["subject", "trial"])] or [positions[:0]]))
         if kind == "cycles" and sel.get("aggregate", "one") == "one":
             raise GaitDataError(f"{name}: a cycles selection needs an 'aggregate' (e.g. sd).")
-        values = _numbers(table, field, name)
+        values = _numbers(table, field, name, positions)
         how = sel.get("aggregate", "one")
         if how not in _AGGREGATES:
             raise GaitDataError(f"aggregate must be one of {list(_AGGREGATES)}; found {how!r}.")
         if per:
-            out = pd.Series({group[0]: _aggregate(values[rows], how, f"{name} {per}={group[0]}")
+            out = pd.Series({group[0]: _aggregate(values[np.searchsorted(positions, rows)], how,
+                                                  f"{name} {per}={group[0]}")
                              for group, rows in _groups(table, positions, [per])}, dtype=float)
         else:
-            out = pd.Series({"all": _aggregate(values[positions], how, f"{name} ({_label(sel)})")}, dtype=float)
+            out = pd.Series({"all": _aggregate(values, how, f"{name} ({_label(sel)})")}, dtype=float)
     return out * float(sel.get("scale", 1.0))
 
 
