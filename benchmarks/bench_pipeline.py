@@ -79,7 +79,11 @@ and without a worker.  The sampler costs ~1-3 % of one core.
 Noise: the machine may be shared.  Each run also records the CPU time of its children
 (user + system, from ``resource.getrusage(RUSAGE_CHILDREN)``) and the 1-minute load
 average before and after, so a ratio that is off because of contention can be told from
-one that is off because of the workflow.  Prints one JSON document (and writes it to
+one that is off because of the workflow.  A speed probe (``speed.py``) is timed before and
+after each timed run (``speed_probe_s``; all of them, and their spread, in ``noise``), and each
+goal judged on several runs gets a ``verdict`` (``verdict_wall``, ``verdict_cpu`` from the pairs,
+the incremental's ``verdict`` and ``verdict_vs_subject`` from its timed runs): met or not met only
+when every repeat agrees, else within the noise.  Prints one JSON document (and writes it to
 ``--out``).
 """
 

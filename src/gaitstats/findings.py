@@ -575,7 +575,7 @@ def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
     """One number per group of the selection (group ``per``, or a single group ``all``).
 
     Works on the table's columns as arrays (:func:`_column`, :func:`_groups`): a selection
-    cuts no frame, and groups without ``groupby`` (the 127 checks of the demo 0.42 -> 0.1 s).
+    cuts no frame, and groups without ``groupby`` (the 127 checks of the demo 0.47 -> 0.17 s warm).
     """
     table, name = _table(tables, sel)
     kind, per = sel["table"], sel.get("per")
