@@ -114,7 +114,7 @@ def _parent(pid):
 
 
 def _study_socket(path):
-    return str(Path(path).parent / worker.STUDY_SERVER[0])
+    return str(Path(path).parent / worker.STUDY_SERVER.socket)
 
 
 def test_the_study_server_is_forked_from_the_worker_with_statistics_and_figures_imported(server, tmp_path):
@@ -164,7 +164,7 @@ def test_sigterm_as_the_study_server_is_forked_stops_it_and_leaves_nothing_behin
             "        os.kill(os.getpid(), signal.SIGTERM)\n    return pid\n"
             "os.fork = fork\n"
             f"worker.serve({str(folder / 'worker.sock')!r}, parent_pid=os.getppid(), preload=(), "
-            "study=('study.sock', (), ()))\n")
+            "study=worker.Server('study.sock', (), ()))\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert proc.returncode == 0 and proc.stderr == "", proc.stderr
     (study,) = map(int, proc.stdout.split())
@@ -174,7 +174,7 @@ def test_sigterm_as_the_study_server_is_forked_stops_it_and_leaves_nothing_behin
 
 def test_run_rule_sends_the_study_jobs_to_the_study_server_and_the_others_to_the_worker(tmp_path):
     path = tmp_path / "worker.sock"
-    study = tmp_path / worker.STUDY_SERVER[0]
+    study = tmp_path / worker.STUDY_SERVER.socket
     entry = worker.ENTRYPOINTS
     assert worker._servers(None, entry, "analyse_study") == []
     assert worker._servers(str(path), entry, "analyse_study") == [str(path)]   # no study server (yet): the worker
@@ -286,7 +286,7 @@ def test_sigterm_in_the_middle_of_a_warm_up_step_stops_the_worker_at_once(tmp_pa
 
 def test_the_worker_warms_up_the_figures(server, tmp_path):
     """In its study server: the subject jobs draw no figure."""
-    assert worker.WARM_UP == worker.STUDY_SERVER[2] == ("gaitstats.figures._style:warm_up",)
+    assert worker.WARM_UP == worker.STUDY_SERVER.warm_up == ("gaitstats.figures._style:warm_up",)
     process, path = server
     path = _study_socket(path)
     deadline, fonts = time.monotonic() + 60, []

@@ -58,8 +58,9 @@ import struct
 import sys
 import threading
 import time
+from typing import NamedTuple
 
-__all__ = ["ENTRYPOINTS", "PRELOAD", "SHARED", "SOCKET_ENV", "STUDY_JOBS", "STUDY_SERVER", "SWITCH_ENV", "WARM_UP", "JobFailed", "RuleJob", "enabled",
+__all__ = ["ENTRYPOINTS", "PRELOAD", "SHARED", "SOCKET_ENV", "STUDY_JOBS", "STUDY_SERVER", "SWITCH_ENV", "WARM_UP", "JobFailed", "RuleJob", "Server", "enabled",
            "forward_interrupts", "run_job", "run_rule", "serve", "start",
            "stop", "write_resources"]
 
@@ -88,14 +89,25 @@ PRELOAD = (
 #: The jobs (functions of :data:`ENTRYPOINTS`) that :func:`run_rule` hands to the study server.
 STUDY_JOBS = frozenset({"analyse_study", "render_figures", "evaluate_findings", "write_provenance"})
 
+class Server(NamedTuple):
+    """A server the worker forks beside itself (:func:`serve`'s ``study``)."""
+
+    #: The name of its socket, in the worker's folder.
+    socket: str
+    #: What it imports before it serves (as :data:`PRELOAD`).
+    preload: tuple[str, ...]
+    #: What it prepares while no job is waiting (as :data:`WARM_UP`).
+    warm_up: tuple[str, ...]
+
+
 #: The worker's second server, forked from it once :data:`SHARED` is imported, beside it in
 #: the same folder: the socket's name, what it imports (statistics, figures, findings) and
 #: the warm-up it runs while no job is waiting.  Both prepare at once, on both cores: the
 #: first subject jobs do not wait for matplotlib, and the study jobs that follow them find
 #: the figure warm-up done (benchmarks/README.md).
-STUDY_SERVER = (
-    "study.sock",
-    (
+STUDY_SERVER = Server(
+    socket="study.sock",
+    preload=(
         "statsmodels.stats.anova",
         "matplotlib.pyplot",
         "snakemake.iocontainers",
@@ -105,7 +117,7 @@ STUDY_SERVER = (
         "gaitstats.workflow.provenance",
         "gaitstats.findings",
     ),
-    ("gaitstats.figures._style:warm_up",),
+    warm_up=("gaitstats.figures._style:warm_up",),
 )
 
 #: What a server prepares after its imports, one step at a time and only while no job is
@@ -113,7 +125,7 @@ STUDY_SERVER = (
 #: forks inherit what is done; a job forked before the end does the rest itself if it needs it.
 #: The study server's (:data:`STUDY_SERVER`): reduced fonts, figure modules, a first figure,
 #: ~0.5 s in 6 steps.
-WARM_UP = STUDY_SERVER[2]
+WARM_UP = STUDY_SERVER.warm_up
 
 #: Thread counts of the numerical libraries, as Snakemake sets them for a 1-thread job
 #: (``snakemake.shell``): the worker is started with them, so a job forked from it computes
@@ -441,7 +453,7 @@ def _servers(path: str | None, module: str, name: str) -> list[str]:
     job (:data:`STUDY_JOBS`), then the worker's (a study server that is gone)."""
     if not path:
         return []
-    study = os.path.join(os.path.dirname(path), STUDY_SERVER[0])
+    study = os.path.join(os.path.dirname(path), STUDY_SERVER.socket)
     if module == ENTRYPOINTS and name in STUDY_JOBS and os.path.exists(study):
         return [study, path]
     return [path]
@@ -536,14 +548,14 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
     ``warm_up`` (:data:`WARM_UP`), one at a time.  Stops when SIGTERM arrives or when process
     ``parent_pid`` (the Snakemake that started it) is gone, and removes the socket.
 
-    With ``study`` (:data:`STUDY_SERVER`: a socket name, its preload and warm-up), also binds
+    With ``study`` (a :class:`Server`, :data:`STUDY_SERVER`: a socket name, its preload and warm-up), also binds
     that socket beside ``path``, imports ``shared``, and forks a second server there, which
     serves on its own (it stops when this one is gone); this one stops it, and waits for
     it, when it stops.  ``listener`` is a socket already bound to ``path``.
     """
     study_listener, study_pid = None, None
     if study is not None:   # first: start() waits for ``path``, and a study job must then find both
-        study_path = os.path.join(os.path.dirname(path), study[0])
+        study_path = os.path.join(os.path.dirname(path), study.socket)
         study_listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
         study_listener.bind(study_path)
         study_listener.listen(64)
@@ -648,7 +660,7 @@ def _preload(modules, stopping) -> None:
 def _fork_server(path: str, listener, other, server) -> int:
     """Fork a server on ``listener`` (bound to ``path``) that stops when this process is gone; its pid.
 
-    ``server`` is (socket name, preload, warm-up); ``other`` is this process's own listener,
+    ``server`` is a :class:`Server` (socket name, preload, warm-up); ``other`` is this process's own listener,
     which the new server closes.
     """
     sys.stdout.flush()
@@ -659,7 +671,7 @@ def _fork_server(path: str, listener, other, server) -> int:
         code = 0
         try:
             other.close()
-            serve(path, parent_pid=parent, preload=server[1], warm_up=server[2], listener=listener)
+            serve(path, parent_pid=parent, preload=server.preload, warm_up=server.warm_up, listener=listener)
             _flush()
         except BaseException:   # noqa: BLE001
             code = 1
