@@ -663,3 +663,18 @@ def test_a_worker_that_cannot_start_leaves_no_folder_behind(monkeypatch, tmp_pat
     monkeypatch.setattr(worker.sys, "executable", "/bin/false")   # exits at once, never binds its socket
     assert worker.start(str(tmp_path)) is None
     assert not list(tmp_path.iterdir())
+
+
+def test_every_job_function_is_sent_to_one_server_on_purpose():
+    """A new entry point must be placed: STUDY_JOBS (statsmodels, matplotlib preloaded) or the worker's own
+    (the subject steps, scipy.signal); and every job a rule hands off is an entry point."""
+    import re
+
+    from gaitstats.workflow import entrypoints
+
+    worker_side = {"process_subject", "derive_impedance"}   # what PRELOAD prepares for
+    assert worker.STUDY_JOBS <= set(entrypoints.__all__)
+    assert set(entrypoints.__all__) - worker.STUDY_JOBS == worker_side
+    rules = "\n".join(p.read_text() for p in (Path(__file__).resolve().parents[1] / "workflow" / "rules").glob("*.smk"))
+    handed = set(re.findall(r'hand_off\("(\w+)"', rules))
+    assert handed and handed <= set(entrypoints.__all__)
