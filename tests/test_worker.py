@@ -19,7 +19,7 @@ import pytest
 
 from gaitstats.workflow import worker
 
-from conftest import copy_workflow, result_files, run_snakemake
+from conftest import copy_workflow, result_files, run_snakemake, worker_processes
 
 TESTS = Path(__file__).resolve().parent
 
@@ -621,15 +621,9 @@ def test_the_switch_turns_the_worker_off():
 
 def _workers():
     """Worker processes on this machine but the one this test process started (the fixture's) and its forks."""
-    parents = {}
-    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
-        try:
-            if b"gaitstats.workflow.worker" in cmdline.read_bytes():
-                parents[int(cmdline.parent.name)] = _parent(int(cmdline.parent.name))
-        except (OSError, ValueError, IndexError):
-            pass
-    ours = {pid for pid, ppid in parents.items() if ppid == os.getpid()}
-    return [pid for pid, ppid in parents.items() if pid not in ours and ppid not in ours]
+    found = worker_processes()
+    ours = {p["pid"] for p in found if p["ppid"] == os.getpid()}
+    return [p["pid"] for p in found if p["pid"] not in ours and p["ppid"] not in ours]
 
 
 def test_the_workflow_gives_the_same_products_with_and_without_the_worker(tiny_run, tmp_path):

@@ -26,6 +26,7 @@ from conftest import copy_workflow as _copy_workflow
 from conftest import damage_brace_logs
 from conftest import result_files as _result_files
 from conftest import run_snakemake
+from conftest import worker_processes
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "raw"
@@ -202,16 +203,7 @@ def test_a_config_change_reruns_exactly_the_jobs_that_read_it(tmp_path):
 
 def _worker_processes_in(folder: Path) -> list[int]:
     """Live gaitstats worker processes and forks working in ``folder``."""
-    pids = []
-    for proc_dir in Path("/proc").glob("[0-9]*"):
-        try:
-            if (b"gaitstats.workflow.worker" in (proc_dir / "cmdline").read_bytes()
-                    and Path(os.readlink(proc_dir / "cwd")).is_relative_to(folder)
-                    and (proc_dir / "stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"):
-                pids.append(int(proc_dir.name))
-        except (OSError, ValueError, IndexError):
-            pass
-    return pids
+    return [p["pid"] for p in worker_processes() if p["cwd"].is_relative_to(folder)]
 
 
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
