@@ -229,3 +229,30 @@ def test_the_figure_warm_up_in_a_fresh_process():
                **{worker._ARROW_JEMALLOC: "background_thread:false"})
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, env=env)
     assert proc.returncode == 0, proc.stderr
+
+
+def test_titles_sit_where_matplotlib_would_place_them_in_every_thesis_figure(tiny_run, tmp_path, monkeypatch):
+    """The style fixes axes.titley at 1.0 (no automatic placement, which re-measures each titled axes'
+    y axis): every figure of a run must be byte for byte the one automatic placement gives, so a figure
+    that gets a y offset text, top ticks or an inset above its axes (where a title would move) fails here."""
+    import importlib
+
+    import pandas as pd
+
+    from gaitstats.figures import _style, catalog
+
+    work, _ = tiny_run
+    monkeypatch.chdir(work)   # the catalog names inputs relative to the project folder
+    drawn = [spec for spec in catalog.FIGURES if (work / catalog.figure_files(spec)["pdf"]).exists()]
+    assert len(drawn) >= 8, [spec.name for spec in drawn]
+
+    def pdf(spec, titley):
+        mod = importlib.import_module(f"gaitstats.figures.{spec.module}")
+        data = mod.figure_data({n: pd.read_csv(p) for n, p in catalog.figure_inputs(spec).items()} or None)
+        monkeypatch.setitem(_style._RC, "axes.titley", titley)
+        out = io.BytesIO()
+        _style._save_pdf(mod.build(data), out)
+        return out.getvalue()
+
+    moved = [spec.name for spec in drawn if pdf(spec, 1.0) != pdf(spec, None)]
+    assert moved == []

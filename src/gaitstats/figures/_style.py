@@ -26,6 +26,11 @@ _RC = {
     "pdf.fonttype": 42,
     "svg.fonttype": "none",
     "figure.constrained_layout.use": True,
+    # Titles at the top of their axes, where matplotlib's automatic placement puts them in every
+    # thesis figure (no top ticks, top x labels, y offset texts or insets above an axes: the PDFs
+    # and PNGs are byte-identical, tests/test_figures_style.py); automatic placement measures every
+    # titled axes' y axis again at each layout pass and draw, 0.02-0.14 s a figure.
+    "axes.titley": 1.0,
     # what save_figure's one-draw PDF and PNG (_write_pdf, _write_png) assume of savefig:
     # the figure's own colours, the whole figure; a user's matplotlibrc cannot change them
     "savefig.facecolor": "auto",
