@@ -548,10 +548,11 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
     ``warm_up`` (:data:`WARM_UP`), one at a time.  Stops when SIGTERM arrives or when process
     ``parent_pid`` (the Snakemake that started it) is gone, and removes the socket.
 
-    With ``study`` (a :class:`Server`, :data:`STUDY_SERVER`: a socket name, its preload and warm-up), also binds
-    that socket beside ``path``, imports ``shared``, and forks a second server there, which
-    serves on its own (it stops when this one is gone); this one stops it, and waits for
-    it, when it stops.  ``listener`` is a socket already bound to ``path``.
+    Imports ``shared`` first, then ``preload``.  With ``study`` (a :class:`Server`,
+    :data:`STUDY_SERVER`: a socket name, its preload and warm-up), also binds that socket
+    beside ``path`` and, between the two imports, forks a second server there, which inherits
+    ``shared`` and serves on its own (it stops when this one is gone); this one stops it, and
+    waits for it, when it stops.  ``listener`` is a socket already bound to ``path``.
     """
     study_listener, study_pid = None, None
     if study is not None:   # first: start() waits for ``path``, and a study job must then find both
@@ -577,8 +578,8 @@ def serve(path: str, *, parent_pid: int, preload=PRELOAD, warm_up=(), shared=(),
         signal.signal(signal.SIGTERM, on_term)
         signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGTERM})   # a study server: blocked across its fork
         signal.signal(signal.SIGINT, signal.SIG_IGN)   # Ctrl-C goes to the jobs, which forward it to their forks
+        _preload(shared, stopping)
         if study_listener is not None:
-            _preload(shared, stopping)
             if _started_threads("preloaded modules"):
                 return
             gc.freeze()   # as before a job's fork: the server's collections leave the shared heap alone
