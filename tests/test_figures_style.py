@@ -126,27 +126,61 @@ def _matplotlib_png(fig, path):
         fig.savefig(path, dpi=200, metadata={"Software": None})
 
 
-@pytest.mark.parametrize("extra", ["", "rasterised", "animated", "no layout engine"])
+#: Axes whose ticks depend on more than a plain axis's: where the ticks worked out once per
+#: place of the axes (_style._ticks_once_per_place) could go wrong if the place missed something.
+_TICK_CASES = ["colorbar", "log and minor ticks", "offset text", "twin axes", "inset", "equal aspect",
+               "equal aspect by the limits", "auto nbins"]
+
+
+def _with_extra(fig, extra):
+    """``_labelled_figure`` with one more thing drawn (the cases of the savefig tests)."""
+    ax = fig.axes[1]
+    if extra == "rasterised":   # drawn at savefig.dpi into the PDF: the dpi the page is printed at
+        ax.imshow(np.arange(12.0).reshape(3, 4), rasterized=True)
+    elif extra == "animated":   # drawn only by a canvas that is saving
+        ax.plot([0, 1], [1, 0], animated=True)
+    elif extra == "no layout engine":
+        fig.set_layout_engine("none")
+        fig.set_layout_engine(None)
+        assert fig.get_layout_engine() is None
+    elif extra == "colorbar":   # an axes of its own, placed by its own locator at each draw
+        fig.colorbar(ax.imshow(np.arange(12.0).reshape(3, 4)), ax=ax, label="K [N·m/rad]")
+    elif extra == "log and minor ticks":
+        ax.plot([1, 10, 1000], [0.5, 20, 3e4])
+        ax.set_yscale("log")
+        ax.minorticks_on()
+    elif extra == "offset text":   # a y offset (+1.0002e3) and an exponent on x, above and beside the axes
+        ax.plot([1.5e-5, 3e-5], [1000.2, 1000.21])
+    elif extra == "twin axes":
+        ax.plot([0, 1], [0, 1])
+        ax.twinx().plot([0, 1], [300, -7], color="C1")
+    elif extra == "inset":
+        ax.plot([0, 10], [0, 5])
+        ax.inset_axes([0.55, 0.55, 0.4, 0.4]).plot([0, 1], [1, 0])
+    elif extra == "equal aspect":   # the active position shrinks at each draw (apply_aspect)
+        ax.plot([0, 4], [0, 1])
+        ax.set_aspect("equal")
+    elif extra == "equal aspect by the limits":   # the axes keep their box, their view limits change at each draw
+        ax.plot([0, 4], [0, 1])
+        ax.set_aspect("equal", adjustable="datalim")
+    elif extra == "auto nbins":   # how many ticks depends on the axes' size, which the layout changes
+        ax.set_ylabel("A label long enough to narrow the axes when constrained layout makes room " * 2)
+        ax.plot([0, 0.37], [0, 1.23])
+    return fig
+
+
+@pytest.mark.parametrize("extra", ["", "rasterised", "animated", "no layout engine", *_TICK_CASES])
 def test_pdf_is_the_one_savefig_writes(tmp_path, extra):
     """The layout solved on its own and one draw give savefig's bytes (savefig draws twice)."""
     def figure():
-        fig = _labelled_figure()
-        if extra == "rasterised":   # drawn at savefig.dpi into the PDF: the dpi the page is printed at
-            fig.axes[1].imshow(np.arange(12.0).reshape(3, 4), rasterized=True)
-        elif extra == "animated":   # drawn only by a canvas that is saving
-            fig.axes[1].plot([0, 1], [1, 0], animated=True)
-        elif extra == "no layout engine":
-            fig.set_layout_engine("none")
-            fig.set_layout_engine(None)
-            assert fig.get_layout_engine() is None
-        return fig
+        return _with_extra(_labelled_figure(), extra)
 
     ours = _pdf_bytes(tmp_path, figure(), "ours")
     reference = figure()   # built as that one: its labels take the style's sizes from new_figure only
     with figure_style(), _fonts.pdf_font_subsets():
         reference.savefig(tmp_path / "savefig.pdf", metadata=PDF_METADATA)
     assert ours == (tmp_path / "savefig.pdf").read_bytes()
-    assert (b"/Subtype /Image" in ours) == (extra == "rasterised")
+    assert (b"/Subtype /Image" in ours) == (extra in ("rasterised", "colorbar"))   # the colorbar is of an image
 
 
 @pytest.mark.parametrize("layout", ["constrained", None])
@@ -170,8 +204,9 @@ def _pixels(path):
         return image.mode, image.info.get("dpi"), np.asarray(image.convert("RGBA"))
 
 
-def test_png_has_matplotlibs_pixels_as_rgb(tmp_path):
-    fig = _labelled_figure()
+@pytest.mark.parametrize("extra", ["", *_TICK_CASES])
+def test_png_has_matplotlibs_pixels_as_rgb(tmp_path, extra):
+    fig = _with_extra(_labelled_figure(), extra)
     save_figure(fig, tmp_path / "f.pdf", tmp_path / "f.png")
     _matplotlib_png(fig, tmp_path / "matplotlib.png")
     mode, dpi, ours = _pixels(tmp_path / "f.png")
@@ -180,6 +215,52 @@ def test_png_has_matplotlibs_pixels_as_rgb(tmp_path):
     assert ours.shape == reference.shape == (460, 800, 4)   # 4 x 2.3 in at 200 dpi (2.3 * 200 = 459.99...)
     assert fig.dpi == 100 and type(fig.canvas).__name__ == "FigureCanvasBase"   # the figure is left as it was
     np.testing.assert_array_equal(ours, reference)
+
+
+def _count_tick_workings(monkeypatch):
+    """Count the calls of matplotlib's own Axis._update_ticks (the class's method)."""
+    from matplotlib.axis import Axis
+
+    calls = []
+    original = Axis._update_ticks
+
+    def counted(self):
+        calls.append(self)
+        return original(self)
+
+    monkeypatch.setattr(Axis, "_update_ticks", counted)
+    return calls
+
+
+def test_ticks_are_worked_out_once_per_place_of_the_axes(tmp_path, monkeypatch):
+    """Two layout passes, then the print at savefig.dpi: three workings-out per axis for the PDF, one for
+    the PNG (the place, in pixels, is the print's), where matplotlib alone needs 14; none is left behind."""
+    from matplotlib.axis import Axis
+
+    calls = _count_tick_workings(monkeypatch)
+    fig = _labelled_figure()
+    axes = fig.findobj(Axis)
+    assert len(axes) == 4
+    save_figure(fig, tmp_path / "f.pdf")
+    pdf_calls = len(calls)
+    from gaitstats.figures import _style
+
+    fig.set_layout_engine("none")   # the layout the PDF solved, as save_figure keeps it for its PNG
+    _style._save_png(fig, tmp_path / "f.png")
+    assert (pdf_calls, len(calls) - pdf_calls) == (3 * len(axes), len(axes))
+    assert all("_update_ticks" not in vars(axis) for axis in axes)   # the axes work their ticks out as before
+    calls.clear()
+    fig.draw_without_rendering()   # outside a save: every measurement works them out again, as in matplotlib
+    assert len(calls) > 2 * len(axes)
+
+
+def test_the_ticks_memo_is_removed_after_a_failed_save(tmp_path):
+    from matplotlib.axis import Axis
+
+    fig = _labelled_figure()
+    with pytest.raises(OSError):
+        save_figure(fig, tmp_path / "missing-folder" / "f.pdf")
+    assert all("_update_ticks" not in vars(axis) for axis in fig.findobj(Axis))
 
 
 def test_png_of_a_transparent_figure_keeps_its_alpha(tmp_path):
@@ -256,3 +337,32 @@ def test_titles_sit_where_matplotlib_would_place_them_in_every_thesis_figure(tin
 
     moved = [spec.name for spec in drawn if pdf(spec, 1.0) != pdf(spec, None)]
     assert moved == []
+
+
+def test_every_thesis_figure_is_the_same_with_its_ticks_worked_out_once_per_place(tiny_run, tmp_path, monkeypatch):
+    """_style._ticks_once_per_place hands an axis back the ticks it worked out for the same place of
+    its axes: every figure of a run, PDF and PNG, must be byte for byte the one matplotlib's own
+    repeated workings-out give."""
+    import importlib
+
+    import pandas as pd
+
+    from gaitstats.figures import _style, catalog
+
+    work, _ = tiny_run
+    monkeypatch.chdir(work)
+    drawn = [spec for spec in catalog.FIGURES if (work / catalog.figure_files(spec)["pdf"]).exists()]
+    assert len(drawn) >= 8, [spec.name for spec in drawn]
+
+    def files(spec):
+        mod = importlib.import_module(f"gaitstats.figures.{spec.module}")
+        data = mod.figure_data({n: pd.read_csv(p) for n, p in catalog.figure_inputs(spec).items()} or None)
+        fig, pdf, png = mod.build(data), io.BytesIO(), io.BytesIO()
+        _style._save_pdf(fig, pdf)   # as save_figure: the PNG keeps the layout solved for the PDF
+        _style._save_png(fig, png)
+        return pdf.getvalue(), png.getvalue()
+
+    memo = {spec.name: files(spec) for spec in drawn}
+    monkeypatch.setattr(_style, "_ticks_once_per_place", lambda fig: contextlib.nullcontext())
+    differ = [spec.name for spec in drawn if files(spec) != memo[spec.name]]
+    assert differ == []

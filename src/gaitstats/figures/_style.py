@@ -143,17 +143,65 @@ def _write_pdf(fig, path) -> None:
     pdf = FigureCanvasPdf(fig)   # the figure's canvas for now, as savefig's own PDF canvas is
     pdf._is_saving = True        # as savefig's (the flag is matplotlib's own, set by print_figure)
     try:
-        engine = fig.get_layout_engine()
-        if engine is not None:
-            fig.dpi = 72
-            engine.execute(fig)   # with fig._get_renderer(): this canvas's PDF renderer
-            fig.set_layout_engine("none")
-        dpi = matplotlib.rcParams["savefig.dpi"]
-        fig.dpi = screen_dpi if dpi == "figure" else dpi
-        pdf.print_pdf(path, metadata=PDF_METADATA)
+        with _ticks_once_per_place(fig):
+            engine = fig.get_layout_engine()
+            if engine is not None:
+                fig.dpi = 72
+                engine.execute(fig)   # with fig._get_renderer(): this canvas's PDF renderer
+                fig.set_layout_engine("none")
+            dpi = matplotlib.rcParams["savefig.dpi"]
+            fig.dpi = screen_dpi if dpi == "figure" else dpi
+            pdf.print_pdf(path, metadata=PDF_METADATA)
     finally:
         fig.dpi = screen_dpi
         fig.set_canvas(canvas)
+
+
+@contextlib.contextmanager
+def _ticks_once_per_place(fig):
+    """Inside the block, each axis of ``fig`` works out its ticks once per place of its axes.
+
+    Matplotlib works out an axis's ticks (locator, formatter, the labels' text; its private
+    ``Axis._update_ticks``) whenever it measures or draws the axis, its label, its
+    spines or a sibling's label: 14 times per axis in one PDF and PNG, though the result
+    can only change when the axes moves or its view limits change (the layout engine's
+    two passes move it; the print does not).  Here each axis keeps the ticks of each
+    (axes box in display units, view interval) it met and hands them back when that comes
+    again: 4 workings-out instead of 14, the same ticks, so the same bytes
+    (``tests/test_figures_style.py``: savefig's PDF and pixels, colorbars, log and minor
+    ticks, offset texts, twin and inset axes, fixed aspects; every thesis figure with and
+    without).  The axes box is in pixels, so a change of dpi counts as a move; the view
+    interval is in the key too, though no figure was found whose limits change while its box
+    stays.  The thesis figures save 5-15 % faster (``benchmarks/README.md``).  On leaving, the
+    axes work their ticks out as before.
+    """
+    from matplotlib.axis import Axis
+
+    axes = fig.findobj(Axis)
+    for axis in axes:
+        axis._update_ticks = _TicksByPlace(axis)
+    try:
+        yield
+    finally:
+        for axis in axes:
+            axis.__dict__.pop("_update_ticks", None)
+
+
+class _TicksByPlace:
+    """An axis's ticks per (axes box, view interval): :func:`_ticks_once_per_place`."""
+
+    def __init__(self, axis):
+        self._axis = axis
+        self._work_out = type(axis)._update_ticks.__get__(axis)   # the class's method, not an instance's
+        self._ticks = {}
+
+    def __call__(self):
+        axis = self._axis
+        place = (axis.axes.bbox.bounds, tuple(axis.get_view_interval()))
+        ticks = self._ticks.get(place)
+        if ticks is None:
+            ticks = self._ticks[place] = self._work_out()
+        return ticks
 
 
 def _write_png(fig, path, *, dpi: float) -> None:
@@ -182,7 +230,8 @@ def _write_png(fig, path, *, dpi: float) -> None:
     agg._is_saving = True        # as savefig's: animated artists are drawn
     fig.dpi = dpi
     try:
-        agg.draw()
+        with _ticks_once_per_place(fig):
+            agg.draw()
         rgba = np.asarray(agg.buffer_rgba())
         opaque = bool((rgba[..., 3] == 255).all())
         # uint8 (h, w, 3) is RGB to Pillow, (h, w, 4) RGBA
