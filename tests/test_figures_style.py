@@ -254,6 +254,18 @@ def test_ticks_are_worked_out_once_per_place_of_the_axes(tmp_path, monkeypatch):
     assert len(calls) > 2 * len(axes)
 
 
+@pytest.mark.parametrize("extra", ["", *_TICK_CASES])
+def test_every_axis_of_a_figure_gets_its_ticks_worked_out_once_per_place(extra):
+    """_style._axes_of finds what fig.findobj finds (colorbars, twins, insets), without making ticks."""
+    from matplotlib.axis import Axis
+
+    from gaitstats.figures._style import _axes_of
+
+    fig = _with_extra(_labelled_figure(), extra)
+    found = _axes_of(fig.axes)
+    assert len(found) == len(set(found)) and set(found) == set(fig.findobj(Axis))
+
+
 def test_the_ticks_memo_is_removed_after_a_failed_save(tmp_path):
     from matplotlib.axis import Axis
 

@@ -175,9 +175,7 @@ def _ticks_once_per_place(fig):
     stays.  The thesis figures save 5-15 % faster (``benchmarks/README.md``).  On leaving, the
     axes work their ticks out as before.
     """
-    from matplotlib.axis import Axis
-
-    axes = fig.findobj(Axis)
+    axes = _axes_of(fig.axes)   # not fig.findobj: listing an axis's children makes its ticks
     for axis in axes:
         axis._update_ticks = _TicksByPlace(axis)
     try:
@@ -185,6 +183,15 @@ def _ticks_once_per_place(fig):
     finally:
         for axis in axes:
             axis.__dict__.pop("_update_ticks", None)
+
+
+def _axes_of(axes) -> list:
+    """The axis objects (x, y and z) of ``axes`` and of their inset (child) axes, at any depth."""
+    found = []
+    for ax in axes:
+        found += [axis for name in ("xaxis", "yaxis", "zaxis") if (axis := getattr(ax, name, None)) is not None]
+        found += _axes_of(ax.child_axes)
+    return found
 
 
 class _TicksByPlace:
