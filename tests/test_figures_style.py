@@ -217,41 +217,43 @@ def test_png_has_matplotlibs_pixels_as_rgb(tmp_path, extra):
     np.testing.assert_array_equal(ours, reference)
 
 
-def _count_tick_workings(monkeypatch):
-    """Count the calls of matplotlib's own Axis._update_ticks (the class's method)."""
+def _count_calls(monkeypatch, name):
+    """Count the calls of matplotlib's own Axis method ``name`` (the class's)."""
     from matplotlib.axis import Axis
 
     calls = []
-    original = Axis._update_ticks
+    original = getattr(Axis, name)
 
-    def counted(self):
+    def counted(self, *args):
         calls.append(self)
-        return original(self)
+        return original(self, *args)
 
-    monkeypatch.setattr(Axis, "_update_ticks", counted)
+    monkeypatch.setattr(Axis, name, counted)
     return calls
 
 
-def test_ticks_are_worked_out_once_per_place_of_the_axes(tmp_path, monkeypatch):
+@pytest.mark.parametrize("name", ["_update_ticks", "_get_ticklabel_bboxes"])
+def test_ticks_are_worked_out_once_per_place_of_the_axes(tmp_path, monkeypatch, name):
     """Two layout passes, then the print at savefig.dpi: three workings-out per axis for the PDF, one for
-    the PNG (the place, in pixels, is the print's), where matplotlib alone needs 14; none is left behind."""
+    the PNG (the place, in pixels, is the print's), where matplotlib alone needs 14 (and 8 measurements of
+    the labels); none is left behind."""
     from matplotlib.axis import Axis
 
-    calls = _count_tick_workings(monkeypatch)
+    from gaitstats.figures import _style
+
+    calls = _count_calls(monkeypatch, name)
     fig = _labelled_figure()
     axes = fig.findobj(Axis)
     assert len(axes) == 4
     save_figure(fig, tmp_path / "f.pdf")
     pdf_calls = len(calls)
-    from gaitstats.figures import _style
-
     fig.set_layout_engine("none")   # the layout the PDF solved, as save_figure keeps it for its PNG
     _style._save_png(fig, tmp_path / "f.png")
     assert (pdf_calls, len(calls) - pdf_calls) == (3 * len(axes), len(axes))
-    assert all("_update_ticks" not in vars(axis) for axis in axes)   # the axes work their ticks out as before
+    assert all(not set(_style._ONCE_PER_PLACE) & set(vars(axis)) for axis in axes)   # as before the save
     calls.clear()
     fig.draw_without_rendering()   # outside a save: every measurement works them out again, as in matplotlib
-    assert len(calls) > 2 * len(axes)
+    assert len(calls) > len(axes)
 
 
 @pytest.mark.parametrize("extra", ["", *_TICK_CASES])
@@ -272,7 +274,9 @@ def test_the_ticks_memo_is_removed_after_a_failed_save(tmp_path):
     fig = _labelled_figure()
     with pytest.raises(OSError):
         save_figure(fig, tmp_path / "missing-folder" / "f.pdf")
-    assert all("_update_ticks" not in vars(axis) for axis in fig.findobj(Axis))
+    from gaitstats.figures import _style
+
+    assert all(not set(_style._ONCE_PER_PLACE) & set(vars(axis)) for axis in fig.findobj(Axis))
 
 
 def test_png_of_a_transparent_figure_keeps_its_alpha(tmp_path):

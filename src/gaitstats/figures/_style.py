@@ -157,32 +157,43 @@ def _write_pdf(fig, path) -> None:
         fig.set_canvas(canvas)
 
 
+#: What matplotlib works out again at every measurement of an axis, though within a save it
+#: can only change when the axes moves (:func:`_ticks_once_per_place`): the private ``Axis``
+#: method, and the key its arguments add to the place (the tick objects and the renderer).
+_ONCE_PER_PLACE = {
+    "_update_ticks": lambda: (),                                                  # the ticks to draw
+    "_get_ticklabel_bboxes": lambda ticks, renderer: (tuple(map(id, ticks)), renderer),   # their labels' boxes
+}
+
+
 @contextlib.contextmanager
 def _ticks_once_per_place(fig):
     """Inside the block, each axis of ``fig`` works out its ticks once per place of its axes.
 
-    Matplotlib works out an axis's ticks (locator, formatter, the labels' text; its private
-    ``Axis._update_ticks``) whenever it measures or draws the axis, its label, its
-    spines or a sibling's label: 14 times per axis in one PDF and PNG, though the result
-    can only change when the axes moves or its view limits change (the layout engine's
-    two passes move it; the print does not).  Here each axis keeps the ticks of each
-    (axes box in display units, view interval) it met and hands them back when that comes
-    again: 4 workings-out instead of 14, the same ticks, so the same bytes
-    (``tests/test_figures_style.py``: savefig's PDF and pixels, colorbars, log and minor
-    ticks, offset texts, twin and inset axes, fixed aspects; every thesis figure with and
-    without).  The axes box is in pixels, so a change of dpi counts as a move; the view
-    interval is in the key too, though no figure was found whose limits change while its box
-    stays.  The thesis figures save 5-15 % faster (``benchmarks/README.md``).  On leaving, the
-    axes work their ticks out as before.
+    Matplotlib works out an axis's ticks (locator, formatter, the labels' text: its private
+    ``Axis._update_ticks``) and measures their labels (``Axis._get_ticklabel_bboxes``)
+    whenever it measures or draws the axis, its label, its spines or a sibling's label:
+    14 and 8 times per axis in one PDF and PNG, though the results can only change when the
+    axes moves or its view limits change (the layout engine's two passes move it; the print
+    does not).  Here each axis keeps what it worked out for each place, (axes box in display
+    units, view interval), and hands it back when that place comes again: 4 workings-out
+    instead of 14, the same ticks and boxes, so the same bytes (``tests/test_figures_style.py``:
+    savefig's PDF and pixels with colorbars, log and minor ticks, offset texts, twin and
+    inset axes, fixed aspects; every thesis figure with and without).  The axes box is in
+    pixels, so a change of dpi counts as a move; the view interval is in the key too, though
+    no figure was found whose limits change while its box stays.  A save is 2-20 % faster
+    (``benchmarks/README.md``).  On leaving, the axes work everything out as before.
     """
     axes = _axes_of(fig.axes)   # not fig.findobj: listing an axis's children makes its ticks
     for axis in axes:
-        axis._update_ticks = _TicksByPlace(axis)
+        for name, key in _ONCE_PER_PLACE.items():
+            setattr(axis, name, _OncePerPlace(axis, name, key))
     try:
         yield
     finally:
         for axis in axes:
-            axis.__dict__.pop("_update_ticks", None)
+            for name in _ONCE_PER_PLACE:
+                axis.__dict__.pop(name, None)
 
 
 def _axes_of(axes) -> list:
@@ -194,21 +205,21 @@ def _axes_of(axes) -> list:
     return found
 
 
-class _TicksByPlace:
-    """An axis's ticks per (axes box, view interval): :func:`_ticks_once_per_place`."""
+class _OncePerPlace:
+    """One axis's method, its results kept per place of the axes and arguments (:func:`_ticks_once_per_place`)."""
 
-    def __init__(self, axis):
+    def __init__(self, axis, name: str, key):
         self._axis = axis
-        self._work_out = type(axis)._update_ticks.__get__(axis)   # the class's method, not an instance's
-        self._ticks = {}
+        self._method = getattr(type(axis), name).__get__(axis)   # the class's method, not an instance's
+        self._key = key
+        self._done = {}
 
-    def __call__(self):
+    def __call__(self, *args):
         axis = self._axis
-        place = (axis.axes.bbox.bounds, tuple(axis.get_view_interval()))
-        ticks = self._ticks.get(place)
-        if ticks is None:
-            ticks = self._ticks[place] = self._work_out()
-        return ticks
+        place = (axis.axes.bbox.bounds, tuple(axis.get_view_interval()), self._key(*args))
+        if place not in self._done:
+            self._done[place] = self._method(*args)
+        return self._done[place]
 
 
 def _write_png(fig, path, *, dpi: float) -> None:
