@@ -129,7 +129,7 @@ def _matplotlib_png(fig, path):
 #: Axes whose ticks depend on more than a plain axis's: where the ticks worked out once per
 #: place of the axes (_style._ticks_once_per_place) could go wrong if the place missed something.
 _TICK_CASES = ["colorbar", "log and minor ticks", "offset text", "twin axes", "inset", "equal aspect",
-               "equal aspect by the limits", "auto nbins"]
+               "equal aspect by the limits", "auto nbins", "shared inset", "polar"]
 
 
 def _with_extra(fig, extra):
@@ -166,6 +166,12 @@ def _with_extra(fig, extra):
     elif extra == "auto nbins":   # how many ticks depends on the axes' size, which the layout changes
         ax.set_ylabel("A label long enough to narrow the axes when constrained layout makes room " * 2)
         ax.plot([0, 0.37], [0, 1.23])
+    elif extra == "shared inset":   # a shared locator gives as many ticks as its owner's axes has room for
+        ax.set_xlabel("\n".join(["A label of several lines"] * 8))
+        ax.plot([0, 10], [0, 5])
+        fig.axes[0].inset_axes([0.05, 0.1, 0.2, 0.6], transform=fig.transFigure, sharey=ax)
+    elif extra == "polar":   # its locators wrap the axis without an axes of their own
+        fig.add_axes([0.6, 0.55, 0.35, 0.4], projection="polar").plot([0, 3], [1, 2])
     return fig
 
 
@@ -195,6 +201,26 @@ def test_save_figure_leaves_the_figure_as_it_was(tmp_path, layout):
     if layout is None:   # saved again, the same file (a constrained layout starts from its last solution,
         save_figure(fig, tmp_path / "two.pdf")   # in savefig too, so there a second save may differ)
         assert (tmp_path / "one.pdf").read_bytes() == (tmp_path / "two.pdf").read_bytes()
+
+
+def test_a_figure_saved_twice_is_the_one_savefig_writes_the_second_time(tmp_path):
+    """A constrained layout starts from its last solution: saved again, its axes go back to a place they
+    had in the first save (A, B, A) with ticks changed in between, so they are worked out again there."""
+    def figure():
+        fig, axes = new_figure(1, 1, width_in=1.0, height_in=2.0)
+        axes[0, 0].plot([0, 3.1], [0, 1.55])
+        axes[0, 0].tick_params(axis="x", labelrotation=90)
+        return fig
+
+    ours = figure()
+    save_figure(ours, tmp_path / "ours-1.pdf")
+    save_figure(ours, tmp_path / "ours-2.pdf")
+    reference = figure()
+    with figure_style(), _fonts.pdf_font_subsets():
+        for name in ("savefig-1.pdf", "savefig-2.pdf"):
+            reference.savefig(tmp_path / name, metadata=PDF_METADATA)
+    for name in ("1.pdf", "2.pdf"):
+        assert (tmp_path / f"ours-{name}").read_bytes() == (tmp_path / f"savefig-{name}").read_bytes()
 
 
 def _pixels(path):

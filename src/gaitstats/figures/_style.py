@@ -158,7 +158,7 @@ def _write_pdf(fig, path) -> None:
 
 
 #: What matplotlib works out again at every measurement of an axis, though within a save it
-#: can only change when the axes moves (:func:`_ticks_once_per_place`): the private ``Axis``
+#: only changes when the axes moves (:func:`_ticks_once_per_place`): the private ``Axis``
 #: method, and the key its arguments add to the place (the tick objects and the renderer).
 _ONCE_PER_PLACE = {
     "_update_ticks": lambda: (),                                                  # the ticks to draw
@@ -168,21 +168,27 @@ _ONCE_PER_PLACE = {
 
 @contextlib.contextmanager
 def _ticks_once_per_place(fig):
-    """Inside the block, each axis of ``fig`` works out its ticks once per place of its axes.
+    """Inside the block, each axis of ``fig`` works out its ticks once per place it is drawn at.
 
     Matplotlib works out an axis's ticks (locator, formatter, the labels' text: its private
     ``Axis._update_ticks``) and measures their labels (``Axis._get_ticklabel_bboxes``)
     whenever it measures or draws the axis, its label, its spines or a sibling's label:
-    14 and 8 times per axis in one PDF and PNG, though the results can only change when the
-    axes moves or its view limits change (the layout engine's two passes move it; the print
-    does not).  Here each axis keeps what it worked out for each place, (axes box in display
-    units, view interval), and hands it back when that place comes again: 4 workings-out
-    instead of 14, the same ticks and boxes, so the same bytes (``tests/test_figures_style.py``:
-    savefig's PDF and pixels with colorbars, log and minor ticks, offset texts, twin and
-    inset axes, fixed aspects; every thesis figure with and without).  The axes box is in
-    pixels, so a change of dpi counts as a move; the view interval is in the key too, though
-    no figure was found whose limits change while its box stays.  A save is 2-20 % faster
-    (``benchmarks/README.md``).  On leaving, the axes work everything out as before.
+    14 and 8 times per axis in one PDF and PNG, though the results only change when the
+    place changes.  The place is what the two read beyond the axis's own settings: its axes'
+    box in display units and view limits (both axes: a spine can sit at a data position),
+    and the box of the axes whose size sets how many ticks the locators give (a shared
+    locator sizes its ticks by one of the axes that share it).  The layout engine's two
+    passes move the axes, the print at 72 dpi and the PNG at 200 move them again; the
+    measurements in between do not.  Here an axis that is asked again at the place it last
+    worked things out at gets that result back (its tick objects still hold it: only this
+    method sets them); at any other place, also one it met before, matplotlib works it out
+    anew.  4 workings-out instead of 14, the same ticks and boxes, the same bytes
+    (``tests/test_figures_style.py``: savefig's PDF and pixels with colorbars, log and minor
+    ticks, offset texts, twin, inset and shared axes, fixed aspects, a figure saved twice
+    whose layout alternates; every thesis figure with and without).  A save is 2-20 %
+    faster (``benchmarks/README.md``).  Not covered: a formatter or locator that reads
+    state outside the figure or counts its own calls.  On leaving, the axes work
+    everything out as before.
     """
     axes = _axes_of(fig.axes)   # not fig.findobj: listing an axis's children makes its ticks
     for axis in axes:
@@ -205,21 +211,29 @@ def _axes_of(axes) -> list:
     return found
 
 
+def _place(axis) -> tuple:
+    """Where ``axis`` is: what its ticks and their labels' boxes depend on (:func:`_ticks_once_per_place`)."""
+    # the axes of each locator's axis (a polar locator's wrapper has none: it sizes by this axes)
+    sizers = [getattr(getattr(locator, "axis", None), "axes", None)
+              for locator in (axis.get_major_locator(), axis.get_minor_locator())]
+    return (axis.axes.bbox.bounds, axis.axes.viewLim.bounds,
+            *(sizer.bbox.bounds if sizer is not None else None for sizer in sizers))
+
+
 class _OncePerPlace:
-    """One axis's method, its results kept per place of the axes and arguments (:func:`_ticks_once_per_place`)."""
+    """One axis's method, its last result kept with its place and arguments (:func:`_ticks_once_per_place`)."""
 
     def __init__(self, axis, name: str, key):
         self._axis = axis
         self._method = getattr(type(axis), name).__get__(axis)   # the class's method, not an instance's
         self._key = key
-        self._done = {}
+        self._last = None    # (place and arguments, result)
 
     def __call__(self, *args):
-        axis = self._axis
-        place = (axis.axes.bbox.bounds, tuple(axis.get_view_interval()), self._key(*args))
-        if place not in self._done:
-            self._done[place] = self._method(*args)
-        return self._done[place]
+        where = (_place(self._axis), self._key(*args))
+        if self._last is None or self._last[0] != where:
+            self._last = (where, self._method(*args))
+        return self._last[1]
 
 
 def _write_png(fig, path, *, dpi: float) -> None:
