@@ -27,7 +27,7 @@ def speed_probe(label: str, repeats: int = 3) -> float:
     """The VM's speed now: seconds of a fixed piece of CPU work on one core, the median of ``repeats``.
 
     The work is of the kinds the workflow does, each on one core: a Python loop, a sort and an FFT
-    in numpy, ~0.15 s a repeat on this machine when it is fast.  Taken right before and after each
+    in numpy, 0.05-0.18 s a repeat on the VMs seen so far.  Taken right before and after each
     timed run, it shows how fast the machine was during that run, and so how far two runs that a
     ratio compares ran on a machine of the same speed (``noise`` in the JSON).  Recorded in
     :data:`PROBES`.
@@ -87,7 +87,7 @@ def noise_summary() -> dict:
     return {"probes": [{"next_to": label, "s": s} for label, s in PROBES],
             "fastest_s": min(seconds), "slowest_s": max(seconds),
             "spread": round(max(seconds) / min(seconds) - 1, 3),
-            "note": "speed_probe: a fixed piece of one-core work (~0.5 s) right before and after each timed run; "
+            "note": "speed_probe: a fixed piece of one-core work (0.05-0.18 s seen) right before and after each timed run; "
                     "spread = slowest / fastest - 1 over the benchmark. The runs are not corrected by it (a probe "
                     "does not predict a whole run's time on this VM); a goal is met or not only when its repeats "
                     "agree (verdict)"}
