@@ -5,6 +5,7 @@ import io
 import re
 import zlib
 
+import matplotlib.ticker
 import numpy as np
 import pytest
 
@@ -126,10 +127,11 @@ def _matplotlib_png(fig, path):
         fig.savefig(path, dpi=200, metadata={"Software": None})
 
 
-#: Axes whose ticks depend on more than a plain axis's: where the ticks worked out once per
-#: place of the axes (_style._ticks_once_per_place) could go wrong if the place missed something.
+#: Axes whose ticks depend on more than a plain axis's: where a save that draws once (save_figure)
+#: could part from savefig's two draws, and where a memo of the ticks went wrong (benchmarks/README.md).
 _TICK_CASES = ["colorbar", "log and minor ticks", "offset text", "twin axes", "inset", "equal aspect",
-               "equal aspect by the limits", "auto nbins", "shared inset", "polar"]
+               "equal aspect by the limits", "auto nbins", "shared inset", "polar",
+               "shared formatter, aligned labels", "3d, ticks on both edges"]
 
 
 def _with_extra(fig, extra):
@@ -172,6 +174,17 @@ def _with_extra(fig, extra):
         fig.axes[0].inset_axes([0.05, 0.1, 0.2, 0.6], transform=fig.transFigure, sharey=ax)
     elif extra == "polar":   # its locators wrap the axis without an axes of their own
         fig.add_axes([0.6, 0.55, 0.35, 0.4], projection="polar").plot([0, 3], [1, 2])
+    elif extra == "shared formatter, aligned labels":   # one formatter's offset, set by each axis in turn
+        formatter = matplotlib.ticker.ScalarFormatter()
+        for axes, limits in zip(fig.axes[:2], [(1000.2, 1000.21), (1000.0, 1000.3)]):
+            axes.set_xlim(*limits)
+            axes.xaxis.set_major_formatter(formatter)
+        fig.align_xlabels()
+    elif extra == "3d, ticks on both edges":   # the same tick objects measured at each edge in turn
+        fig.axes[1].remove()
+        ax = fig.add_subplot(1, 2, 2, projection="3d")
+        ax.plot([0, 1e3], [0, 1], [0, 1e-3])
+        ax.zaxis.set_ticks_position("both")
     return fig
 
 
@@ -241,68 +254,6 @@ def test_png_has_matplotlibs_pixels_as_rgb(tmp_path, extra):
     assert ours.shape == reference.shape == (460, 800, 4)   # 4 x 2.3 in at 200 dpi (2.3 * 200 = 459.99...)
     assert fig.dpi == 100 and type(fig.canvas).__name__ == "FigureCanvasBase"   # the figure is left as it was
     np.testing.assert_array_equal(ours, reference)
-
-
-def _count_calls(monkeypatch, name):
-    """Count the calls of matplotlib's own Axis method ``name`` (the class's)."""
-    from matplotlib.axis import Axis
-
-    calls = []
-    original = getattr(Axis, name)
-
-    def counted(self, *args):
-        calls.append(self)
-        return original(self, *args)
-
-    monkeypatch.setattr(Axis, name, counted)
-    return calls
-
-
-@pytest.mark.parametrize("name", ["_update_ticks", "_get_ticklabel_bboxes"])
-def test_ticks_are_worked_out_once_per_place_of_the_axes(tmp_path, monkeypatch, name):
-    """Two layout passes, then the print at savefig.dpi: three workings-out per axis for the PDF, one for
-    the PNG (the place, in pixels, is the print's), where matplotlib alone needs 14 (and 8 measurements of
-    the labels); none is left behind."""
-    from matplotlib.axis import Axis
-
-    from gaitstats.figures import _style
-
-    calls = _count_calls(monkeypatch, name)
-    fig = _labelled_figure()
-    axes = fig.findobj(Axis)
-    assert len(axes) == 4
-    save_figure(fig, tmp_path / "f.pdf")
-    pdf_calls = len(calls)
-    fig.set_layout_engine("none")   # the layout the PDF solved, as save_figure keeps it for its PNG
-    _style._save_png(fig, tmp_path / "f.png")
-    assert (pdf_calls, len(calls) - pdf_calls) == (3 * len(axes), len(axes))
-    assert all(not set(_style._ONCE_PER_PLACE) & set(vars(axis)) for axis in axes)   # as before the save
-    calls.clear()
-    fig.draw_without_rendering()   # outside a save: every measurement works them out again, as in matplotlib
-    assert len(calls) > len(axes)
-
-
-@pytest.mark.parametrize("extra", ["", *_TICK_CASES])
-def test_every_axis_of_a_figure_gets_its_ticks_worked_out_once_per_place(extra):
-    """_style._axes_of finds what fig.findobj finds (colorbars, twins, insets), without making ticks."""
-    from matplotlib.axis import Axis
-
-    from gaitstats.figures._style import _axes_of
-
-    fig = _with_extra(_labelled_figure(), extra)
-    found = _axes_of(fig.axes)
-    assert len(found) == len(set(found)) and set(found) == set(fig.findobj(Axis))
-
-
-def test_the_ticks_memo_is_removed_after_a_failed_save(tmp_path):
-    from matplotlib.axis import Axis
-
-    fig = _labelled_figure()
-    with pytest.raises(OSError):
-        save_figure(fig, tmp_path / "missing-folder" / "f.pdf")
-    from gaitstats.figures import _style
-
-    assert all(not set(_style._ONCE_PER_PLACE) & set(vars(axis)) for axis in fig.findobj(Axis))
 
 
 def test_png_of_a_transparent_figure_keeps_its_alpha(tmp_path):
@@ -379,32 +330,3 @@ def test_titles_sit_where_matplotlib_would_place_them_in_every_thesis_figure(tin
 
     moved = [spec.name for spec in drawn if pdf(spec, 1.0) != pdf(spec, None)]
     assert moved == []
-
-
-def test_every_thesis_figure_is_the_same_with_its_ticks_worked_out_once_per_place(tiny_run, tmp_path, monkeypatch):
-    """_style._ticks_once_per_place hands an axis back the ticks it worked out for the same place of
-    its axes: every figure of a run, PDF and PNG, must be byte for byte the one matplotlib's own
-    repeated workings-out give."""
-    import importlib
-
-    import pandas as pd
-
-    from gaitstats.figures import _style, catalog
-
-    work, _ = tiny_run
-    monkeypatch.chdir(work)
-    drawn = [spec for spec in catalog.FIGURES if (work / catalog.figure_files(spec)["pdf"]).exists()]
-    assert len(drawn) >= 8, [spec.name for spec in drawn]
-
-    def files(spec):
-        mod = importlib.import_module(f"gaitstats.figures.{spec.module}")
-        data = mod.figure_data({n: pd.read_csv(p) for n, p in catalog.figure_inputs(spec).items()} or None)
-        fig, pdf, png = mod.build(data), io.BytesIO(), io.BytesIO()
-        _style._save_pdf(fig, pdf)   # as save_figure: the PNG keeps the layout solved for the PDF
-        _style._save_png(fig, png)
-        return pdf.getvalue(), png.getvalue()
-
-    memo = {spec.name: files(spec) for spec in drawn}
-    monkeypatch.setattr(_style, "_ticks_once_per_place", lambda fig: contextlib.nullcontext())
-    differ = [spec.name for spec in drawn if files(spec) != memo[spec.name]]
-    assert differ == []

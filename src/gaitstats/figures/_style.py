@@ -143,97 +143,17 @@ def _write_pdf(fig, path) -> None:
     pdf = FigureCanvasPdf(fig)   # the figure's canvas for now, as savefig's own PDF canvas is
     pdf._is_saving = True        # as savefig's (the flag is matplotlib's own, set by print_figure)
     try:
-        with _ticks_once_per_place(fig):
-            engine = fig.get_layout_engine()
-            if engine is not None:
-                fig.dpi = 72
-                engine.execute(fig)   # with fig._get_renderer(): this canvas's PDF renderer
-                fig.set_layout_engine("none")
-            dpi = matplotlib.rcParams["savefig.dpi"]
-            fig.dpi = screen_dpi if dpi == "figure" else dpi
-            pdf.print_pdf(path, metadata=PDF_METADATA)
+        engine = fig.get_layout_engine()
+        if engine is not None:
+            fig.dpi = 72
+            engine.execute(fig)   # with fig._get_renderer(): this canvas's PDF renderer
+            fig.set_layout_engine("none")
+        dpi = matplotlib.rcParams["savefig.dpi"]
+        fig.dpi = screen_dpi if dpi == "figure" else dpi
+        pdf.print_pdf(path, metadata=PDF_METADATA)
     finally:
         fig.dpi = screen_dpi
         fig.set_canvas(canvas)
-
-
-#: What matplotlib works out again at every measurement of an axis, though within a save it
-#: only changes when the axes moves (:func:`_ticks_once_per_place`): the private ``Axis``
-#: method, and the key its arguments add to the place (the tick objects and the renderer).
-_ONCE_PER_PLACE = {
-    "_update_ticks": lambda: (),                                                  # the ticks to draw
-    "_get_ticklabel_bboxes": lambda ticks, renderer: (tuple(map(id, ticks)), renderer),   # their labels' boxes
-}
-
-
-@contextlib.contextmanager
-def _ticks_once_per_place(fig):
-    """Inside the block, each axis of ``fig`` works out its ticks once per place it is drawn at.
-
-    Matplotlib works out an axis's ticks (locator, formatter, the labels' text: its private
-    ``Axis._update_ticks``) and measures their labels (``Axis._get_ticklabel_bboxes``)
-    whenever it measures or draws the axis, its label, its spines or a sibling's label:
-    14 and 8 times per axis in one PDF and PNG, though the results only change when the
-    place changes.  The place is what the two read beyond the axis's own settings: its axes'
-    box in display units and view limits (both axes: a spine can sit at a data position),
-    and the box of the axes whose size sets how many ticks the locators give (a shared
-    locator sizes its ticks by one of the axes that share it).  The layout engine's two
-    passes move the axes, the print at 72 dpi and the PNG at 200 move them again; the
-    measurements in between do not.  Here an axis that is asked again at the place it last
-    worked things out at gets that result back (its tick objects still hold it: only this
-    method sets them); at any other place, also one it met before, matplotlib works it out
-    anew.  4 workings-out instead of 14, the same ticks and boxes, the same bytes
-    (``tests/test_figures_style.py``: savefig's PDF and pixels with colorbars, log and minor
-    ticks, offset texts, twin, inset and shared axes, fixed aspects, a figure saved twice
-    whose layout alternates; every thesis figure with and without).  A save is 2-20 %
-    faster (``benchmarks/README.md``).  Not covered: a formatter or locator that reads
-    state outside the figure or counts its own calls.  On leaving, the axes work
-    everything out as before.
-    """
-    axes = _axes_of(fig.axes)   # not fig.findobj: listing an axis's children makes its ticks
-    for axis in axes:
-        for name, key in _ONCE_PER_PLACE.items():
-            setattr(axis, name, _OncePerPlace(axis, name, key))
-    try:
-        yield
-    finally:
-        for axis in axes:
-            for name in _ONCE_PER_PLACE:
-                axis.__dict__.pop(name, None)
-
-
-def _axes_of(axes) -> list:
-    """The axis objects (x, y and z) of ``axes`` and of their inset (child) axes, at any depth."""
-    found = []
-    for ax in axes:
-        found += [axis for name in ("xaxis", "yaxis", "zaxis") if (axis := getattr(ax, name, None)) is not None]
-        found += _axes_of(ax.child_axes)
-    return found
-
-
-def _place(axis) -> tuple:
-    """Where ``axis`` is: what its ticks and their labels' boxes depend on (:func:`_ticks_once_per_place`)."""
-    # the axes of each locator's axis (a polar locator's wrapper has none: it sizes by this axes)
-    sizers = [getattr(getattr(locator, "axis", None), "axes", None)
-              for locator in (axis.get_major_locator(), axis.get_minor_locator())]
-    return (axis.axes.bbox.bounds, axis.axes.viewLim.bounds,
-            *(sizer.bbox.bounds if sizer is not None else None for sizer in sizers))
-
-
-class _OncePerPlace:
-    """One axis's method, its last result kept with its place and arguments (:func:`_ticks_once_per_place`)."""
-
-    def __init__(self, axis, name: str, key):
-        self._axis = axis
-        self._method = getattr(type(axis), name).__get__(axis)   # the class's method, not an instance's
-        self._key = key
-        self._last = None    # (place and arguments, result)
-
-    def __call__(self, *args):
-        where = (_place(self._axis), self._key(*args))
-        if self._last is None or self._last[0] != where:
-            self._last = (where, self._method(*args))
-        return self._last[1]
 
 
 def _write_png(fig, path, *, dpi: float) -> None:
@@ -262,8 +182,7 @@ def _write_png(fig, path, *, dpi: float) -> None:
     agg._is_saving = True        # as savefig's: animated artists are drawn
     fig.dpi = dpi
     try:
-        with _ticks_once_per_place(fig):
-            agg.draw()
+        agg.draw()
         rgba = np.asarray(agg.buffer_rgba())
         opaque = bool((rgba[..., 3] == 255).all())
         # uint8 (h, w, 3) is RGB to Pillow, (h, w, 4) RGBA
