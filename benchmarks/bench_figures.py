@@ -49,7 +49,9 @@ def demo_results(work: Path) -> Path:
     from conftest import copy_workflow  # the copy the tests use
 
     copy_workflow(work, ROOT / "raw")
-    subprocess.run([str(Path(sys.executable).parent / "snakemake"), "--cores", "2", "--quiet"], cwd=work, check=True)
+    # its output (the findings' summary, printed by a job) goes to stderr: stdout is the JSON
+    subprocess.run([str(Path(sys.executable).parent / "snakemake"), "--cores", "2", "--quiet"], cwd=work, check=True,
+                   stdout=sys.stderr)
     return work / "results"
 
 
