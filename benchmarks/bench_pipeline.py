@@ -55,6 +55,8 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    the chain of jobs that each need the one before at their CPU time (the subject's, its
    study's, the larger of the findings and provenance: ``chain_cpu_s``, from their resource
    records; no wait for the worker, no gap between jobs), and its exit after the last job.
+   ``floor_with_waits_s``: the same with each link's measured wait for its fork (``chain_wait_s``,
+   the records' ``wait_s``: the first job waits while the worker is still importing).
 4. ``scaling``: brace-only raw folders written by
    ``gaitstats.simulate.brace.write_brace_study(..., walking_s=60)`` for N participants
    (10, 30, 100; ``--quick``: 3, 6, 12), run cold with ``--cores 2``.  Wall time of the
@@ -362,8 +364,10 @@ def job_records(work: Path) -> dict:
 
     ``s`` is the job's wall time from its ``run:`` block's start, ``cpu_time`` the CPU seconds of
     the fork that ran it (without the worker: of its own process), ``max_rss`` its peak resident
-    memory (MB), ``process`` where its function ran (``worker`` or ``process``).  Older trees
-    wrote the same folder with Snakemake's ``benchmark:`` directive (same three columns).
+    memory (MB), ``process`` where its function ran (``worker`` or ``process``), ``wait_s`` how
+    much of ``s`` it waited before its work could start (for the worker's fork: the worker still
+    importing).  Older trees wrote the same folder with Snakemake's ``benchmark:`` directive
+    (the first three columns).
     """
     out = {}
     for folder in sorted((work / "results" / "benchmarks").glob("*")):
@@ -374,10 +378,12 @@ def job_records(work: Path) -> dict:
 
         def numbers(key, rows=rows):
             return [float(r[key]) for r in rows if r.get(key, "NA") not in ("NA", "-", "")]
-        wall, cpu, rss = numbers("s"), numbers("cpu_time"), numbers("max_rss")
+        wall, cpu, rss, wait = numbers("s"), numbers("cpu_time"), numbers("max_rss"), numbers("wait_s")
         out[folder.name] = {"jobs": len(rows), "total_s": round(sum(wall), 2), "mean_s": round(statistics.fmean(wall), 2),
                             "max_s": round(max(wall), 2), "cpu_s": round(sum(cpu), 2) if cpu else None,
                             "max_rss_mb": round(max(rss), 1) if rss else None,
+                            "wait_s": round(sum(wait), 2) if wait else None,
+                            "max_wait_s": round(max(wait), 2) if wait else None,
                             "ran_in": sorted({r.get("process", "process") for r in rows})}
     return dict(sorted(out.items(), key=lambda kv: -kv[1]["total_s"]))
 
@@ -389,15 +395,18 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
     ``s``) to its record's writing.  ``to_first_job_s``: Snakemake's start-up, from launching it
     to the first job's block; ``after_last_job_s``: from the last record to Snakemake's exit; in between,
     how long ``cores``, fewer or no jobs ran at once (a job waiting for the worker counts as
-    running), and the core-seconds left idle.
+    running), the core-seconds left idle, and the seconds jobs waited for their fork
+    (``waited_s``: all of them; ``first_job_waited_s``: the first job's, the worker's imports
+    that Snakemake's start did not cover).
     """
-    jobs = []
+    jobs, waits = [], []
     for tsv in (work / "results" / "benchmarks").glob("*/*.tsv"):
         header, values = tsv.read_text().splitlines()[:2]
         row = dict(zip(header.split("\t"), values.split("\t")))
         end = tsv.stat().st_mtime
         if end >= run["launched_epoch_s"]:   # a job of this run (a re-run leaves the others' records)
             jobs.append((end - float(row["s"]), end))
+            waits.append(float(row["wait_s"]) if row.get("wait_s", "NA") not in ("NA", "") else math.nan)
     if not jobs:
         return {}
     first, last = min(a for a, _ in jobs), max(b for _, b in jobs)
@@ -412,7 +421,9 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
             "after_last_job_s": round(run["ended_epoch_s"] - last, 2),
             "seconds_with_n_jobs_running": {str(n): round(t, 2) for n, t in sorted(running.items())},
             "idle_core_s_in_span": round(max(cores * span - busy, 0.0), 2),
-            "note": "job = its run: block's start to its record; includes the wait for the worker"}
+            "waited_s": round(sum(waits), 2),
+            "first_job_waited_s": round(waits[min(range(len(jobs)), key=lambda i: jobs[i][0])], 2),
+            "note": "job = its run: block's start to its record; includes the wait for the worker (waited_s)"}
 
 
 def cold(work: Path, raw: Path, cores: int, opts, env: dict | None = None) -> tuple[dict, dict]:
@@ -871,17 +882,21 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # the findings beside the provenance; CPU-s of each from its resource record
     records = work / "results" / "benchmarks"
 
-    def job_cpu(kind: str, name: str) -> float:   # 0 for a job that did not run (or wrote no record)
+    def job_field(kind: str, name: str, field: str) -> float:   # 0 for a job that did not run (or wrote no record)
         path = records / kind / f"{name}.tsv"
         if not path.exists() or path.stat().st_mtime < run["launched_epoch_s"]:
             return 0.0
         header, values = path.read_text().splitlines()[:2]
-        return float(dict(zip(header.split("\t"), values.split("\t")))["cpu_time"])
-    chain = {"process_subject": job_cpu("process_subject", new_id), "analyse_study": job_cpu("analyse_study", "brace"),
-             "evaluate_findings": job_cpu("evaluate_findings", "findings"),
-             "write_provenance": job_cpu("write_provenance", "provenance")}
+        return float(dict(zip(header.split("\t"), values.split("\t"))).get(field, "nan"))
+    links = {"process_subject": ("process_subject", new_id), "analyse_study": ("analyse_study", "brace"),
+             "evaluate_findings": ("evaluate_findings", "findings"), "write_provenance": ("write_provenance", "provenance")}
+    chain = {link: job_field(*job, "cpu_time") for link, job in links.items()}
+    waits = {link: job_field(*job, "wait_s") for link, job in links.items()}
     chain_cpu_s = chain["process_subject"] + chain["analyse_study"] + max(chain["evaluate_findings"],
                                                                           chain["write_provenance"])
+    waited = {link: waits[link] + chain[link] for link in links}   # each link from its start, its wait included
+    chain_waited_s = waited["process_subject"] + waited["analyse_study"] + max(waited["evaluate_findings"],
+                                                                               waited["write_provenance"])
     ratio = wall / (cold_wall_s or cold_run["wall_s"])
     alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
     bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
@@ -891,6 +906,8 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # gap between jobs), its exit after the last job
     line = timeline(work, run, 2)
     floor = line["to_first_job_s"] + chain_cpu_s + line["after_last_job_s"] if line else math.nan
+    # the same with the chain's measured waits for its forks (the worker's imports when the first job came)
+    floor_waits = line["to_first_job_s"] + chain_waited_s + line["after_last_job_s"] if line else math.nan
     # judged on every timed run, as on their median: met or not only when they all agree
     cold_wall = cold_wall_s or cold_run["wall_s"]
     speed = {"speed_probe_s": probes, "verdict": verdict([w / cold_wall for w in walls], GOALS["incremental_over_cold"]),
@@ -899,7 +916,10 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
             "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
             "subject_single_process_wall_s": alone["wall_s"],
             "floor_s": round(floor, 2), "floor_over_cold": round(floor / (cold_wall_s or cold_run["wall_s"]), 3),
-            "chain_cpu_s": {k: round(v, 2) for k, v in chain.items()}, "timeline": line,
+            "floor_with_waits_s": round(floor_waits, 2),
+            "floor_with_waits_over_cold": round(floor_waits / (cold_wall_s or cold_run["wall_s"]), 3),
+            "chain_cpu_s": {k: round(v, 2) for k, v in chain.items()},
+            "chain_wait_s": {k: round(v, 2) for k, v in waits.items()}, "timeline": line,
             "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": wall <= bound,
             "cpu_s": round(run["cpu_s"], 2), "jobs_ran": ran, "unexpected_jobs": unexpected,
             "over_cold": round(ratio, 3), "goal": GOALS["incremental_over_cold"],

@@ -388,6 +388,36 @@ def test_the_resource_record_counts_the_work_done_in_the_fork(server, tmp_path):
     assert record["process"] == "worker"
     assert 0.6 <= float(record["cpu_time"]) < 5 and 0.6 <= float(record["s"]) < 30
     assert float(record["max_rss"]) > 50        # the fork holds the worker's imports, as a job's own process would
+    assert 0 <= float(record["wait_s"]) <= float(record["s"]) - 0.6   # the work is not in the wait
+
+
+def test_the_resource_record_says_how_long_a_job_waited_for_the_worker_to_import(tmp_path):
+    """A job that comes while the worker is still importing waits for its fork; its record says how long."""
+    (tmp_path / "slow_import.py").write_text("import time\ntime.sleep(2.0)\n")
+    path = tmp_path / "importing.sock"
+    serve = (f"import os, sys; sys.path[:0] = [{str(tmp_path)!r}, {str(TESTS)!r}]; "
+             "from gaitstats.workflow import worker; "
+             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=('slow_import',))")
+    process = subprocess.Popen([sys.executable, "-c", serve], stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 30
+        while not path.exists():   # bound before the imports
+            assert time.monotonic() < deadline and process.poll() is None
+            time.sleep(0.01)
+        bound = time.monotonic()
+        proc, _, resources = _job(tmp_path, "burn", socket_path=str(path), seconds=0.3)
+        assert proc.returncode == 0, proc.stderr
+        record = _record(resources)
+        assert record["process"] == "worker"
+        assert time.monotonic() - bound >= 2.0   # the fork came after the imports
+        # its process's start-up and what was left of the 2-s import when the job connected
+        assert 1.0 <= float(record["wait_s"]) <= float(record["s"]) - 0.3, record
+        # a second job finds the worker ready: its wait is its start-up only
+        proc, _, resources = _job(tmp_path, "burn", socket_path=str(path), seconds=0.3)
+        assert proc.returncode == 0, proc.stderr
+        assert float(_record(resources)["wait_s"]) < float(record["wait_s"]) - 0.5
+    finally:
+        _stop(process)
 
 
 @pytest.mark.parametrize("how", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL], ids=["SIGTERM", "SIGINT", "SIGKILL"])
@@ -450,6 +480,7 @@ def test_a_run_block_hands_its_job_to_a_fork_of_the_worker_from_a_thread(server,
     assert capfd.readouterr() == ("to stdout\n", "to stderr\n")   # Snakemake's own streams
     record = _record(tmp_path / "report.tsv")
     assert record["process"] == "worker" and 0 < float(record["s"]) < 60
+    assert 0 <= float(record["wait_s"]) <= float(record["s"])
 
 
 def test_a_run_block_without_a_worker_runs_its_job_in_a_process_of_its_own(tmp_path, monkeypatch, capfd):
@@ -463,7 +494,8 @@ def test_a_run_block_without_a_worker_runs_its_job_in_a_process_of_its_own(tmp_p
     assert seen["pid"] != os.getpid() and seen["ppid"] == os.getpid()   # a python process, not this thread
     assert "pandas" not in seen["modules"]                               # nothing pre-imported there
     assert capfd.readouterr() == ("to stdout\n", "to stderr\n")
-    assert _record(tmp_path / "report.tsv")["process"] == "process"
+    record = _record(tmp_path / "report.tsv")
+    assert record["process"] == "process" and 0 < float(record["wait_s"]) <= float(record["s"])   # its start-up
 
 
 @pytest.mark.parametrize("mode", ["worker", "process"])

@@ -39,7 +39,7 @@ If the process waiting for a fork dies, the fork notices its socket closing and 
 Snakemake dies, the worker notices its parent is gone and stops.
 
 Each job writes its resource record (wall time from the start of its ``run:`` block, CPU
-time of the fork, peak memory) to its ``resources`` log, a TSV with the columns of
+time of the fork, peak memory, how long it waited for its fork) to its ``resources`` log, a TSV with the columns of
 Snakemake's ``benchmark:`` files that it can measure (:func:`write_resources`): Snakemake's
 own ``benchmark:`` directive would measure only the block's thread, which holds none of the
 work.
@@ -179,33 +179,38 @@ def run_job(name: str, smk, *, module: str = ENTRYPOINTS) -> None:
     if outcome is None:        # no worker, or none reachable: this process runs the job
         where = "process"
         outcome = _run_here(module, name, smk)
-    status, child_cpu_s, child_rss_kb = outcome
+    status, child_cpu_s, child_rss_kb, called = outcome
     own = resource.getrusage(resource.RUSAGE_SELF)
     rss_kb = max(own.ru_maxrss, child_rss_kb)
     resources_log = getattr(smk.log, "resources", None)
     if resources_log:
         write_resources(resources_log, wall_s=time.time() - started,
-                        cpu_s=own.ru_utime + own.ru_stime + child_cpu_s, max_rss_mb=rss_kb / 1024, where=where)
+                        cpu_s=own.ru_utime + own.ru_stime + child_cpu_s, max_rss_mb=rss_kb / 1024, where=where,
+                        wait_s=called - started)
     sys.stdout.flush()
     sys.stderr.flush()
     sys.exit(status)
 
 
-def write_resources(path, *, wall_s: float, cpu_s: float, max_rss_mb: float, where: str) -> None:
+def write_resources(path, *, wall_s: float, cpu_s: float, max_rss_mb: float, where: str, wait_s: float) -> None:
     """Write one job's resource record: a TSV with Snakemake's benchmark columns it can measure.
 
     Columns: ``s`` (wall time from the start of the job: its ``run:`` block, or its own
     process), ``h:m:s``, ``max_rss`` (MB, the peak resident memory of the fork or process that
     ran it, and of a job script's process if there is one; a fork's
     includes the worker's imported modules, as a job's own process would), ``cpu_time``
-    (CPU-s of the fork or process, and of a job script's process) and ``process`` (``worker`` or ``process``:
-    where the job's function ran).
+    (CPU-s of the fork or process, and of a job script's process), ``process`` (``worker`` or ``process``:
+    where the job's function ran) and ``wait_s`` (of ``s``, the seconds before the job's work
+    could start: in the worker, until it forked the job, which waits while the worker is still
+    importing or finishing a warm-up step; in a process of its own, the process's start-up
+    until the job's function is called, without the imports that function makes).
     """
     hours, rest = divmod(int(wall_s), 3600)
     minutes, seconds = divmod(rest, 60)
     with open(path, "w", encoding="utf-8") as out:
-        out.write("s\th:m:s\tmax_rss\tcpu_time\tprocess\n")
-        out.write(f"{wall_s:.4f}\t{hours}:{minutes:02d}:{seconds:02d}\t{max_rss_mb:.2f}\t{cpu_s:.2f}\t{where}\n")
+        out.write("s\th:m:s\tmax_rss\tcpu_time\tprocess\twait_s\n")
+        out.write(f"{wall_s:.4f}\t{hours}:{minutes:02d}:{seconds:02d}\t{max_rss_mb:.2f}\t{cpu_s:.2f}\t{where}"
+                  f"\t{max(wait_s, 0.0):.4f}\n")
 
 
 def _process_start_time() -> float | None:
@@ -220,9 +225,10 @@ def _process_start_time() -> float | None:
         return None
 
 
-def _run_here(module: str, name: str, smk) -> tuple[int, float, int]:
-    """Run the job function in this process; (exit status, 0, 0)."""
-    return _call(module, name, smk), 0.0, 0
+def _run_here(module: str, name: str, smk) -> tuple[int, float, int, float]:
+    """Run the job function in this process; (exit status, 0, 0, when it was called)."""
+    called = time.time()
+    return _call(module, name, smk), 0.0, 0, called
 
 
 def _call(module: str, name: str, smk) -> int:
@@ -250,8 +256,10 @@ def _exit_status(exc: SystemExit) -> int:
 
 
 def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None = None,
-                   interrupts: _Interrupts | None = None) -> tuple[int, float, int] | None:
+                   interrupts: _Interrupts | None = None) -> tuple[int, float, int, float] | None:
     """Hand the job to the worker at ``path``; None if there is no worker to take it.
+
+    Returns (exit status, CPU-s of the fork, its peak memory in kB, when the fork was made).
 
     ``env`` is the job's environment (default: this process's).  With ``interrupts``
     (:func:`run_rule`, whose thread cannot take signals), the connection and then the
@@ -280,6 +288,7 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
             raise _NotStarted
         return None
     (pid,) = _PID.unpack(pid_bytes)
+    forked = time.time()
 
     def forward(signum, _frame):
         _signal(pid, signum)
@@ -299,9 +308,9 @@ def _run_in_worker(path: str, module: str, name: str, smk, *, env: dict | None =
         print(f"gaitstats: the worker's process {pid} running this job ended without reporting a status "
               "(killed, or crashed in compiled code); run again with GAITSTATS_WORKER=off to see the "
               "job fail in a process of its own.", file=sys.stderr)
-        return 1, 0.0, 0
+        return 1, 0.0, 0, forked
     code, user_s, system_s, rss_kb = _STATUS.unpack(status)
-    return code, user_s + system_s, rss_kb
+    return code, user_s + system_s, rss_kb, forked
 
 
 # ---------------------------------------------------------------------------------------
@@ -432,11 +441,11 @@ def run_rule(name: str, input, output, params, log, config, rule: str, threads: 
     if outcome is None:
         status = _run_in_process(module, name, smk, env, rule=rule)    # writes its own resource record
     else:
-        status, cpu_s, rss_kb = outcome
+        status, cpu_s, rss_kb, forked = outcome
         resources_log = getattr(log, "resources", None)
         if resources_log:
             write_resources(resources_log, wall_s=time.time() - started, cpu_s=cpu_s, max_rss_mb=rss_kb / 1024,
-                            where="worker")
+                            where="worker", wait_s=forked - started)
     if status == 0:
         return
     if status < 0:   # a process of its own, ended by a signal
