@@ -811,6 +811,9 @@ def worker_bound(versus: dict, timeline: dict, cpu: dict, cores: int = 2) -> dic
     wall = (work_s + fixed_s) / alone_wall
     cpu_floor = (alone_cpu + cpu["snakemake_process_s"] + cpu["other_s"]) / alone_cpu
     return {"work_on_both_cpus_s": round(work_s, 2), "snakemake_start_and_exit_s": round(fixed_s, 2),
+            # not in the floor: after Snakemake's start, the first job waited this long for the worker's imports
+            # (the one process pays its imports too, in its work)
+            "first_job_waited_s": timeline.get("first_job_waited_s"),
             "wall_floor_over_script": round(wall, 3), "goal_wall": GOALS["cold_wall_over_script"],
             "goal_wall_reachable": wall <= GOALS["cold_wall_over_script"],
             "cpu_floor_over_script": round(cpu_floor, 3), "goal_cpu": GOALS["cold_cpu_over_script"],
