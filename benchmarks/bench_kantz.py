@@ -26,8 +26,14 @@ Goal (issue #19): the kernel (warm) at most 1.0x TISEAN ``lyap_k`` at N = 1e4 an
 with identical pair counts.  The cold process is reported beside it; its floor,
 ``import_floor_s`` (a process that only starts Python and imports numpy, pandas, numba and
 gaitstats.nonlinear), is measured too: at small N that floor, not the kernel, is the cost.  TISEAN's times are those of ``timing.json`` (the same kind of
-2-vCPU machine, gcc -O2), or the constants below without ``../shared``.  Prints one JSON
-document.
+2-vCPU machine, gcc -O2), or the constants below without ``../shared``.
+
+``--tisean PATH`` times a ``lyap_k`` binary of your own (TISEAN 3.0.1, built with gcc -O2;
+gaitstats does not ship one) on this machine instead, beside the kernel: the same series
+written as ASCII (``%.17g``, one per line), ``-m2 -M3 -d1 -s20 -t0 -V0``, wall time of the
+process, median of ``--repeats``; its output is compared with the kernel's table
+(``tisean_here``: every block's reference-point counts identical, largest |dS| against
+its 7 printed digits).  Prints one JSON document.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ import os
 import platform
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -76,6 +83,44 @@ def tisean_reference() -> dict[int, tuple[float, int]]:
     data = json.loads(TIMING_JSON.read_text())
     return {int(n): (float(data["seconds_median_of_3"][n]["tisean_lyap_k"]), int(data["neighbour_pairs_total"][n]))
             for n in data["neighbour_pairs_total"]}
+
+
+def tisean_here(binary: Path, x: np.ndarray, table, repeats: int, folder: Path) -> dict:
+    """Time ``lyap_k`` at ``binary`` on ``x`` (median of ``repeats`` runs) and compare its output with ``table``."""
+    data, out = folder / f"henon_{len(x)}.dat", folder / f"henon_{len(x)}.lyap_k"
+    data.write_text("".join(f"{v:.17g}\n" for v in x))   # as the reference input.dat: exact doubles
+    command = [str(binary), str(data), f"-m{OPTIONS['dim_min']}", f"-M{OPTIONS['dim_max']}", f"-d{OPTIONS['delay']}",
+               f"-s{OPTIONS['steps']}", f"-t{OPTIONS['theiler_window']}", "-o", str(out), "-V0"]
+    runs = []
+    for _ in range(repeats):
+        out.unlink(missing_ok=True)
+        start = time.perf_counter()
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+        runs.append(time.perf_counter() - start)
+    blocks = []   # (epsilon, dim, {dn: (S, count)}) in lyap_k's order: epsilon, then dimension
+    for line in out.read_text().splitlines():
+        if line.startswith("#epsilon="):
+            fields = line.split()
+            blocks.append((float(fields[1]), int(fields[3]), {}))
+        elif line.strip():
+            dn, value, count = line.split()
+            blocks[-1][2][int(dn)] = (float(value), int(count))
+    ours = {(row.dim, row.dn, i): (row.S, row.count)
+            for i, (_, group) in enumerate(table.groupby("epsilon", sort=True)) for row in group.itertuples()}
+    epsilons = sorted({e for e, _, _ in blocks})
+    counts_identical, largest = True, 0.0
+    for epsilon, dim, rows in blocks:
+        i = epsilons.index(epsilon)
+        for dn, (value, count) in rows.items():
+            mine = ours.get((dim, dn, i))
+            if mine is None or mine[1] != count:
+                counts_identical = False
+                continue
+            largest = max(largest, abs(mine[0] - value))
+    printed = {(dim, dn, epsilons.index(e)) for e, dim, rows in blocks for dn in rows}
+    return {"tisean_lyap_k_s": float(np.median(runs)), "tisean_runs_s": runs, "command": " ".join(command[:1] + command[2:]),
+            "blocks": len(blocks), "counts_identical": counts_identical and printed == set(ours),
+            "max_abs_dS_vs_printed": largest}
 
 
 def cold_process_s(n: int) -> float:
@@ -138,7 +183,8 @@ def _as_arrays(table, radii, dims, steps):
     return s, c
 
 
-def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int, tisean: dict) -> dict:
+def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int, tisean: dict,
+          binary: Path | None = None, folder: Path | None = None) -> dict:
     x = henon_x(n)
     radii = lyap_k_radii(x)
     kantz_stretching(x, radii=radii, **OPTIONS)  # warm-up: imports, compiled code, first-touch memory
@@ -152,7 +198,17 @@ def bench(n: int, *, repeats: int, plain_max_n: int, plain_sample: int, tisean: 
     result = {"n": n, "kernel_s_best": min(times), "kernel_s_median": float(np.median(times)),
               "cold_process_s": cold_process_s(n), "rows": len(table),
               "neighbour_pairs": table.attrs["neighbour_pairs"]}
-    if n in tisean:
+    if binary is not None:   # TISEAN on this machine, its output against the kernel's
+        here = tisean_here(binary, x, table, repeats, folder)
+        seconds = here["tisean_lyap_k_s"]
+        result.update({"tisean_here": here, "tisean_lyap_k_s": seconds,
+                       "ratio_warm_to_tisean": result["kernel_s_best"] / seconds,
+                       "ratio_cold_to_tisean": result["cold_process_s"] / seconds})
+        if n in tisean:
+            result["pairs_identical_to_tisean"] = tisean[n][1] == result["neighbour_pairs"]
+        result["meets_goal"] = bool(result["ratio_warm_to_tisean"] <= TARGET_FACTOR and here["counts_identical"]
+                                    and result.get("pairs_identical_to_tisean", True))
+    elif n in tisean:
         seconds, pairs = tisean[n]
         result.update({"tisean_lyap_k_s": seconds, "pairs_identical_to_tisean": pairs == result["neighbour_pairs"],
                        "ratio_warm_to_tisean": result["kernel_s_best"] / seconds,
@@ -183,10 +239,14 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--plain-max-n", type=int, default=10000)
     parser.add_argument("--plain-sample", type=int, default=2000)
+    parser.add_argument("--tisean", type=Path, help="a TISEAN lyap_k binary to time on this machine (see above)")
     args = parser.parse_args()
+    if args.tisean is not None and not os.access(args.tisean, os.X_OK):
+        parser.error(f"--tisean {args.tisean}: not an executable file")
     tisean = tisean_reference()
-    cases = [bench(n, repeats=args.repeats, plain_max_n=args.plain_max_n, plain_sample=args.plain_sample,
-                   tisean=tisean) for n in args.sizes]
+    with tempfile.TemporaryDirectory(prefix="bench_kantz_") as folder:
+        cases = [bench(n, repeats=args.repeats, plain_max_n=args.plain_max_n, plain_sample=args.plain_sample,
+                       tisean=tisean, binary=args.tisean, folder=Path(folder)) for n in args.sizes]
     floor_code = "import numpy, pandas, numba, gaitstats.nonlinear, gaitstats._kantz_kernel"
     start = time.perf_counter()
     subprocess.run([sys.executable, "-c", floor_code], check=True)
@@ -196,7 +256,8 @@ def main() -> None:
         "case": "henon x, " + ", ".join(f"{k}={v}" for k, v in OPTIONS.items()) + ", 5 default lyap_k radii",
         "machine": {"python": platform.python_version(), "processor": platform.processor() or platform.machine(),
                     "numpy": np.__version__, "load_average_1min": round(os.getloadavg()[0], 2)},
-        "tisean_source": str(TIMING_JSON) if TIMING_JSON.exists() else "fallback constants",
+        "tisean_source": (f"measured here: {args.tisean}" if args.tisean is not None
+                          else str(TIMING_JSON) if TIMING_JSON.exists() else "fallback constants"),
         "target_factor": TARGET_FACTOR,
         "import_floor_s": import_floor_s,
         "meets_goal_at_1e4_and_1e5": all(judged) if judged else None,
