@@ -359,6 +359,18 @@ def summarise(run: dict) -> dict:
     }
 
 
+def job_record(tsv: Path) -> dict[str, str]:
+    """One job's resource record (results/benchmarks/<kind>/<name>.tsv): column -> value."""
+    header, values = tsv.read_text().splitlines()[:2]
+    return dict(zip(header.split("\t"), values.split("\t")))
+
+
+def record_number(row: dict[str, str], key: str) -> float:
+    """A number of a job record; NaN where an older tree's record lacks the column or says NA."""
+    value = row.get(key, "NA")
+    return math.nan if value in ("NA", "-", "") else float(value)
+
+
 def job_records(work: Path) -> dict:
     """Per rule kind, from the resource record each job writes (results/benchmarks/, gaitstats.workflow.worker).
 
@@ -371,13 +383,10 @@ def job_records(work: Path) -> dict:
     """
     out = {}
     for folder in sorted((work / "results" / "benchmarks").glob("*")):
-        rows = []
-        for tsv in sorted(folder.glob("*.tsv")):
-            header, values = tsv.read_text().splitlines()[:2]
-            rows.append(dict(zip(header.split("\t"), values.split("\t"))))
+        rows = [job_record(tsv) for tsv in sorted(folder.glob("*.tsv"))]
 
         def numbers(key, rows=rows):
-            return [float(r[key]) for r in rows if r.get(key, "NA") not in ("NA", "-", "")]
+            return [x for x in (record_number(r, key) for r in rows) if not math.isnan(x)]
         wall, cpu, rss, wait = numbers("s"), numbers("cpu_time"), numbers("max_rss"), numbers("wait_s")
         out[folder.name] = {"jobs": len(rows), "total_s": round(sum(wall), 2), "mean_s": round(statistics.fmean(wall), 2),
                             "max_s": round(max(wall), 2), "cpu_s": round(sum(cpu), 2) if cpu else None,
@@ -401,12 +410,11 @@ def timeline(work: Path, run: dict, cores: int) -> dict:
     """
     jobs, waits = [], []
     for tsv in (work / "results" / "benchmarks").glob("*/*.tsv"):
-        header, values = tsv.read_text().splitlines()[:2]
-        row = dict(zip(header.split("\t"), values.split("\t")))
+        row = job_record(tsv)
         end = tsv.stat().st_mtime
         if end >= run["launched_epoch_s"]:   # a job of this run (a re-run leaves the others' records)
             jobs.append((end - float(row["s"]), end))
-            waits.append(float(row["wait_s"]) if row.get("wait_s", "NA") not in ("NA", "") else math.nan)
+            waits.append(record_number(row, "wait_s"))
     if not jobs:
         return {}
     first, last = min(a for a, _ in jobs), max(b for _, b in jobs)
@@ -889,8 +897,7 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
         path = records / kind / f"{name}.tsv"
         if not path.exists() or path.stat().st_mtime < run["launched_epoch_s"]:
             return 0.0
-        header, values = path.read_text().splitlines()[:2]
-        return float(dict(zip(header.split("\t"), values.split("\t"))).get(field, "nan"))
+        return record_number(job_record(path), field)
     links = {"process_subject": ("process_subject", new_id), "analyse_study": ("analyse_study", "brace"),
              "evaluate_findings": ("evaluate_findings", "findings"), "write_provenance": ("write_provenance", "provenance")}
     chain = {link: job_field(*job, "cpu_time") for link, job in links.items()}
@@ -900,7 +907,8 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     waited = {link: waits[link] + chain[link] for link in links}   # each link from its start, its wait included
     chain_waited_s = waited["process_subject"] + waited["analyse_study"] + max(waited["evaluate_findings"],
                                                                                waited["write_provenance"])
-    ratio = wall / (cold_wall_s or cold_run["wall_s"])
+    cold_wall = cold_wall_s or cold_run["wall_s"]
+    ratio = wall / cold_wall
     alone = single_process(work.parent / "subject_script", raw, opts, subject=new_id)
     bound = (GOALS["incremental_over_subject_script_factor"] * alone["wall_s"]
              + GOALS["incremental_over_subject_script_plus_s"])
@@ -912,15 +920,14 @@ def incremental(work: Path, cold_run: dict, opts, cold_wall_s: float | None = No
     # the same with the chain's measured waits for its forks (the worker's imports when the first job came)
     floor_waits = line["to_first_job_s"] + chain_waited_s + line["after_last_job_s"] if line else math.nan
     # judged on every timed run, as on their median: met or not only when they all agree
-    cold_wall = cold_wall_s or cold_run["wall_s"]
     speed = {"speed_probe_s": probes, "verdict": verdict([w / cold_wall for w in walls], GOALS["incremental_over_cold"]),
              "verdict_vs_subject": verdict(walls, bound)}
     return {**speed, "added": f"{new_id} (copy of {source}, id edited in subject.yaml)", "wall_s": round(wall, 2),
-            "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall_s or cold_run["wall_s"], 2),
+            "runs_wall_s": [round(w, 2) for w in walls], "of_cold_wall_s": round(cold_wall, 2),
             "subject_single_process_wall_s": alone["wall_s"],
-            "floor_s": round(floor, 2), "floor_over_cold": round(floor / (cold_wall_s or cold_run["wall_s"]), 3),
+            "floor_s": round(floor, 2), "floor_over_cold": round(floor / cold_wall, 3),
             "floor_with_waits_s": round(floor_waits, 2),
-            "floor_with_waits_over_cold": round(floor_waits / (cold_wall_s or cold_run["wall_s"]), 3),
+            "floor_with_waits_over_cold": round(floor_waits / cold_wall, 3),
             "chain_cpu_s": {k: round(v, 2) for k, v in chain.items()},
             "chain_wait_s": {k: round(v, 2) for k, v in waits.items()}, "timeline": line,
             "goal_vs_subject_s": round(bound, 2), "meets_goal_vs_subject": wall <= bound,

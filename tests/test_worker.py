@@ -220,11 +220,13 @@ def test_a_worker_whose_preload_started_a_thread_does_not_fork_and_jobs_run_in_t
     assert _record(resources)["process"] == "process"
 
 
-def _warming_worker(tmp_path, warm_up, **env):
-    """A worker (preloading nothing) with the warm-up steps ``warm_up`` of tests/worker_jobs.py."""
+def _warming_worker(tmp_path, warm_up, preload=(), **env):
+    """A worker with the warm-up steps ``warm_up`` of tests/worker_jobs.py, preloading ``preload``
+    (modules of tests/ or ``tmp_path``); returns once its socket is bound, before its imports."""
     path = tmp_path / "warm.sock"
-    serve = (f"import os, sys; sys.path.insert(0, {str(TESTS)!r}); from gaitstats.workflow import worker; "
-             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=(), warm_up={warm_up!r})")
+    serve = (f"import os, sys; sys.path[:0] = [{str(tmp_path)!r}, {str(TESTS)!r}]; "
+             "from gaitstats.workflow import worker; "
+             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload={preload!r}, warm_up={warm_up!r})")
     process = subprocess.Popen([sys.executable, "-c", serve], stderr=subprocess.PIPE, text=True,
                                env=dict(os.environ, **env))
     deadline = time.monotonic() + 30
@@ -394,18 +396,10 @@ def test_the_resource_record_counts_the_work_done_in_the_fork(server, tmp_path):
 def test_the_resource_record_says_how_long_a_job_waited_for_the_worker_to_import(tmp_path):
     """A job that comes while the worker is still importing waits for its fork; its record says how long."""
     (tmp_path / "slow_import.py").write_text("import time\ntime.sleep(2.0)\n")
-    path = tmp_path / "importing.sock"
-    serve = (f"import os, sys; sys.path[:0] = [{str(tmp_path)!r}, {str(TESTS)!r}]; "
-             "from gaitstats.workflow import worker; "
-             f"worker.serve({str(path)!r}, parent_pid=os.getppid(), preload=('slow_import',))")
-    process = subprocess.Popen([sys.executable, "-c", serve], stderr=subprocess.PIPE, text=True)
+    process, path = _warming_worker(tmp_path, (), preload=("slow_import",))
     try:
-        deadline = time.monotonic() + 30
-        while not path.exists():   # bound before the imports
-            assert time.monotonic() < deadline and process.poll() is None
-            time.sleep(0.01)
         bound = time.monotonic()
-        proc, _, resources = _job(tmp_path, "burn", socket_path=str(path), seconds=0.3)
+        proc, _, resources = _job(tmp_path, "burn", socket_path=path, seconds=0.3)
         assert proc.returncode == 0, proc.stderr
         record = _record(resources)
         assert record["process"] == "worker"
@@ -413,7 +407,7 @@ def test_the_resource_record_says_how_long_a_job_waited_for_the_worker_to_import
         # its process's start-up and what was left of the 2-s import when the job connected
         assert 1.0 <= float(record["wait_s"]) <= float(record["s"]) - 0.3, record
         # a second job finds the worker ready: its wait is its start-up only
-        proc, _, resources = _job(tmp_path, "burn", socket_path=str(path), seconds=0.3)
+        proc, _, resources = _job(tmp_path, "burn", socket_path=path, seconds=0.3)
         assert proc.returncode == 0, proc.stderr
         assert float(_record(resources)["wait_s"]) < float(record["wait_s"]) - 0.5
     finally:
