@@ -217,8 +217,9 @@ def test_save_figure_leaves_the_figure_as_it_was(tmp_path, layout):
 
 
 def test_a_figure_saved_twice_is_the_one_savefig_writes_the_second_time(tmp_path):
-    """A constrained layout starts from its last solution: saved again, its axes go back to a place they
-    had in the first save (A, B, A) with ticks changed in between, so they are worked out again there."""
+    """A constrained layout starts from its last solution, so a second save may differ from the first: it is
+    still savefig's second save (here the axes move A, B, A with their ticks changed at B, which a memo of
+    the ticks by place got wrong; benchmarks/README.md)."""
     def figure():
         fig, axes = new_figure(1, 1, width_in=1.0, height_in=2.0)
         axes[0, 0].plot([0, 3.1], [0, 1.55])
