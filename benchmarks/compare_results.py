@@ -12,7 +12,12 @@ and PNG files carry no timestamp (``gaitstats.figures.save_figure`` strips it), 
 are compared byte for byte like the tables.  A PNG whose bytes differ but whose decoded
 pixels (as RGBA) and resolution are the same is listed as such and does not fail the
 comparison: it is the same image, encoded differently (an RGB file for an opaque figure,
-another zlib level).
+another zlib level).  A PDF whose bytes differ is listed as "the same drawing" when every PDF
+object but its embedded TrueType fonts is byte-identical (page content, resources, glyph maps)
+and each embedded font holds, for every glyph of the old font, the same name, outline, advance
+and character codes; the fonts may differ in OpenType layout tables (GSUB, GPOS, GDEF, MATH),
+which a PDF viewer never applies, and in glyphs that no page draws (matplotlib keeps the glyphs
+GSUB can reach when it keeps GSUB).
 
 Exit status 0 when every product is byte-identical (a PNG: or holds the same pixels) and
 both trees hold the same files.
@@ -58,17 +63,67 @@ def _same_pixels(old: Path, new: Path) -> bool:
         return False
 
 
+def _pdf_objects(path: Path) -> dict[int, tuple[bytes, bytes | None]]:
+    """A PDF's objects by number: (dictionary, decompressed stream or None)."""
+    import re
+    import zlib
+
+    objects = {}
+    for match in re.finditer(rb"(\d+) 0 obj\n(.*?)\nendobj", path.read_bytes(), re.S):
+        body, stream = match.group(2), None
+        if b"\nstream\n" in body:
+            body, stream = body.split(b"\nstream\n", 1)
+            stream = stream.rsplit(b"\nendstream", 1)[0]
+            if b"/FlateDecode" in body:
+                stream = zlib.decompress(stream)
+        objects[int(match.group(1))] = (body, stream)
+    return objects
+
+
+def _same_glyphs(old: bytes, new: bytes) -> bool:
+    """Every glyph of TrueType font ``old`` is in ``new`` with the same outline, advance and codes."""
+    import io
+
+    from fontTools.ttLib import TTFont
+
+    a, b = TTFont(io.BytesIO(old)), TTFont(io.BytesIO(new))
+    names = a.getGlyphOrder()
+    if b.getGlyphOrder()[:len(names)] != names:
+        return False
+    same = all(a["glyf"][n].compile(a["glyf"]) == b["glyf"][n].compile(b["glyf"]) for n in names)
+    same &= all(a["hmtx"][n] == b["hmtx"][n] for n in names)
+    cmap_a, cmap_b = a.getBestCmap() or {}, b.getBestCmap() or {}
+    return same and all(cmap_b.get(code) == name for code, name in cmap_a.items())
+
+
+def _same_drawing(old: Path, new: Path) -> bool:
+    """Two PDFs hold the same objects but for their fonts, which hold the same glyphs (module docstring)."""
+    try:
+        a, b = _pdf_objects(old), _pdf_objects(new)
+        if not a or a.keys() != b.keys():
+            return False
+        for number, (body, stream) in a.items():
+            if (body, stream) == b[number]:
+                continue
+            fonts = stream is not None and b[number][1] is not None and body.startswith(b"<< /Length1")
+            if not (fonts and b[number][0].startswith(b"<< /Length1") and _same_glyphs(stream, b[number][1])):
+                return False
+        return True
+    except Exception:   # not a PDF (or font) this reads: then it differs
+        return False
+
+
 def compare(old_root: Path, new_root: Path) -> dict[str, list[str]]:
     """Classify every file of two results trees.
 
     Returns
     -------
     dict
-        ``identical``, ``same_pixels`` (PNG), ``different``, ``provenance_different``,
+        ``identical``, ``same_pixels`` (PNG), ``same_drawing`` (PDF), ``different``, ``provenance_different``,
         ``only_old``, ``only_new``: sorted relative paths.
     """
     old, new = _products(old_root), _products(new_root)
-    out = {key: [] for key in ("identical", "same_pixels", "different", "provenance_different", "only_old",
+    out = {key: [] for key in ("identical", "same_pixels", "same_drawing", "different", "provenance_different", "only_old",
                                "only_new")}
     for rel in sorted(old.keys() | new.keys()):
         if rel not in new:
@@ -81,6 +136,8 @@ def compare(old_root: Path, new_root: Path) -> dict[str, list[str]]:
             out["provenance_different"].append(rel)
         elif rel.endswith(".png") and _same_pixels(old[rel], new[rel]):
             out["same_pixels"].append(rel)
+        elif rel.endswith(".pdf") and _same_drawing(old[rel], new[rel]):
+            out["same_drawing"].append(rel)
         else:
             out["different"].append(rel)
     return out
@@ -97,6 +154,7 @@ def main(argv=None) -> int:
     out = compare(args.old, args.new)
     print(f"{len(out['identical'])} product files byte-identical")
     for key, title in (("same_pixels", "PNG files with the same pixels, encoded differently"),
+                       ("same_drawing", "PDF files with the same drawing, their fonts with other OpenType tables"),
                        ("provenance_different", "provenance records that differ (expected with new code)"),
                        ("different", "PRODUCTS THAT DIFFER"), ("only_old", "ONLY IN OLD"), ("only_new", "ONLY IN NEW")):
         if out[key]:

@@ -74,24 +74,6 @@ def run_snakemake(workdir: Path, *args: str, check: bool = True, env: dict | Non
     return proc
 
 
-def worker_processes() -> list[dict]:
-    """Live gaitstats worker processes on this machine (workers, study servers, their forks).
-
-    Each as ``{"pid", "ppid", "cwd"}`` from ``/proc``; zombies (ended, not yet reaped) are left out.
-    """
-    found = []
-    for proc_dir in Path("/proc").glob("[0-9]*"):
-        try:
-            if b"gaitstats.workflow.worker" not in (proc_dir / "cmdline").read_bytes():
-                continue
-            state, ppid = (proc_dir / "stat").read_text().rsplit(")", 1)[1].split()[:2]
-            if state != "Z":
-                found.append({"pid": int(proc_dir.name), "ppid": int(ppid), "cwd": Path(os.readlink(proc_dir / "cwd"))})
-        except (OSError, ValueError, IndexError):   # gone meanwhile
-            pass
-    return found
-
-
 def result_files(results: Path) -> dict[str, bytes]:
     """Every file under results/ but logs and benchmarks, by relative path."""
     return {

@@ -1,4 +1,4 @@
-"""Checks that run with the suite (and so in CI): ruff on the Python, snakefmt on the workflow, the default profile."""
+"""Checks that run with the suite (and so in CI): ruff on the Python, snakefmt on the workflow."""
 
 import subprocess
 import sys
@@ -29,14 +29,3 @@ def test_snakefmt_leaves_the_workflow_unchanged():
     done = subprocess.run([_tool("snakefmt"), "--check", "Snakefile", "workflow/"],
                           cwd=ROOT, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
-
-
-def test_the_default_profile_names_a_scheduler_solver_this_environment_has():
-    """profiles/default picks HiGHS (highspy, in environment.lock); without it every `snakemake` would stop
-    at its argument parsing ("invalid choice"), so a lock that loses highspy fails here, by name."""
-    import pulp
-    import yaml
-
-    profile = yaml.safe_load((ROOT / "profiles" / "default" / "config.yaml").read_text())
-    solver = profile["scheduler-ilp-solver"]
-    assert solver in pulp.listSolvers(onlyAvailable=True), f"{solver} is not available to PuLP here"

@@ -26,7 +26,6 @@ from conftest import copy_workflow as _copy_workflow
 from conftest import damage_brace_logs
 from conftest import result_files as _result_files
 from conftest import run_snakemake
-from conftest import worker_processes
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "tests" / "data" / "raw"
@@ -201,11 +200,6 @@ def test_a_config_change_reruns_exactly_the_jobs_that_read_it(tmp_path):
     assert planned(lambda c: c["studies"]["continuous_vs_discrete"].update(lyapunov=False)) == set()
 
 
-def _worker_processes_in(folder: Path) -> list[int]:
-    """Live gaitstats worker processes and forks working in ``folder``."""
-    return [p["pid"] for p in worker_processes() if p["cwd"].is_relative_to(folder)]
-
-
 def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
     """Interrupt a run mid-way (Ctrl-C), run again: it completes, and every table equals a clean run's.
 
@@ -228,11 +222,6 @@ def test_killed_run_resumes_and_equals_a_clean_run(run, tmp_path):
         assert proc.poll() is None, "the run finished before it could be interrupted"
         os.killpg(proc.pid, signal.SIGINT)   # Ctrl-C: snakemake and its running jobs, mid-way
         proc.wait(timeout=120)
-        # the jobs' forks (in the worker's session, which a Ctrl-C does not reach) and the worker stopped too
-        deadline = time.monotonic() + 20
-        while _worker_processes_in(work) and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert _worker_processes_in(work) == []
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)

@@ -9,7 +9,6 @@ from snakemake.io import report as _report
 from gaitstats import manifest
 from gaitstats.config import check_config
 from gaitstats.workflow import jobs, provenance
-from gaitstats.workflow import worker as _worker
 from gaitstats.workflow import impedance as _impedance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError
@@ -32,16 +31,6 @@ except GaitDataError as exc:  # bad raw data or config: one clear message, no tr
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
 
 STUDIES = sorted({t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials})
-
-
-def hand_off(job, input, output, params, log, threads, rule):
-    """The run: block of every job: job function `job` of gaitstats.workflow.entrypoints.
-
-    Snakemake runs it in a thread (profiles/default: force-use-threads), which hands the
-    job to the run's pre-imported worker (or, without one, to a python process of its own)
-    and waits: no Python process is started per job (gaitstats.workflow.worker.run_rule).
-    """
-    _worker.run_rule(job, input, output, params, log, config, rule, threads)
 
 
 def subject_raw_files(subject_id):
@@ -216,10 +205,8 @@ def study_figures(study):
 #: The figures drawn by a job of their own, one job per figure (by figure name): the
 #: coefficient figures (no study data), and a study's figure whose tables its study does not
 #: write under this config (e.g. the phase portrait with lyapunov: false), which then fails
-#: for a missing input.  One job each, not one for them all: a job costs ~0.1 s in the
-#: worker, and four short jobs fill the cores beside the run's last chain (the brace study,
-#: then the findings) where one 2.6-s job ended the run alone on one core
-#: (benchmarks/README.md).
+#: for a missing input.  One job each, not one for them all: short jobs fill the free cores
+#: beside the run's last chain (the brace study, then the findings).
 OWN_FIGURE_JOBS = {
     spec.name: [spec]
     for name, specs in FIGURE_SETS.items()

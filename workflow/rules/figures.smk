@@ -15,12 +15,13 @@ for _figure in OWN_FIGURE_JOBS:
         output:
             figure_outputs(OWN_FIGURE_JOBS[_figure]),
         log:
-            job=f"results/logs/render_figures/{_figure}.log",
-            resources=f"results/benchmarks/render_figures/{_figure}.tsv",
+            f"results/logs/render_figures/{_figure}.log",
+        benchmark:
+            f"results/benchmarks/render_figures/{_figure}.tsv"
         # the coefficient figures need no data: last, filling the free cores
         priority: 0 if OWN_FIGURE_JOBS[_figure][0].study is None else PRIORITY_STUDY
         params:
             figures=[spec.name for spec in OWN_FIGURE_JOBS[_figure]],
             software=SOFTWARE,
-        run:
-            hand_off("render_figures", input, output, params, log, threads, rule)
+        script:
+            "../scripts/render_figures.py"

@@ -11,12 +11,13 @@ if impedance_files():
         output:
             impedance_files(),
         log:
-            job="results/logs/derive_impedance/impedance.log",
-            resources="results/benchmarks/derive_impedance/impedance.tsv",
+            "results/logs/derive_impedance/impedance.log",
+        benchmark:
+            "results/benchmarks/derive_impedance/impedance.tsv"
         priority: PRIORITY_IMPEDANCE
         params:
             settings=_canonical(config["impedance"]),
             software=SOFTWARE,
             what="continuous fits (eq. 3.11-3.20) per condition, PCA family (ch. 4) and discrete sets (eq. 3.2-3.8)",
-        run:
-            hand_off("derive_impedance", input, output, params, log, threads, rule)
+        script:
+            "../scripts/derive_impedance.py"

@@ -2,8 +2,7 @@
 # dissertation's findings (gaitstats/data/thesis_findings.yaml) checked on this run's result
 # tables (evaluate_findings: results/report/thesis-findings.csv), all shown in
 # `snakemake --report`. Two jobs: the findings need the result tables only, so they run beside
-# the last figures and write_provenance instead of before it, and a job in the worker costs
-# 0.1-0.3 s (benchmarks/README.md).
+# the last figures and write_provenance instead of after them.
 from gaitstats import findings as _findings
 
 
@@ -29,15 +28,16 @@ rule write_provenance:
             category="Methods",
         ),
     log:
-        job="results/logs/write_provenance/provenance.log",
-        resources="results/benchmarks/write_provenance/provenance.tsv",
+        "results/logs/write_provenance/provenance.log",
+    benchmark:
+        "results/benchmarks/write_provenance/provenance.tsv"
     params:
         folders=step_files(),
         config_sha256=provenance.config_hash(config),
         software=SOFTWARE,
         excluded=excluded_trials(),
-    run:
-        hand_off("write_provenance", input, output, params, log, threads, rule)
+    script:
+        "../scripts/write_provenance.py"
 
 
 rule evaluate_findings:
@@ -52,12 +52,13 @@ rule evaluate_findings:
             category="Thesis findings",
         ),
     log:
-        job="results/logs/evaluate_findings/findings.log",
-        resources="results/benchmarks/evaluate_findings/findings.tsv",
+        "results/logs/evaluate_findings/findings.log",
+    benchmark:
+        "results/benchmarks/evaluate_findings/findings.tsv"
     # as soon as the last study's tables are there: it ends the run otherwise
     priority: PRIORITY_STUDY
     params:
         findings_sha256=_findings.findings_sha256(),
         software=SOFTWARE,
-    run:
-        hand_off("evaluate_findings", input, output, params, log, threads, rule)
+    script:
+        "../scripts/evaluate_findings.py"

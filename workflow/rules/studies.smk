@@ -16,8 +16,9 @@ for _study in STUDIES:
             study_output_files(_study),
             _study_figure_outputs(_study),
         log:
-            job=f"results/logs/analyse_study/{_study}.log",
-            resources=f"results/benchmarks/analyse_study/{_study}.tsv",
+            f"results/logs/analyse_study/{_study}.log",
+        benchmark:
+            f"results/benchmarks/analyse_study/{_study}.tsv"
         priority: PRIORITY_STUDY
         params:
             study=_study,
@@ -26,5 +27,5 @@ for _study in STUDIES:
             trials=trials_of(_study),
             figures=study_figures(_study),
             what="Shapiro-Wilk per condition, one-way repeated-measures ANOVA with Mauchly's test and Greenhouse-Geisser / Huynh-Feldt corrections, and Fisher LSD post-hoc tests",
-        run:
-            hand_off("analyse_study", input, output, params, log, threads, rule)
+        script:
+            "../scripts/analyse_study.py"

@@ -12,8 +12,9 @@ for _subject in SUBJECTS:
         output:
             subject_output_files(_subject),
         log:
-            job=f"results/logs/process_subject/{_subject}.log",
-            resources=f"results/benchmarks/process_subject/{_subject}.tsv",
+            f"results/logs/process_subject/{_subject}.log",
+        benchmark:
+            f"results/benchmarks/process_subject/{_subject}.tsv"
         priority: subject_priority(_subject)
         group:
             "subjects"
@@ -21,5 +22,5 @@ for _subject in SUBJECTS:
             subject=_subject,
             settings=subject_settings(_subject),
             software=SOFTWARE,
-        run:
-            hand_off("process_subject", input, output, params, log, threads, rule)
+        script:
+            "../scripts/process_subject.py"

@@ -5,4 +5,6 @@ styling comes from :func:`gaitstats.figures._style.figure_style`.  The README ma
 thesis figure numbers to module names.
 """
 
-__all__: list[str] = []
+from gaitstats.figures._style import save_figure
+
+__all__ = ["save_figure"]

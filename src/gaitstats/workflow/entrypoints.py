@@ -1,12 +1,12 @@
-"""What each Snakemake job does, one function per kind of job (the ``run:`` blocks of ``workflow/rules/``).
+"""What each Snakemake job does, one function per kind of job (the ``script:`` of each rule).
 
-Each takes the job's files and settings (``smk``, a :class:`gaitstats.workflow.worker.RuleJob`:
-input, output, params, log, config) and moves files: it reads what the rule declares, calls
+Each rule of ``workflow/rules/`` runs a three-line script of ``workflow/scripts/`` that calls one
+of these functions with Snakemake's ``snakemake`` object (``smk``: input, output, params, log,
+config).  A job function moves files: it reads what the rule declares, calls
 :mod:`gaitstats.workflow.jobs` and the other orchestration modules, and writes what the rule
-declares.  The rules' ``run:`` blocks hand these functions to
-:func:`gaitstats.workflow.worker.run_rule`, which runs them in a fork of the run's pre-imported
-worker or, without one, in a Python process of their own; they are here, not in the rules, so that
-the worker can import them once.
+declares, inside :func:`~gaitstats.workflow.joblog.job_log` (one log per job, bad data as one
+line).  Each function imports what its job needs only, so that a subject's job does not
+import matplotlib.
 """
 
 from __future__ import annotations

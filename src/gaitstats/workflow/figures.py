@@ -13,7 +13,7 @@ from typing import Mapping
 
 import pandas as pd
 
-from gaitstats.figures._style import save_figure
+from gaitstats.figures import save_figure
 from gaitstats.workflow.products import write_table
 
 __all__ = ["render_figure", "render_figures"]
