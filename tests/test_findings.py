@@ -131,23 +131,12 @@ def test_per_group_values_compare_every_member():
     assert F.evaluate_check(check, tables)["holds"] is True
 
 
-def test_groups_are_those_of_pandas_groupby():
-    """_groups (arrays) against DataFrame.groupby(sort=False): order, members, names, missing keys left out."""
-    rng = np.random.default_rng(7)
-    n = 400
-    table = pd.DataFrame({"subject": rng.choice(["S3", "S1", None, "S2"], n),
-                          "speed": rng.choice([0.5, 1.0, np.nan, 1.25], n),
-                          "trial": rng.choice([3, 1, 2], n), "value": rng.normal(size=n)})
-    positions = np.flatnonzero(rng.random(n) < 0.7)
-    for columns in (["subject"], ["speed"], ["trial", "subject"], ["subject", "speed", "trial"]):
-        expected = [(key if isinstance(key, tuple) else (key,), rows.index.to_numpy())
-                    for key, rows in table.iloc[positions].groupby(columns, sort=False)]
-        found = F._groups(table, positions, columns)
-        assert [k for k, _ in found] == [k for k, _ in expected]
-        assert [type(v) for k, _ in found for v in k] == [type(v) for k, _ in expected for v in k]
-        for (_, rows), (_, want) in zip(found, expected):
-            np.testing.assert_array_equal(rows, want)
-    assert F._groups(table, positions, [])[0][0] == ()
+def test_per_groups_follow_the_table_and_leave_out_rows_without_a_group():
+    brace = pd.DataFrame({"subject": ["S2", None, "S1", "S2"], "brace": "SA", "peak_top_N": [10.0, 99.0, 30.0, 20.0]})
+    check = {"type": "threshold", "min": 0,
+             "value": {"table": "metrics", "study": "brace", "field": "peak_top_N", "per": "subject",
+                       "aggregate": "mean", "where": {"brace": "SA"}}}
+    assert F.evaluate_check(check, {"metrics/brace": brace})["run"] == "brace=SA: S2 15, S1 30"
 
 
 def _cycles():

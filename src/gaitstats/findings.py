@@ -43,7 +43,6 @@ its figure 5.8 (§5.5), :func:`gaitstats.stats.significance.significance_mark`.
 
 from __future__ import annotations
 
-import contextvars
 import hashlib
 import math
 from collections.abc import Mapping, Sequence
@@ -376,31 +375,6 @@ def _label(sel: Mapping) -> str:
     return str(sel.get("label") or _where_text(sel.get("where")) or sel.get("study", "value"))
 
 
-#: Within one :func:`evaluate_findings`: each table's columns as arrays, and each study's cycle
-#: rows, made once (a check reads the same columns of the same tables as many others).
-_MEMO: contextvars.ContextVar[dict | None] = contextvars.ContextVar("gaitstats_findings_memo", default=None)
-
-
-def _memoised(key, anchor, make):
-    """``make()``, kept for the rest of the evaluation under ``key`` (with ``anchor``, the object it is of)."""
-    memo = _MEMO.get()
-    if memo is None:
-        return make()
-    if key not in memo:
-        memo[key] = (anchor, make())   # the anchor keeps id(anchor) in the key from being reused
-    return memo[key][1]
-
-
-def _column(table: pd.DataFrame, column: str) -> tuple[bool, np.ndarray]:
-    """Whether ``column`` of ``table`` is numeric, and its values (floats, or the text of each)."""
-    def make():
-        values = table[column]
-        if pd.api.types.is_numeric_dtype(values):
-            return True, values.to_numpy(dtype=float, na_value=np.nan)   # also nullable (Int64, boolean) columns
-        return False, values.astype(str).to_numpy(dtype=object)
-    return _memoised(("column", id(table), column), table, make)
-
-
 def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFrame, str]:
     kind, study = sel.get("table"), sel.get("study")
     if kind not in _TABLES:
@@ -418,102 +392,55 @@ def _table(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> tuple[pd.DataFra
     if kind == "cycles":
         if "study" not in table.columns:
             raise _Absent(f"{name} has no study column")
-        table = _memoised(("cycles", id(table), study), table, lambda table=table: table[table["study"] == study])
+        table = table[table["study"] == study]
         if table.empty:
             raise _Absent(f"{name}: no cycles of study {study}")
     return table, name
 
 
-def _positions(table: pd.DataFrame, sel: Mapping, name: str) -> np.ndarray:
-    """The positions of the rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep."""
-    where = dict(sel.get("where") or {})
-    if "metric" in sel and sel.get("table") in ("metrics",) and "metric" in table.columns:
-        where["metric"] = sel["metric"]
-    if "signal" in sel:
-        where["signal"] = sel["signal"]
-    positions = np.arange(len(table))   # the rows kept so far, one condition after the other
-    for column, wanted in where.items():
-        if column not in table.columns:
-            raise _Absent(f"{name} has no column {column!r}")
-        values = wanted if isinstance(wanted, list) else [wanted]
-        numeric, column_values = _column(table, column)
-        column_values = column_values[positions]
-        if numeric:
-            keep = np.isclose(column_values[:, None], np.asarray(values, dtype=float)).any(axis=1)
-        else:
-            keep = np.isin(column_values, np.asarray([str(v) for v in values], dtype=object))
-        positions = positions[keep]
-    if len(positions) == 0:
-        raise _Absent(f"{name}: no rows with {_where_text(where)}")
-    return positions
+def _matches(column: pd.Series, wanted: Sequence) -> np.ndarray:
+    """Which values of ``column`` are one of ``wanted``: numbers by ``np.isclose``, anything else as text."""
+    if pd.api.types.is_numeric_dtype(column):
+        numbers = column.to_numpy(dtype=float, na_value=np.nan)   # also nullable (Int64, boolean) columns
+        return np.isclose(numbers[:, None], np.asarray(wanted, dtype=float)).any(axis=1)
+    return column.astype(str).isin([str(v) for v in wanted]).to_numpy()
 
 
 def _filter(table: pd.DataFrame, sel: Mapping, name: str) -> pd.DataFrame:
-    """The rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep (:func:`_positions`)."""
-    positions = _positions(table, sel, name)
-    return table if len(positions) == len(table) else table.iloc[positions]
+    """The rows of ``table`` the selection's ``where`` (and ``metric`` / ``signal``) keep."""
+    where = dict(sel.get("where") or {})
+    if "metric" in sel and sel.get("table") == "metrics" and "metric" in table.columns:
+        where["metric"] = sel["metric"]
+    if "signal" in sel:
+        where["signal"] = sel["signal"]
+    keep = np.ones(len(table), dtype=bool)
+    for column, wanted in where.items():
+        if column not in table.columns:
+            raise _Absent(f"{name} has no column {column!r}")
+        keep &= _matches(table[column], wanted if isinstance(wanted, list) else [wanted])
+    if not keep.any():
+        raise _Absent(f"{name}: no rows with {_where_text(where)}")
+    return table[keep]
 
 
-def _codes(table: pd.DataFrame, column: str) -> tuple[np.ndarray, list]:
-    """Each row's group in ``column`` (-1 where the value is missing), and each group's value.
-
-    The values are those ``DataFrame.groupby`` names its groups by (Python scalars).
-    """
-    def make():
-        codes, uniques = pd.factorize(table[column], sort=False, use_na_sentinel=True)
-        return codes, uniques.tolist()
-    return _memoised(("codes", id(table), column), table, make)
-
-
-def _groups(table: pd.DataFrame, positions: np.ndarray, columns: Sequence[str]) -> list[tuple[tuple, np.ndarray]]:
-    """The rows at ``positions`` grouped by ``columns``: (values, positions) per group.
-
-    As ``table.iloc[positions].groupby(columns, sort=False)``: groups in the order of their
-    first row, each group's rows in table order, rows with a missing value in a group
-    column left out.  No columns: one group of all rows, named ``()``.
-    """
-    if not columns:
-        return [((), positions)]
-    combined = np.zeros(len(positions), dtype=np.int64)
-    keep = np.ones(len(positions), dtype=bool)
-    decoded = []
-    for column in columns:
-        codes, uniques = _codes(table, column)
-        rows = codes[positions]
-        keep &= rows >= 0
-        combined = combined * (len(uniques) + 1) + rows   # one integer per combination of values
-        decoded.append((codes, uniques))
-    positions, combined = positions[keep], combined[keep]
-    _, first, group = np.unique(combined, return_index=True, return_inverse=True)
-    by_group = np.argsort(group, kind="stable")          # each group's rows together, in table order
-    ends = np.cumsum(np.bincount(group, minlength=len(first)))
-    members = np.split(positions[by_group], ends[:-1])
-    out = []
-    for g in np.argsort(first, kind="stable"):           # groups in the order of their first row
-        row = members[g][0]
-        out.append((tuple(uniques[codes[row]] for codes, uniques in decoded), members[g]))
-    return out
-
-
-def _numbers(table: pd.DataFrame, column: str, name: str, positions: np.ndarray) -> np.ndarray:
-    """The floats of ``column`` at ``positions``: a numeric column's values, or text that reads as numbers.
+def _numbers(rows: pd.DataFrame, column: str, name: str) -> np.ndarray:
+    """The floats of ``column``: a numeric column's values, or text that reads as numbers.
 
     Missing values are NaN.  A column that is not numeric as a whole (e.g. the object column that
     concatenating an empty cycle table gives) is read row by row, as ``Series.astype(float)`` reads it;
     a value that is not a number is refused, naming the column.
     """
-    if column not in table.columns:
+    if column not in rows.columns:
         raise _Absent(f"{name} has no column {column!r}")
-    numeric, values = _column(table, column)
-    if numeric:
-        return values[positions]
-    cut = table[column].iloc[positions]
-    present = cut.notna().to_numpy()
-    out = np.full(len(cut), np.nan)
+    values = rows[column]
+    if pd.api.types.is_numeric_dtype(values):
+        return values.to_numpy(dtype=float, na_value=np.nan)   # also nullable (Int64, boolean) columns
+    present = values.notna().to_numpy()
+    out = np.full(len(values), np.nan)
     try:
-        out[present] = cut[present].astype(float).to_numpy()
+        out[present] = values[present].astype(float).to_numpy()
     except (TypeError, ValueError):
-        bad = next(v for v in cut[present] if not _reads_as_number(v))
+        bad = next(v for v in values[present] if not _reads_as_number(v))
         raise GaitDataError(f"{name}: column {column!r} holds {bad!r} where a check needs numbers.") from None
     return out
 
@@ -554,7 +481,7 @@ def _reduce_curve(pct: np.ndarray, values: np.ndarray, how: str, level: float) -
 
 
 def _aggregate(values: np.ndarray, how: str, what: str) -> float:
-    """One number from a group's values (floats; missing values left out), as pandas reduces a Series."""
+    """One number from a group's values (floats; missing values left out)."""
     values = values[~np.isnan(values)]
     if len(values) == 0:
         raise _Absent(f"{what}: no values")
@@ -572,67 +499,74 @@ def _aggregate(values: np.ndarray, how: str, what: str) -> float:
 
 
 def _values(tables: Mapping[str, pd.DataFrame], sel: Mapping) -> pd.Series:
-    """One number per group of the selection (group ``per``, or a single group ``all``).
-
-    Works on the table's columns as arrays (:func:`_column`, :func:`_groups`): a selection
-    cuts no frame, and groups without ``groupby`` (the 127 checks of the demo 0.47 -> 0.17 s warm).
-    """
+    """One number per group of the selection (group ``per``, or a single group ``all``)."""
     table, name = _table(tables, sel)
-    kind, per = sel["table"], sel.get("per")
-    field = sel.get("field", "mean" if kind in ("curves", "metrics") else "p")
-    positions = _positions(table, sel, name)
-    if per is not None and per not in table.columns:
+    rows = _filter(table, sel, name)
+    per = sel.get("per")
+    if per is not None and per not in rows.columns:
         raise _Absent(f"{name} has no column {per!r}")
-    if kind == "curves":
-        lo, hi = sel.get("window_pct", [0, 100])
-        pct = _numbers(table, "cycle_pct", name, positions)
-        inside = (pct >= lo) & (pct <= hi)
-        positions, pct = positions[inside], pct[inside]
-        if len(positions) == 0:
-            raise _Absent(f"{name}: no points in {lo}-{hi} %")
-        values = _numbers(table, field, name, positions)
-        how, level = sel.get("reduce", "mean"), float(sel.get("level", 0.0))
-        by = [per] if per else []   # one curve per group: a trial's two sides are two curves
-        by += [c for c in ("subject", "trial", "side") if c in table.columns and c != per]
-        reduced = {}
-        for group, rows in _groups(table, positions, by):
-            rows = np.searchsorted(positions, rows)   # into pct and values (positions are ascending)
-            rows = rows[np.argsort(pct[rows], kind="stable")]
-            # a check reads one curve per group: this run's data holding more (e.g. both sides of a
-            # trial) makes it unmeasurable here, said in its note, not a number of mixed curves
-            if np.any(np.diff(pct[rows]) == 0):
-                raise _Absent(f"{name}: several points at one cycle_pct in the curve of {dict(zip(by, group))}; "
-                              "the check reads one curve per group")
-            value = _reduce_curve(pct[rows], values[rows], how, level)
-            key = group[0] if per else "all"
-            if key in reduced:
-                raise _Absent(f"{name}: several curves (trials or sides) for {per or 'the selection'}={_key(key)}; "
-                              "the check reads one")
-            reduced[key] = value
-        out = pd.Series(reduced, dtype=float)
+    if sel["table"] == "curves":
+        values = _curve_values(rows, sel, name)
     else:
-        if kind == "cycles" and sel.get("first_cycles") is not None:
-            if "outlier" in table.columns:
-                positions = positions[~table["outlier"].to_numpy()[positions].astype(bool)]
-            for column in ("subject", "trial"):
-                if column not in table.columns:
-                    raise _Absent(f"{name} has no column {column!r}")
-            first = int(sel["first_cycles"])
-            positions = np.sort(np.concatenate(
-                [rows[:first] for _, rows in _groups(table, positions, ["subject", "trial"])] or [positions[:0]]))
-        if kind == "cycles" and sel.get("aggregate", "one") == "one":
-            raise GaitDataError(f"{name}: a cycles selection needs an 'aggregate' (e.g. sd).")
-        values = _numbers(table, field, name, positions)
-        how = sel.get("aggregate", "one")
-        if how not in _AGGREGATES:
-            raise GaitDataError(f"aggregate must be one of {list(_AGGREGATES)}; found {how!r}.")
-        if per:
-            out = pd.Series({group[0]: _aggregate(values[np.searchsorted(positions, rows)], how,
-                                                  f"{name} {per}={group[0]}")
-                             for group, rows in _groups(table, positions, [per])}, dtype=float)
-        else:
-            out = pd.Series({"all": _aggregate(values, how, f"{name} ({_label(sel)})")}, dtype=float)
-    return out * float(sel.get("scale", 1.0))
+        values = _row_values(rows, sel, name)
+    return values * float(sel.get("scale", 1.0))
+
+
+def _curve_values(rows: pd.DataFrame, sel: Mapping, name: str) -> pd.Series:
+    """The selection's ``reduce`` of each curve over its ``window_pct``: one value per ``per`` group, or ``all``."""
+    per = sel.get("per")
+    lo, hi = sel.get("window_pct", [0, 100])
+    pct = _numbers(rows, "cycle_pct", name)
+    inside = (pct >= lo) & (pct <= hi)
+    if not inside.any():
+        raise _Absent(f"{name}: no points in {lo}-{hi} %")
+    rows = rows[inside]
+    by = [per] if per else []   # one curve per group: a trial's two sides are two curves
+    by += [c for c in ("subject", "trial", "side") if c in rows.columns and c != per]
+    points = rows[by].assign(_pct=pct[inside], _value=_numbers(rows, sel.get("field", "mean"), name))
+    how, level = sel.get("reduce", "mean"), float(sel.get("level", 0.0))
+    reduced = {}
+    for group, curve in points.groupby(by, sort=False) if by else [((), points)]:
+        curve = curve.sort_values("_pct", kind="stable")
+        # a check reads one curve per group: this run's data holding more (e.g. both sides of a
+        # trial) makes it unmeasurable here, said in its note, not a number of mixed curves
+        if (np.diff(curve["_pct"].to_numpy()) == 0).any():
+            raise _Absent(f"{name}: several points at one cycle_pct in the curve of {dict(zip(by, group))}; "
+                          "the check reads one curve per group")
+        value = _reduce_curve(curve["_pct"].to_numpy(), curve["_value"].to_numpy(), how, level)
+        key = group[0] if per else "all"
+        if key in reduced:
+            raise _Absent(f"{name}: several curves (trials or sides) for {per or 'the selection'}={_key(key)}; "
+                          "the check reads one")
+        reduced[key] = value
+    return pd.Series(reduced, dtype=float)
+
+
+def _row_values(rows: pd.DataFrame, sel: Mapping, name: str) -> pd.Series:
+    """The selection's ``aggregate`` of its ``field``: one value per ``per`` group, or ``all``."""
+    kind, per, how = sel["table"], sel.get("per"), sel.get("aggregate", "one")
+    if kind == "cycles" and sel.get("first_cycles") is not None:
+        rows = _first_cycles(rows, int(sel["first_cycles"]), name)
+    if kind == "cycles" and how == "one":
+        raise GaitDataError(f"{name}: a cycles selection needs an 'aggregate' (e.g. sd).")
+    field = sel.get("field", "mean" if kind == "metrics" else "p")
+    rows = rows.assign(_value=_numbers(rows, field, name))
+    if how not in _AGGREGATES:
+        raise GaitDataError(f"aggregate must be one of {list(_AGGREGATES)}; found {how!r}.")
+    if not per:
+        return pd.Series({"all": _aggregate(rows["_value"].to_numpy(), how, f"{name} ({_label(sel)})")}, dtype=float)
+    return pd.Series({key: _aggregate(group.to_numpy(), how, f"{name} {per}={key}")
+                      for (key,), group in rows.groupby([per], sort=False)["_value"]}, dtype=float)
+
+
+def _first_cycles(rows: pd.DataFrame, n_cycles: int, name: str) -> pd.DataFrame:
+    """The first ``n_cycles`` cycles of each trial that are not outliers, in table order."""
+    if "outlier" in rows.columns:
+        rows = rows[~rows["outlier"].to_numpy().astype(bool)]
+    for column in ("subject", "trial"):
+        if column not in rows.columns:
+            raise _Absent(f"{name} has no column {column!r}")
+    return rows.groupby(["subject", "trial"], sort=False).head(n_cycles)
 
 
 def _values_text(sel: Mapping, values: pd.Series) -> str:
@@ -860,14 +794,6 @@ def evaluate_findings(findings: Sequence[Mapping], tables: Mapping[str, pd.DataF
         this_run, holds, note``; ``holds`` is True, False or None (not measurable, or its
         table absent: ``note`` says which).
     """
-    token = _MEMO.set({})
-    try:
-        return _evaluate(findings, tables)
-    finally:
-        _MEMO.reset(token)
-
-
-def _evaluate(findings: Sequence[Mapping], tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     results: dict[str, dict] = {}
     rows = []
     pending = list(findings)
