@@ -795,17 +795,15 @@ def evaluate_findings(findings: Sequence[Mapping], tables: Mapping[str, pd.DataF
         table absent: ``note`` says which).
     """
     results: dict[str, dict] = {}
-    rows = []
-    pending = list(findings)
-    # same_as rows refer to others, possibly later in the list: evaluate the rest first
-    ordered = [f for f in pending if not _same_as_ids(f.get("check"))] + [f for f in pending if _same_as_ids(f.get("check"))]
-    for finding in ordered:
+    # same_as rows refer to others, possibly later in the list: evaluate the rest first (sorted is stable)
+    for finding in sorted(findings, key=lambda f: bool(_same_as_ids(f.get("check")))):
         if not finding.get("measurable", True):
             result = {"thesis": str(finding.get("thesis", "")), "run": "", "holds": None,
                       "note": f"not measurable: {finding['reason']}"}
         else:
             result = evaluate_check(finding["check"], tables, results=results)
         results[finding["id"]] = result
+    rows = []
     for finding in findings:
         result = results[finding["id"]]
         rows.append({"id": finding["id"], "figure": str(finding["figure"]), "section": str(finding["section"]),
