@@ -8,7 +8,6 @@ import pytest
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io.prosthesis_log import JOINT_QUANTITIES, read_controller_log
-from gaitstats.io._table import nan_runs
 
 N = 400  # 2 s at 200 Hz
 
@@ -242,10 +241,6 @@ def test_heel_contact_must_be_binary(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(GaitDataError, match="file not found"):
         read_controller_log(tmp_path / "nope.csv.gz")
-
-
-def test_nan_runs():
-    assert nan_runs(np.array([np.nan, 1.0, np.nan, np.nan])) == [(0, 1), (2, 2)]
 
 
 def test_reads_100k_rows(tmp_path):

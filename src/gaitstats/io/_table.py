@@ -41,8 +41,9 @@ import numpy as np
 import pandas as pd
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
+from gaitstats.signals.gaps import nan_runs
 
-__all__ = ["LogTable", "emit_warnings", "nan_runs", "read_log_table"]
+__all__ = ["LogTable", "emit_warnings", "read_log_table"]
 
 #: Field texts that mark a missing value.  Anything else that is not a number -- an empty
 #: field, ``NA``, ``null`` -- is an error: a serial link or a spreadsheet leaves those
@@ -147,31 +148,6 @@ def _join(items: Sequence, at_most: int = _LIST_AT_MOST) -> str:
     if len(items) > at_most:
         text += f" and {len(items) - at_most} more"
     return text
-
-
-def nan_runs(values: np.ndarray) -> list[tuple[int, int]]:
-    """Return the runs of NaN in a 1-D array.
-
-    Parameters
-    ----------
-    values : ndarray, shape (n,)
-        Any float array.
-
-    Returns
-    -------
-    list of (int, int)
-        ``(first_index, length)`` of each run of consecutive NaN values, in order.
-
-    Examples
-    --------
-    >>> nan_runs(np.array([0.0, np.nan, np.nan, 1.0, np.nan]))
-    [(1, 2), (4, 1)]
-    """
-    missing = np.isnan(np.asarray(values, dtype=float)).astype(np.int8)
-    edges = np.diff(np.concatenate(([0], missing, [0])))
-    starts = np.flatnonzero(edges == 1)
-    stops = np.flatnonzero(edges == -1)
-    return [(int(a), int(b - a)) for a, b in zip(starts, stops, strict=True)]
 
 
 def _split_lines(text: str) -> list[str]:

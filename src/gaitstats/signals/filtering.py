@@ -13,7 +13,7 @@ import warnings
 import numpy as np
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.io._table import nan_runs
+from gaitstats.signals.gaps import nan_runs
 
 __all__ = ["FILTER_KINDS", "butterworth_lowpass", "butterworth_lowpass_with_gaps", "fill_short_gaps", "filter_kind", "sosfiltfilt_padlen"]
 
