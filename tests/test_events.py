@@ -15,7 +15,6 @@ from gaitstats.signals.events import (
     controller_events,
     estimate_body_weight_N,
     identify_prosthetic_belt,
-    belt_matching_file_events,
     controller_toe_offs,
     phase_reset_times_s,
 )
@@ -146,14 +145,6 @@ def test_controller_toe_offs_are_the_first_swing_samples():
     assert out["sample"].tolist() == [4, 9]
     assert set(out["kind"]) == {"toe_off"} and set(out["belt"]) == {"controller"}
     np.testing.assert_allclose(out["time_s"], [0.02, 0.045])
-
-
-def test_the_belt_matching_the_files_strikes_wins_and_too_few_matches_give_none():
-    nexus = [1.0, 2.1, 3.2, 4.3]
-    belts = {"belt1": [0.45, 1.55, 2.65], "belt2": [1.02, 2.08, 3.5, 4.33]}
-    assert belt_matching_file_events(nexus, belts) == "belt2"          # 3 of 4 within 50 ms
-    assert belt_matching_file_events(nexus, belts, match_tolerance_s=0.01) is None
-    assert belt_matching_file_events([1.0], belts) is None              # fewer events than min_matched
 
 
 # --- real data -------------------------------------------------------------------------

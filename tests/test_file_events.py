@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.signals.events import file_events_cover, file_gait_events
+from gaitstats.signals.file_events import belt_matching_file_events, file_events_cover, file_gait_events
 
 ROOT = Path(__file__).resolve().parents[1]
 SHARED = ROOT / ".." / "shared" / "data"
@@ -37,6 +37,14 @@ def test_file_events_cover_a_trial_only_with_enough_strikes_over_enough_of_it():
     assert not file_events_cover(table, side="left", start_s=0.0, end_s=4.0, min_strikes=4)
     no_offs = file_gait_events(strikes[:3])
     assert not file_events_cover(no_offs, side="left", start_s=0.0, end_s=4.0)
+
+
+def test_the_belt_matching_the_files_strikes_wins_and_too_few_matches_give_none():
+    nexus = [1.0, 2.1, 3.2, 4.3]
+    belts = {"belt1": [0.45, 1.55, 2.65], "belt2": [1.02, 2.08, 3.5, 4.33]}
+    assert belt_matching_file_events(nexus, belts) == "belt2"          # 3 of 4 within 50 ms
+    assert belt_matching_file_events(nexus, belts, match_tolerance_s=0.01) is None
+    assert belt_matching_file_events([1.0], belts) is None              # fewer events than min_matched
 
 
 @needs_shared

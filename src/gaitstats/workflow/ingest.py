@@ -165,7 +165,7 @@ def plate_strikes(c3d, belt_events: Mapping[str, pd.DataFrame], *, start_s: floa
 
 def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str) -> dict:
     """Belt -> side from the file's Foot Strike events of each side matching a belt's load onsets."""
-    from gaitstats.signals.events import belt_matching_file_events
+    from gaitstats.signals.file_events import belt_matching_file_events
 
     out = {}
     for side in SIDES:

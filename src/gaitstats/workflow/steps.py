@@ -277,7 +277,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
 
 
 def _file_event_table(c3d) -> pd.DataFrame:
-    from gaitstats.signals.events import file_gait_events
+    from gaitstats.signals.file_events import file_gait_events
 
     if c3d is None:
         return pd.DataFrame({"side": [], "kind": [], "time_s": []})
@@ -397,7 +397,7 @@ def _belted_sides(report: Mapping) -> set:
 
 def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, config: Mapping) -> str:
     """Which events a trial uses (config ``events.source``); a source the trial lacks is an error naming it."""
-    from gaitstats.signals.events import file_events_cover
+    from gaitstats.signals.file_events import file_events_cover
 
     wanted = config["events"]["source"]
     name = f"{report['subject']}/{report['trial']}"
