@@ -242,6 +242,12 @@ def test_toe_off_fit_reports_intercept_multiplier_and_separations():
     assert (result.n_pairs, result.fit_window, result.scaled) == (15, (0, 14), True)
 
 
+def test_toe_off_fit_of_a_constant_separation_is_exact_and_flat():
+    points = np.vstack([np.zeros((10, 2)), np.tile([1.0, 0.0], (10, 1))])  # d_k = 1, ln d_k = 0 exactly
+    result = lyapunov_kantz_toe_off(points, raw_units=True)
+    assert (result.exponent_per_cycle, result.standard_error, result.intercept, result.r_squared) == (0, 0, 0, 1)
+
+
 def test_toe_off_confidence_interval_covers_the_true_exponent_with_noise():
     result = lyapunov_kantz_toe_off(_two_halves(-0.0428, noise=0.01, rng=np.random.default_rng(3)), axis_sd=SD)
     low, high = result.ci95_per_cycle

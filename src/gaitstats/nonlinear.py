@@ -429,18 +429,19 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
     Notes
     -----
     Dissertation §3.3.4 cuts the cycles of a trial into a first half A and a second half
-    B, treats them as two trajectories from different initial conditions and follows
-    the distance of their toe-off instants, one step per gait cycle, with Kantz's
-    method (Kantz & Schreiber 2004, ch. 5).  With one pair of trajectories there is no
+    B, treats them as two trajectories from different initial conditions and follows the
+    distance of their toe-off instants, one step per gait cycle, with Kantz's method
+    (Kantz & Schreiber 2004, ch. 5).  With one pair of trajectories there is no
     neighbourhood average: ``d_k = |A_k - B_k|`` (Euclidean, after scaling) and lambda
-    is the ordinary least-squares slope of ``ln d_k`` on k.  The standard error is that
-    of an OLS slope.  Each cycle enters one pair only, so with noise that is independent
-    from cycle to cycle the ``ln d_k`` residuals are independent and the interval holds
-    its level (in the simulator, state = limit + exp(lambda k) p + noise, 92-94 %
-    coverage, no bias).  The interval doesn't cover noise that carries over from one
-    cycle to the next, where it is too narrow.  It doesn't cover systematic errors in the
-    points either, such as a wrong offset between the controller-log and force clocks,
-    which samples every toe-off at the wrong instant.
+    is the ordinary least-squares slope of ``ln d_k`` on k (``scipy.stats.linregress``).
+    The standard error is that of an OLS slope.  Each cycle enters one pair only, so
+    with noise that is independent from cycle to cycle the ``ln d_k`` residuals are
+    independent and the interval holds its level (in the simulator, state = limit +
+    exp(lambda k) p + noise, 92-94 % coverage, no bias).  The interval doesn't cover
+    noise that carries over from one cycle to the next, where it is too narrow.  It
+    doesn't cover systematic errors in the points either, such as a wrong offset between
+    the controller-log and force clocks, which samples every toe-off at the wrong
+    instant.
 
     Examples
     --------
@@ -471,13 +472,18 @@ def lyapunov_kantz_toe_off(points, *, axis_sd=None, raw_units=False, fit_window=
             f"toe-off pair {first + zero[0]} has zero separation (d = 0), so ln d is undefined; "
             "the two halves repeat the same point (duplicated cycles?)."
         )
-    slope, intercept, se, t_crit, r_squared = _log_line_fit(np.arange(first, last + 1, dtype=float), np.log(fitted))
+    from scipy import stats
+
+    fit = stats.linregress(np.arange(first, last + 1, dtype=float), np.log(fitted))
+    flat = math.isnan(fit.rvalue)  # ln d_k constant: r undefined, the fit exact with slope 0
+    slope, se = float(fit.slope), 0.0 if flat else float(fit.stderr)
+    t_crit = float(stats.t.ppf(0.975, fitted.size - 2))
     return ToeOffLyapunov(
         exponent_per_cycle=slope,
         standard_error=se,
         ci95_per_cycle=(slope - t_crit * se, slope + t_crit * se),
-        intercept=intercept,
-        r_squared=r_squared,
+        intercept=float(fit.intercept),
+        r_squared=1.0 if flat else float(fit.rvalue) ** 2,
         multiplier_per_cycle=math.exp(slope),
         separations=tuple(float(v) for v in separation),
         n_pairs=last - first + 1,
@@ -528,23 +534,6 @@ def _toe_off_fit_window(fit_window, n_pairs: int) -> tuple[int, int]:
             f"fit window {first}:{last} holds {n_fit} pair(s); need at least {MIN_TOE_OFF_PAIRS}."
         )
     return first, last
-
-
-def _log_line_fit(k, log_d):
-    """Least-squares line ln d = intercept + slope k: slope, intercept, SE of the slope, t(0.975, n-2), R²."""
-    from scipy import stats
-
-    k_c = k - k.mean()
-    sxx = float(np.dot(k_c, k_c))
-    slope = float(np.dot(k_c, log_d - log_d.mean()) / sxx)
-    intercept = float(log_d.mean() - slope * k.mean())
-    residual = log_d - (intercept + slope * k)
-    ssr = float(np.dot(residual, residual))
-    sst = float(np.dot(log_d - log_d.mean(), log_d - log_d.mean()))
-    dof = k.size - 2
-    se = math.sqrt(ssr / dof / sxx)
-    t_crit = float(stats.t.ppf(0.975, dof))
-    return slope, intercept, se, t_crit, 1.0 if ssr == 0.0 else 1.0 - ssr / sst
 
 
 def nolds_lyap_r(x, *, emb_dim, lag, min_tsep, trajectory_len) -> float:
