@@ -7,7 +7,7 @@ import yaml
 
 from gaitstats.errors import GaitDataError
 from gaitstats.config import check_config, load_config
-from gaitstats.manifest import find_subjects, find_trials, load_subject
+from gaitstats.manifest import find_subjects, find_trials, load_subject, subject_folders
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = load_config(ROOT / "config" / "config.yaml")
@@ -54,6 +54,18 @@ def test_find_subjects_returns_sorted_ids_and_ignores_other_entries(tmp_path):
     (tmp_path / "README.md").write_text("simulated")
     (tmp_path / "notes").mkdir()
     assert find_subjects(tmp_path, studies=STUDIES) == ["S01", "S02", "S10"]
+
+
+def test_subject_folders_skip_hidden_and_underscore_folders_without_checking_them(tmp_path):
+    for folder in ("S02", "S01", ".S03", "_S04"):
+        _write(tmp_path, _subject(id=folder.strip("._")), folder=folder)
+    (tmp_path / "S01" / "subject.yaml").write_text("id: [unclosed\n")
+    assert subject_folders(tmp_path) == [tmp_path / "S01", tmp_path / "S02"]
+
+
+def test_subject_folders_of_a_missing_folder_is_an_error(tmp_path):
+    with pytest.raises(GaitDataError, match="raw-data folder not found"):
+        subject_folders(tmp_path / "missing")
 
 
 def test_find_trials_lists_manifest_order(tmp_path):

@@ -5,7 +5,7 @@ the workflow, so every subject folder under ``raw/`` with a ``subject.yaml`` joi
 the run without editing anything else.  Metadata are checked here, once, at the
 boundary: a folder that does not follow the format stops the run with a message
 naming the file and the field.  The contents of the data files are checked by
-the readers in :mod:`gaitstats.io` (see :func:`gaitstats.workflow.validation.validate_raw`).
+the readers in :mod:`gaitstats.io` (see :func:`gaitstats.commands.validate.validate_raw`).
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ __all__ = [
     "duplicate_key_problems",
     "inspect_table",
     "load_subject",
+    "subject_folders",
     "subject_problems",
     "trial_kind",
 ]
@@ -308,7 +309,16 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
     )
 
 
-def _subject_folders(raw_dir: Path) -> list[Path]:
+def subject_folders(raw_dir: Path) -> list[Path]:
+    """Return the subject folders under ``raw_dir`` (directories holding ``subject.yaml``), sorted.
+
+    Hidden folders and folders whose name starts with ``_`` are skipped; the metadata are not checked.
+
+    Raises
+    ------
+    GaitDataError
+        If ``raw_dir`` is not a folder.
+    """
     raw_dir = Path(raw_dir)
     if not raw_dir.is_dir():
         raise GaitDataError(f"{raw_dir}: raw-data folder not found (set raw_dir in config/config.yaml).")
@@ -329,7 +339,7 @@ def find_subjects(raw_dir: Path, *, studies: Mapping[str, Any] | None = None) ->
         If any subject folder does not follow the format, naming the file and the
         field of every problem found; or if no subject folder exists.
     """
-    folders = _subject_folders(raw_dir)
+    folders = subject_folders(raw_dir)
     problems = [msg for folder in folders for msg in subject_problems(folder, studies=studies)]
     if problems:
         raise GaitDataError("\n".join(problems))

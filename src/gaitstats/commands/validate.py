@@ -22,12 +22,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gaitstats.config import load_config
-    from gaitstats.manifest import _subject_folders, subject_problems
+    from gaitstats.manifest import subject_folders, subject_problems
     from gaitstats.workflow.validation import validate_raw
 
     config = load_config(args.config)
     if args.metadata_only:
-        folders = [args.raw_dir] if (args.raw_dir / "subject.yaml").is_file() else _subject_folders(args.raw_dir)
+        folders = [args.raw_dir] if (args.raw_dir / "subject.yaml").is_file() else subject_folders(args.raw_dir)
         problems = [m for f in folders for m in subject_problems(f, studies=config["studies"])]
         notes: list[str] = []
     else:

@@ -15,7 +15,7 @@ from typing import Any, Mapping
 
 from gaitstats.conventions import STANDARD_GRAVITY_M_S2
 from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.manifest import _subject_folders, load_subject, subject_problems
+from gaitstats.manifest import load_subject, subject_folders, subject_problems
 
 __all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validation_report"]
 
@@ -118,7 +118,7 @@ def validate_raw(raw_dir: Path, *, config: Mapping[str, Any]) -> tuple[list[str]
     if (raw_dir / "subject.yaml").is_file():
         folders = [raw_dir]
     else:
-        folders = _subject_folders(raw_dir)
+        folders = subject_folders(raw_dir)
         if not folders:
             return [f"{raw_dir}: no subject folders (expected {raw_dir}/<SUBJECT>/subject.yaml)."], []
     problems: list[str] = []
