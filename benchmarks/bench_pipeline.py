@@ -19,7 +19,7 @@ What is measured (goals in brackets; ``"meets_goal"`` says whether each holds):
    the *input floor*: the wall time of one Python process (start-up and imports
    included) that reads every raw file.  Two floors are timed: ``plain`` (``ezc3d.c3d``
    and ``pandas.read_csv``, no checks) and ``readers`` (the project's readers via
-   ``gaitstats.workflow.validation.read_trial_file``, with the checks validation runs).  The goal
+   ``gaitstats.workflow.checks.read_trial_file``, with the checks validation runs).  The goal
    [<= 5x] is judged against ``readers``.  Where the time goes: per rule, the number of
    jobs, total and mean wall time, from two sources -- the jobs' resource records (below) and
    the Snakemake log (``[date]`` ... ``jobid: N`` ... ``Finished jobid: N``; 1 s resolution,
@@ -469,7 +469,7 @@ def floor_main(mode: str, raw: str, config_path: str) -> None:
         import ezc3d
         import pandas as pd
     else:
-        from gaitstats.workflow.validation import read_trial_file
+        from gaitstats.workflow.checks import read_trial_file
     t_imports = time.perf_counter() - t0
     files = []
     for subject in manifest.find_subjects(Path(raw), studies=config["studies"]):
@@ -502,7 +502,7 @@ def input_floor(raw: Path, config: Path, repeats: int) -> dict:
         out[mode] = {"process_wall_s_best": round(min(walls), 3), "process_wall_s_all": [round(w, 3) for w in walls],
                      **{k: (round(v, 3) if isinstance(v, float) else v) for k, v in inner.items()}}
     out["method"] = ("one `python` process per floor, wall time including start-up and imports, best of "
-                     f"{repeats}; plain = ezc3d.c3d + pandas.read_csv, readers = gaitstats.workflow.validation.read_trial_file")
+                     f"{repeats}; plain = ezc3d.c3d + pandas.read_csv, readers = gaitstats.workflow.checks.read_trial_file")
     return out
 
 

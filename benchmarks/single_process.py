@@ -35,7 +35,7 @@ def main(argv=None) -> int:
     from gaitstats.workflow import jobs, provenance
     from gaitstats.workflow.figures import render_figure
     from gaitstats.workflow.products import write_json, write_product
-    from gaitstats.workflow.validation import write_validation_report
+    from gaitstats.workflow.checks import write_validation_report
 
     phases = {"imports": (time.perf_counter() - start_wall, _cpu_s() - start_cpu)}
 

@@ -301,7 +301,7 @@ def _job_error(folder, config):
 
 @pytest.mark.skipif(not (Path(__file__).resolve().parents[1] / "raw" / "AMP01").is_dir(), reason="demo raw/ absent")
 def test_a_treadmill_only_trial_needs_its_belts_declared_and_validate_says_what_the_job_says(tmp_path):
-    from gaitstats.workflow.validation import validate_subject
+    from gaitstats.commands.validate import validate_subject
 
     folder, config = _treadmill_only(tmp_path, None)
     problems, _ = validate_subject(folder, config=config)
@@ -313,7 +313,7 @@ def test_a_treadmill_only_trial_needs_its_belts_declared_and_validate_says_what_
 
 @pytest.mark.skipif(not (Path(__file__).resolve().parents[1] / "raw" / "AMP01").is_dir(), reason="demo raw/ absent")
 def test_a_treadmill_only_trial_with_declared_belts_gives_both_feet_cycles_and_grf_metrics(tmp_path):
-    from gaitstats.workflow.validation import validate_subject
+    from gaitstats.commands.validate import validate_subject
 
     folder, config = _treadmill_only(tmp_path, {"belt1": "right", "belt2": "left"})
     problems, _ = validate_subject(folder, config=config)

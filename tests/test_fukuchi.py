@@ -17,7 +17,7 @@ from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.io import fukuchi
 from gaitstats.io.treadmill import read_treadmill_csv
 from gaitstats.manifest import load_subject, subject_problems
-from gaitstats.workflow.validation import read_trial_file
+from gaitstats.workflow.checks import read_trial_file
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = load_config(ROOT / "config" / "config.yaml")

@@ -195,7 +195,7 @@ def _treadmill_subject(tmp_path, rate_hz=None):
 
 
 def test_trial_rate_overrides_the_config_rate_for_its_kind(tmp_path):
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     _treadmill_subject(tmp_path / "global")
     trial = load_subject(tmp_path / "global", "S01").trial("walk_01")
@@ -212,7 +212,7 @@ def test_trial_rate_overrides_the_config_rate_for_its_kind(tmp_path):
 
 
 def test_trial_rate_is_still_checked_against_the_tolerance(tmp_path):
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     _treadmill_subject(tmp_path, rate_hz={"treadmill": 310.0})   # 3.3 % off; tolerance 1 %
     trial = load_subject(tmp_path, "S01").trial("walk_01")
@@ -237,7 +237,7 @@ def test_trial_rate_with_an_unknown_kind_or_a_bad_value_is_refused(tmp_path, rat
 
 
 def test_validate_reads_each_file_at_its_trial_rate(tmp_path):
-    from gaitstats.workflow.validation import validate_subject
+    from gaitstats.commands.validate import validate_subject
 
     problems, _ = validate_subject(_treadmill_subject(tmp_path / "global"), config=CONFIG)
     assert any("declared 1000 Hz" in p for p in problems)

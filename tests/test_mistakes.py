@@ -160,7 +160,7 @@ def test_real_c3d_model_outputs_and_plates_are_plausible(name, config):
     from gaitstats.io.c3d import read_c3d
     from gaitstats.io.treadmill import belts_from_c3d
     from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
-    from gaitstats.workflow.validation import grf_problems, joint_signal_problems
+    from gaitstats.workflow.checks import grf_problems, joint_signal_problems
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GaitDataWarning)

@@ -13,9 +13,10 @@ from pathlib import Path
 import pytest
 
 from gaitstats.cli import main
+from gaitstats.commands.validate import validate_raw
 from gaitstats.config import load_config
 from gaitstats.manifest import find_subjects, load_subject
-from gaitstats.workflow.validation import read_trial_file, validate_raw
+from gaitstats.workflow.checks import read_trial_file
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "config" / "config.yaml"

@@ -265,7 +265,7 @@ def _table_events(path, kind, *, body_mass_kg=None, rate_hz=None):
 
     from gaitstats.signals.events import STANDARD_GRAVITY_M_S2, belt_events, controller_events, estimate_body_weight_N
     from gaitstats.signals.filtering import butterworth_lowpass
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     if kind == "controller_log":
         log = read_trial_file(kind, path, rate_hz=rate_hz)

@@ -5,7 +5,7 @@ function, label the result), :mod:`~gaitstats.workflow.jobs` (steps grouped into
 per subject and one per study, and the files each job writes),
 :mod:`~gaitstats.workflow.products` (deterministic table and JSON writing),
 :mod:`~gaitstats.workflow.provenance` (methods text, software versions, checksums),
-:mod:`~gaitstats.workflow.validation` (a raw folder checked before a run),
+:mod:`~gaitstats.workflow.checks` (the checks of a trial's files and signals, and their reader),
 :mod:`~gaitstats.workflow.figures` (one figure module rendered to PDF, PNG and CSV) and
 :mod:`~gaitstats.workflow.joblog` (one log per job).
 

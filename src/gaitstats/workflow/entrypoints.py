@@ -24,7 +24,7 @@ def process_subject(smk) -> None:
     from gaitstats.manifest import load_subject
     from gaitstats.workflow import jobs
     from gaitstats.workflow.products import write_product
-    from gaitstats.workflow.validation import write_validation_report
+    from gaitstats.workflow.checks import write_validation_report
 
     with job_log(smk.log[0]):
         config = smk.config

@@ -229,13 +229,13 @@ def sides_of_belts(subject: Subject, trial: Trial, c3d, grf, strikes_by_belt: Ma
 def _refuse_swapped_events(c3d, conflicts: Mapping[str, str], from_markers: Mapping[str, str],
                            strikes_by_belt: Mapping[str, np.ndarray], device_side: str | None) -> None:
     """The file's Foot Strike events put a foot on the belt its markers say the other foot walks on."""
-    from gaitstats.workflow import validation
+    from gaitstats.workflow import checks
 
     for belt, side in conflicts.items():
         if side != device_side:
             continue
-        validation._raise_first(validation.event_side_problems(c3d, side, belt, strikes_by_belt[belt],
-                                                               what="the file's Foot Strike events chose"))
+        checks._raise_first(checks.event_side_problems(c3d, side, belt, strikes_by_belt[belt],
+                                                       what="the file's Foot Strike events chose"))
     belt, side = next(iter(conflicts.items()))
     raise GaitDataError(
         f"{c3d.path}: the file's {side.capitalize()} Foot Strike events match the load onsets of {belt}, but the foot "

@@ -131,7 +131,7 @@ def _new_report(subject: Subject, trial: Trial) -> dict[str, Any]:
 
 def _reader(trial: Trial, report: dict, config: Mapping):
     """A function reading one file kind of the trial; reader warnings go to the report."""
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     def read(kind):
         with warnings.catch_warnings(record=True) as caught:
@@ -148,7 +148,7 @@ def _reader(trial: Trial, report: dict, config: Mapping):
 
 def _ingest_brace(subject: Subject, trial: Trial, read, report: dict, config: Mapping,
                   ) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
-    from gaitstats.workflow.validation import check_brace_sources
+    from gaitstats.workflow.checks import check_brace_sources
 
     log = read("brace_force")
     check_brace_sources(subject, trial, log, config)
@@ -224,7 +224,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     read = _reader(trial, report, config)
     if report["kind"] == "brace":
         return _ingest_brace(subject, trial, read, report, config)
-    from gaitstats.workflow import validation
+    from gaitstats.workflow import checks
 
     from gaitstats.workflow import ingest
 
@@ -239,10 +239,10 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         report["marker_events"] = marker_gait_events(c3d.point_time_s, c3d.markers,
                                                      vertical_axis=c3d.vertical_axis or 2).values.tolist()
     for _, block in signals.groupby("side", sort=False):
-        validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf,
-                                      signals=block.drop(columns="side"))
+        checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf,
+                                  signals=block.drop(columns="side"))
     if not len(signals):
-        validation.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None)
+        checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None)
     if grf is None:
         report.update(clock="controller", belt_sides={}, time_offset_s=None)
         return signals, empty_grf(), report
@@ -262,8 +262,8 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         sides.update({b.name: other_side(subject.device_side) for b in grf.belts if b.name != belt})
         report["belt_sides_from"] = "controller heel strikes"
         if c3d is not None:   # cross-checks: the controller's angle and the C3D's events against the capture
-            validation._raise_first(validation.angle_agreement_problems(log, c3d, subject.device_side, offset, config))
-            report["warnings"].extend(validation.event_side_problems(
+            checks._raise_first(checks.angle_agreement_problems(log, c3d, subject.device_side, offset, config))
+            report["warnings"].extend(checks.event_side_problems(
                 c3d, subject.device_side, belt, strikes[belt], what="the controller's heel strikes chose"))
     else:
         sides = ingest.sides_of_belts(subject, trial, c3d, grf, strikes, plates, config, report)
@@ -286,7 +286,7 @@ def _file_event_table(c3d) -> pd.DataFrame:
 
 def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, str], strikes) -> None:
     """A device trial without a controller log: the device foot must have a belt, on the side of its heel marker."""
-    from gaitstats.workflow import validation
+    from gaitstats.workflow import checks
 
     if subject.device_side not in SIDES:
         return
@@ -300,8 +300,8 @@ def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, 
             "belt_sides."
         )
     if belts and c3d is not None:
-        validation._raise_first(validation.event_side_problems(c3d, subject.device_side, belts[0], strikes[belts[0]],
-                                                               what="the file's Foot Strike events chose"))
+        checks._raise_first(checks.event_side_problems(c3d, subject.device_side, belts[0], strikes[belts[0]],
+                                                       what="the file's Foot Strike events chose"))
 
 
 # --------------------------------------------------------------------------- filter

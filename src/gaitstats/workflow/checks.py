@@ -1,23 +1,31 @@
-"""Deep validation of a raw-data folder: metadata and the contents of every file.
+"""The checks of a trial's files and signals, the reader of its files, and a validated folder's stamp.
 
-:func:`gaitstats.manifest.find_subjects` checks the metadata only (it runs each
-time Snakemake parses the workflow and must be fast).  :func:`validate_raw`
-also opens every data file with the reader of its kind, so that ``gaitstats
-validate raw/`` finds a damaged file before the pipeline does.
+Each ``*_problems`` function returns the problems it finds (one line each, naming the file,
+what was expected and what was found); each ``check_*`` function raises the first as a
+:class:`~gaitstats.errors.GaitDataError`.  :mod:`gaitstats.workflow.steps` calls them where
+a trial's data are ingested, in every subject's job; ``gaitstats validate``
+(:mod:`gaitstats.commands.validate`) runs those steps on a whole raw folder before a run.
+Both import this module; it imports neither of them, nor :mod:`gaitstats.workflow.ingest`.
 """
 
 from __future__ import annotations
 
 import importlib
-import warnings
 from pathlib import Path
 from typing import Any, Mapping
 
-from gaitstats.conventions import STANDARD_GRAVITY_M_S2
-from gaitstats.errors import GaitDataError, GaitDataWarning
-from gaitstats.manifest import load_subject, subject_folders, subject_problems
+import numpy as np
 
-__all__ = ["read_trial_file", "validate_raw", "validate_subject", "write_validation_report"]
+from gaitstats.conventions import STANDARD_GRAVITY_M_S2, body_weight_N, joint_power_W
+from gaitstats.errors import GaitDataError
+from gaitstats.plausibility import (body_problems, dominant_sign_problem, fit_scale, flat_run_problem, range_problem,
+                                    ratio_problem, value_problem)
+from gaitstats.signals.kinematics import ankle_angle_from_c3d
+from gaitstats.workflow.provenance import file_sha256
+
+__all__ = ["angle_agreement_problems", "brace_problems", "check_brace_sources", "check_gait_sources",
+           "duplicate_file_problems", "event_side_problems", "grf_problems", "joint_signal_problems",
+           "read_trial_file", "subject_plausibility_problems", "write_validation_report"]
 
 # kind -> (module, function, config section with the reader's settings)
 _READERS = {
@@ -57,79 +65,6 @@ def read_trial_file(kind: str, path: Path, config: Mapping[str, Any] | None = No
     return reader(Path(path), **settings)
 
 
-def validate_subject(folder: Path, *, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:
-    """Check one subject folder: metadata first, then every file of every trial.
-
-    Returns
-    -------
-    problems, notes : list of str, list of str
-        ``problems`` are errors (one line each, naming the file); ``notes`` are
-        warnings the readers issued (a dropped damaged line, for example).
-    """
-    folder = Path(folder)
-    problems = subject_problems(folder, studies=config.get("studies"))
-    if problems:
-        return problems, []
-    subject = load_subject(folder.parent, folder.name, studies=config.get("studies"))
-    notes: list[str] = []
-    for trial in subject.trials:
-        n_problems = len(problems)
-        for kind, path in trial.files.items():
-            with warnings.catch_warnings(record=True) as caught:
-                warnings.simplefilter("always", GaitDataWarning)
-                try:
-                    read_trial_file(kind, path, config, rate_hz=trial.rate_hz.get(kind))
-                except GaitDataError as exc:
-                    problems.extend(str(exc).splitlines())
-            notes.extend(str(w.message) for w in caught if issubclass(w.category, GaitDataWarning))
-        if len(problems) == n_problems:   # every file reads: the checks of the subject's job
-            p, n = _job_checks(subject, trial, config)
-            problems.extend(p)
-            notes.extend(m for m in n if m not in notes)
-    return problems, notes
-
-
-def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:
-    """Run the per-trial steps of the subject's job up to the cycles: every check they make.
-
-    Ingest (plausibility, cross-checks, clock alignment, belt identification), filtering,
-    events and cycles (``n_cycles_expected``).  The study's cycle selection is left to the
-    run: it depends on how many cycles the study asks for, not on the folder.
-    """
-    from gaitstats.manifest import trial_kind
-    from gaitstats.workflow import steps
-
-    try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always", GaitDataWarning)
-            signals, grf, report = steps.ingest_trial(subject, trial, config)
-            if trial_kind(trial) == "gait":
-                filtered, filtered_grf = steps.filter_trial(signals, grf, report, config)
-                events = steps.detect_trial_events(filtered, filtered_grf, report, config)
-                steps.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
-    except GaitDataError as exc:
-        return str(exc).splitlines(), []
-    return [], list(report["warnings"]) + [str(w.message) for w in caught if issubclass(w.category, GaitDataWarning)]
-
-
-def validate_raw(raw_dir: Path, *, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:
-    """Check every subject folder under ``raw_dir`` (or ``raw_dir`` itself if it is one)."""
-    raw_dir = Path(raw_dir)
-    if (raw_dir / "subject.yaml").is_file():
-        folders = [raw_dir]
-    else:
-        folders = subject_folders(raw_dir)
-        if not folders:
-            return [f"{raw_dir}: no subject folders (expected {raw_dir}/<SUBJECT>/subject.yaml)."], []
-    problems: list[str] = []
-    notes: list[str] = []
-    for folder in folders:
-        p, n = validate_subject(folder, config=config)
-        problems.extend(p)
-        notes.extend(n)
-    return problems, notes
-
-
 def write_validation_report(path: Path, *, folder: Path, notes: list[str]) -> None:
     """Write the stamp of a validated subject folder: the folder and any reader warnings."""
     lines = [f"{folder}: ok"] + [f"warning: {n}" for n in notes]
@@ -137,7 +72,7 @@ def write_validation_report(path: Path, *, folder: Path, notes: list[str]) -> No
 
 
 # --------------------------------------------------------------------------- plausibility and cross-checks
-# Called by gaitstats.workflow.steps where the data are ingested, and so also by validate_subject:
+# Called by gaitstats.workflow.steps where the data are ingested (so also by gaitstats validate):
 # each returns the problems found (one line each, naming the file); check_* raise the first.
 _JOINTS = ("ankle", "knee")
 #: Which joint moment dominates in walking, and the evidence (plausibility.dominant_sign_problem).
@@ -155,8 +90,6 @@ def _raise_first(problems: list[str]) -> None:
 
 def subject_plausibility_problems(subject, config: Mapping[str, Any]) -> list[str]:
     """Body mass, height and BMI of a subject against config ``plausibility`` (a mass in pounds, a height in cm)."""
-    from gaitstats.plausibility import body_problems
-
     p = config["plausibility"]
     return body_problems(subject.mass_kg, subject.height_m, mass_band=p["mass_kg"], height_band=p["height_m"],
                          bmi_band=p["bmi_kg_per_m2"], source=f"{subject.folder / 'subject.yaml'}")
@@ -167,8 +100,6 @@ def duplicate_file_problems(subject, trial) -> list[str]:
 
     The same recording listed under two conditions would enter the statistics twice.
     """
-    from gaitstats.workflow.provenance import file_sha256
-
     problems = []
     for kind, path in trial.files.items():
         digest = file_sha256(path)
@@ -202,12 +133,6 @@ def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mappi
         True for a controller log: its columns are named ``<joint>_torque_Nm``, and its velocity
         is checked against the derivative of its angle (the C3D's velocity is that derivative).
     """
-    import numpy as np
-
-    from gaitstats.conventions import joint_power_W
-    from gaitstats.plausibility import (dominant_sign_problem, fit_scale, flat_run_problem, range_problem,
-                                        ratio_problem)
-
     p = config["plausibility"]
     time = signals["time_s"].to_numpy(dtype=float)
     rate = float((time.size - 1) / (time[-1] - time[0])) if time.size > 1 and time[-1] > time[0] else 1.0
@@ -280,11 +205,6 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
         be stepped on and the mean total force must equal body weight.  Default: decided
         from the data (the summed vertical force above 20 % of body weight in 95 % of the samples).
     """
-    import numpy as np
-
-    from gaitstats.conventions import body_weight_N
-    from gaitstats.plausibility import flat_run_problem, ratio_problem, value_problem
-
     p = config["plausibility"]
     source = str(grf.path) if grf.path is not None else "force plates"
     weight = body_weight_N(mass_kg)
@@ -322,10 +242,6 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
 
 def brace_problems(log, trial, config: Mapping[str, Any]) -> list[str]:
     """Strap forces against their band, stuck sensors, the fit forces and the migration of a brace trial."""
-    import numpy as np
-
-    from gaitstats.plausibility import flat_run_problem, range_problem, ratio_problem, value_problem
-
     p = config["plausibility"]
     source = str(log.path)
     problems = []
@@ -404,11 +320,6 @@ def angle_agreement_problems(log, c3d, side: str, offset_s: float, config: Mappi
 
     Skipped (no problem) when the C3D has no markers for the angle.
     """
-    import numpy as np
-
-    from gaitstats.plausibility import fit_scale, ratio_problem
-    from gaitstats.signals.kinematics import ankle_angle_from_c3d
-
     if "ankle" not in log.joints or side not in ("left", "right") or not c3d.markers:
         return []
     try:
@@ -459,8 +370,6 @@ def event_side_problems(c3d, side: str, belt: str, strikes_s, *, what: str) -> l
     what : str
         How the plate was chosen, for the message.
     """
-    import numpy as np
-
     other = "left" if side == "right" else "right"
     label, mine = _heel_marker(c3d, side)
     other_label, theirs = _heel_marker(c3d, other)
