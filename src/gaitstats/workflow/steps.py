@@ -1,4 +1,4 @@
-"""The steps of the workflow, one function per Snakemake rule.
+"""The steps of the workflow, one function per step of a job (chained by :mod:`gaitstats.workflow.jobs`).
 
 Each function takes tables (and the subject, trial and config) and returns tables;
 the job functions (:mod:`gaitstats.workflow.entrypoints`) only read and write the files.  All the
