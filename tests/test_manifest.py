@@ -7,7 +7,7 @@ import yaml
 
 from gaitstats.errors import GaitDataError
 from gaitstats.config import check_config, load_config
-from gaitstats.manifest import find_subjects, find_trials, load_subject
+from gaitstats.manifest import find_subjects, find_trials, load_subject, subject_folders
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = load_config(ROOT / "config" / "config.yaml")
@@ -54,6 +54,18 @@ def test_find_subjects_returns_sorted_ids_and_ignores_other_entries(tmp_path):
     (tmp_path / "README.md").write_text("simulated")
     (tmp_path / "notes").mkdir()
     assert find_subjects(tmp_path, studies=STUDIES) == ["S01", "S02", "S10"]
+
+
+def test_subject_folders_skip_hidden_and_underscore_folders_without_checking_them(tmp_path):
+    for folder in ("S02", "S01", ".S03", "_S04"):
+        _write(tmp_path, _subject(id=folder.strip("._")), folder=folder)
+    (tmp_path / "S01" / "subject.yaml").write_text("id: [unclosed\n")
+    assert subject_folders(tmp_path) == [tmp_path / "S01", tmp_path / "S02"]
+
+
+def test_subject_folders_of_a_missing_folder_is_an_error(tmp_path):
+    with pytest.raises(GaitDataError, match="raw-data folder not found"):
+        subject_folders(tmp_path / "missing")
 
 
 def test_find_trials_lists_manifest_order(tmp_path):
@@ -183,7 +195,7 @@ def _treadmill_subject(tmp_path, rate_hz=None):
 
 
 def test_trial_rate_overrides_the_config_rate_for_its_kind(tmp_path):
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     _treadmill_subject(tmp_path / "global")
     trial = load_subject(tmp_path / "global", "S01").trial("walk_01")
@@ -200,7 +212,7 @@ def test_trial_rate_overrides_the_config_rate_for_its_kind(tmp_path):
 
 
 def test_trial_rate_is_still_checked_against_the_tolerance(tmp_path):
-    from gaitstats.workflow.validation import read_trial_file
+    from gaitstats.workflow.checks import read_trial_file
 
     _treadmill_subject(tmp_path, rate_hz={"treadmill": 310.0})   # 3.3 % off; tolerance 1 %
     trial = load_subject(tmp_path, "S01").trial("walk_01")
@@ -225,7 +237,7 @@ def test_trial_rate_with_an_unknown_kind_or_a_bad_value_is_refused(tmp_path, rat
 
 
 def test_validate_reads_each_file_at_its_trial_rate(tmp_path):
-    from gaitstats.workflow.validation import validate_subject
+    from gaitstats.commands.validate import validate_subject
 
     problems, _ = validate_subject(_treadmill_subject(tmp_path / "global"), config=CONFIG)
     assert any("declared 1000 Hz" in p for p in problems)
