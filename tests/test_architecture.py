@@ -11,17 +11,6 @@ SCIENCE = ("io", "signals", "metrics", "stats", "impedance", "figures", "nonline
            "errors.py")
 ORCHESTRATION = ("gaitstats.workflow", "gaitstats.commands", "gaitstats.cli")
 
-#: Temporary: a private import across packages, removed by the sigs branch of #30 (the merge deletes it).
-KNOWN_PRIVATE_IMPORTS = {
-    ("gaitstats.signals.filtering", "gaitstats.io._table.nan_runs"),   # removed by the sigs branch of #30
-}
-#: Temporary, removed by the change of #30 that takes out the performance layer (it makes
-#: gaitstats.figures.save_figure public and deletes figures/_fonts.py, files it owns): a private import
-#: across packages, and a module in a circle (figures._fonts <-> figures._style) left out of the circle check.
-LAYER_PRIVATE_IMPORTS = {("gaitstats.workflow.figures", "gaitstats.figures._style.save_figure")}
-LAYER_DELETED_MODULES = {"gaitstats.figures._fonts"}
-
-
 def _module_name(path: Path, package: Path) -> str:
     """The dotted name of a module file under ``package`` (a package's by its ``__init__.py``)."""
     parts = path.relative_to(package.parent).with_suffix("").parts
@@ -126,8 +115,7 @@ def _circles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 def test_no_import_circle():
     """No gaitstats module imports itself through others, counting imports inside functions too."""
-    graph = {m: targets - LAYER_DELETED_MODULES for m, targets in _import_graph(PACKAGE).items()
-             if m not in LAYER_DELETED_MODULES}
+    graph = _import_graph(PACKAGE)
     circles = _circles(graph)
     assert not circles, f"import circles among gaitstats modules: {circles}; move what they share into a module of its own"
 
@@ -168,16 +156,8 @@ def _private_imports(package: Path) -> list[tuple[str, str]]:
 
 def test_no_private_import_across_packages():
     """A private module or name (``_x``) is imported only within its own top-level subpackage of gaitstats."""
-    bad = [imp for imp in _private_imports(PACKAGE) if imp not in KNOWN_PRIVATE_IMPORTS | LAYER_PRIVATE_IMPORTS]
+    bad = list(_private_imports(PACKAGE))
     assert not bad, f"private names imported from another gaitstats package (importer, name): {bad}; make them public"
-
-
-def test_the_temporary_exceptions_are_still_needed():
-    """Delete an entry of the temporary exceptions above once its import or module is gone."""
-    gone = (KNOWN_PRIVATE_IMPORTS | LAYER_PRIVATE_IMPORTS) - set(_private_imports(PACKAGE))
-    assert not gone, f"{sorted(gone)} are no longer imported: delete them from the temporary exceptions"
-    deleted = LAYER_DELETED_MODULES - set(_modules(PACKAGE))
-    assert not deleted, f"{sorted(deleted)} are deleted: delete them from LAYER_DELETED_MODULES"
 
 
 def test_the_private_check_sees_a_private_import(tmp_path):

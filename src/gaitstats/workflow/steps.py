@@ -362,7 +362,7 @@ def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mappin
     """Heel strikes and toe-offs of both feet (the controller's: the device foot), capture clock.
 
     Config ``events.source``: ``file`` takes the capture file's own events (checked by a
-    clinician in Nexus; :func:`gaitstats.signals.events.file_gait_events`); ``force``
+    clinician in Nexus; :func:`gaitstats.signals.file_events.file_gait_events`); ``force``
     detects them on each foot's treadmill belt: heel strike at load onset, toe-off when the
     belt's vertical force falls below the configured fraction of body weight (thesis §2.1,
     :func:`gaitstats.signals.events.belt_events`), and a trial without force data falls back
@@ -370,7 +370,7 @@ def detect_trial_events(signals: pd.DataFrame, grf: pd.DataFrame, report: Mappin
     swing state (:func:`gaitstats.signals.events.controller_toe_offs`); ``markers`` the
     foot and pelvis markers (Zeni et al. 2008,
     :func:`gaitstats.signals.foot_placement.marker_gait_events`); ``auto`` the file's events
-    when they cover the trial (:func:`gaitstats.signals.events.file_events_cover`), else
+    when they cover the trial (:func:`gaitstats.signals.file_events.file_events_cover`), else
     force, else controller, else markers.  Columns: ``side`` (left/right), ``limb``
     (prosthetic/intact for a device subject, else empty), ``kind``, ``time_s``, ``sample``,
     ``source`` (which, per event).
