@@ -11,7 +11,7 @@ so a borderline goal can be decided by the hour it was measured in rather than b
 * :func:`verdict` calls a goal met or not met only when every repeat of the measurement (each
   pair of runs) is on the same side of it; otherwise it is "within the noise".
 
-Used by ``bench_pipeline.py`` and ``bench_figures.py`` (run as scripts from this folder).
+Used by ``bench_figures.py`` (run as a script from this folder).
 """
 
 from __future__ import annotations
