@@ -86,8 +86,8 @@ _COP_TRAVEL_M = 0.18  # CoP moves this far forward on the foot during stance (th
 # Body and timing (assumptions of the simulator, not thesis results).
 _LEG_LENGTH_PER_HEIGHT = 0.53  # leg (hip height) / body height, for the dimensionless speed and the markers
 _HEEL_OFF_FRACTION = 0.40  # heel off of the prosthetic foot on level ground, stride fraction ...
-_HEEL_OFF_PER_SLOPE_DEG = 0.004  # ... earlier by this per degree of slope, stride fraction / deg ...
-_HEEL_OFF_DELAY = 0.02  # ... and later by this (the heel sensor releases late), stride fraction
+_HEEL_OFF_PER_SLOPE_DEG = 0.004  # ... earlier by this per degree of slope, stride fraction / deg
+_HEEL_SENSOR_RELEASE_DELAY = 0.02  # the prosthesis's heel sensor releases this much after heel off, stride fraction
 _PRE_CYCLES = 6  # cycles simulated before the analysed ones (lead-in of capture and log)
 _POST_CYCLES = 4  # cycles simulated after the analysed ones
 _STRIDE_TIME_AR1 = 0.6  # lag-1 autocorrelation of the stride-time deviations
@@ -295,6 +295,11 @@ def _toe_off_fraction(tmpl_foot_off: float, spec: TrialSpec) -> tuple[float, flo
     return base + _PROSTHETIC_TOE_OFF_SHIFT, base + _OTHER_TOE_OFF_SHIFT
 
 
+def _heel_off_fraction(spec: TrialSpec) -> float:
+    """Heel off of the prosthetic foot, stride fraction (earlier upslope)."""
+    return _HEEL_OFF_FRACTION - _HEEL_OFF_PER_SLOPE_DEG * spec.slope_deg
+
+
 def _ankle_effects_deg(spec: TrialSpec, s_to: float) -> list:
     """Condition effects on the prosthetic ankle angle: (center, width, amplitude deg)."""
     psi, dv = spec.slope_deg, spec.speed_m_s - _REFERENCE_SPEED_M_S
@@ -446,9 +451,6 @@ class _Timing:
     toe_off_fraction: np.ndarray  # (n_all,) prosthetic toe-off, stride fraction
     other_heel_strike_s: np.ndarray  # (n_all,) heel strikes of the other foot
     other_toe_off_fraction: np.ndarray  # (n_all,) toe-off of the other foot, fraction of the prosthetic stride
-    first_frame: int
-    data_start_s: float
-    data_end_s: float
 
     @property
     def n_all(self) -> int:
@@ -502,33 +504,35 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
 
     Notes
     -----
-    The stages draw from ``rng`` in this order: timing, toe-off dynamics, joint noise, foot
-    contacts, controller-log clock, capture noise.
+    The stages draw from ``rng`` in this order: stride times, capture margins, toe-offs and the
+    other foot's strikes, toe-off dynamics, joint noise, foot contacts, controller-log clock,
+    capture noise.
     """
     subject = spec.subject
     mass, body_weight = subject.mass_kg, subject.mass_kg * G_M_S2
     leg_m = _LEG_LENGTH_PER_HEIGHT * subject.height_m
     tmpl = _template_curves(spec.speed_m_s / np.sqrt(G_M_S2 * leg_m))
     toe_off_p, toe_off_o = _toe_off_fraction(tmpl["foot_off"], spec)
-    heel_off = _HEEL_OFF_FRACTION - _HEEL_OFF_PER_SLOPE_DEG * spec.slope_deg + _HEEL_OFF_DELAY
+    heel_off = _heel_off_fraction(spec)
     has_capture = ("c3d" in spec.files) or ("treadmill" in spec.files)
     has_log = "controller_log" in spec.files
 
-    timing = _timing(spec, rng, toe_off_p=toe_off_p, toe_off_o=toe_off_o)
+    timing, capture = _timing_and_capture(spec, rng, toe_off_p=toe_off_p, toe_off_o=toe_off_o)
     joints, dynamics = _joint_trajectories(spec, rng, tmpl, timing, toe_off_p=toe_off_p, toe_off_o=toe_off_o)
     feet = _foot_contacts(spec, rng, tmpl, timing)
     side_p = subject.device_side or "right"
     side_o = "left" if side_p == "right" else "right"
     truth = _trial_header_truth(spec, timing, has_capture=has_capture, side_p=side_p)
 
-    offset, log_span = _log_clock(rng, spec, timing, has_log=has_log, has_capture=has_capture)
+    offset, log_span = _log_clock(rng, spec, timing, capture_end_s=capture.end_s, has_log=has_log,
+                                  has_capture=has_capture)
     result_log = None
     if has_log:
         result_log, ankle_columns = _controller_log(spec, timing, joints, log_span=log_span, heel_off=heel_off)
         truth["controller"] = _controller_truth(
             timing, ankle_columns, mass=mass, offset=offset, log_span=log_span, has_capture=has_capture
         )
-    window = (timing.data_start_s, timing.data_end_s) if has_capture else (
+    window = (capture.start_s, capture.end_s) if has_capture else (
         log_span if log_span else (timing.heel_strike_s[0], timing.heel_strike_s[-1]))
     zero = window[0] if (has_log and not has_capture) else 0.0  # internal time of the log's time_s = 0
     truth.update(_event_truth(timing, feet, {"prosthetic": side_p, "other": side_o}, window=window, zero=zero))
@@ -536,7 +540,7 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
 
     out = SimulatedTrial(spec=spec, controller_log=result_log, truth=truth)
     if has_capture:
-        out.treadmill, out.c3d = _capture(spec, rng, timing, joints, feet, side_p=side_p, body_weight=body_weight,
+        out.treadmill, out.c3d = _capture(spec, rng, capture, joints, feet, side_p=side_p, body_weight=body_weight,
                                           mass=mass, log=result_log, log_span=log_span)
         model_truth = out.c3d.pop("truth") if out.c3d is not None else None
         if model_truth is not None:
@@ -544,8 +548,38 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
     return out
 
 
-def _timing(spec: TrialSpec, rng: np.random.Generator, *, toe_off_p: float, toe_off_o: float) -> _Timing:
-    """Draw stride times (AR(1)), the capture window and both feet's strikes and toe-offs.
+def _stride_times(spec: TrialSpec, rng: np.random.Generator) -> tuple[float, np.ndarray]:
+    """Draw the stride time of every simulated cycle: AR(1) deviations around the nominal stride time.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (speed, subject height, ``n_cycles``).
+    rng : numpy.random.Generator
+        The trial's random stream.
+
+    Returns
+    -------
+    stride_mean_s : float
+        Nominal stride time, s.
+    stride_s : ndarray, shape (n_all,)
+        Stride time of each of the ``_PRE_CYCLES + n_cycles + _POST_CYCLES`` cycles, s.
+    """
+    stride_mean_s = _stride_time_s(spec.speed_m_s, spec.subject)
+    n_all = _PRE_CYCLES + spec.n_cycles + _POST_CYCLES
+    deviation = np.zeros(n_all)
+    innovation = rng.normal(0.0, 1.0, n_all)
+    for i in range(n_all):
+        previous = _STRIDE_TIME_AR1 * deviation[i - 1] if i else 0.0
+        deviation[i] = previous + np.sqrt(1 - _STRIDE_TIME_AR1**2) * innovation[i]
+    return stride_mean_s, stride_mean_s * (1.0 + _STRIDE_TIME_CV * deviation)
+
+
+def _timing(
+    spec: TrialSpec, rng: np.random.Generator, *, stride_mean_s: float, stride_s: np.ndarray, first_strike_s: float,
+    toe_off_p: float, toe_off_o: float
+) -> _Timing:
+    """Place the strides on the capture clock and draw both feet's toe-offs and the other foot's strikes.
 
     Parameters
     ----------
@@ -553,6 +587,12 @@ def _timing(spec: TrialSpec, rng: np.random.Generator, *, toe_off_p: float, toe_
         The trial.
     rng : numpy.random.Generator
         The trial's random stream.
+    stride_mean_s : float
+        Nominal stride time, s.
+    stride_s : ndarray, shape (n_all,)
+        Stride times of :func:`_stride_times`, s.
+    first_strike_s : float
+        Capture time of the first analysed prosthetic heel strike, s.
     toe_off_p, toe_off_o : float
         Nominal toe-off of the prosthetic and the other foot, stride fraction.
 
@@ -560,30 +600,61 @@ def _timing(spec: TrialSpec, rng: np.random.Generator, *, toe_off_p: float, toe_
     -------
     _Timing
     """
-    n_cycles = spec.n_cycles
-    stride_mean_s = _stride_time_s(spec.speed_m_s, spec.subject)
-    n_all = _PRE_CYCLES + n_cycles + _POST_CYCLES
-    deviation = np.zeros(n_all)
-    innovation = rng.normal(0.0, 1.0, n_all)
-    for i in range(n_all):
-        previous = _STRIDE_TIME_AR1 * deviation[i - 1] if i else 0.0
-        deviation[i] = previous + np.sqrt(1 - _STRIDE_TIME_AR1**2) * innovation[i]
-    stride_s = stride_mean_s * (1.0 + _STRIDE_TIME_CV * deviation)
-    first_frame = int(rng.integers(*_FIRST_FRAME_RANGE)) if "c3d" in spec.files else 1
-    data_start = (first_frame - 1) / POINT_RATE_HZ
-    first_strike = data_start + float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    n_all = len(stride_s)
     heel_strike = np.concatenate([[0.0], np.cumsum(stride_s)])
-    heel_strike = heel_strike - heel_strike[_PRE_CYCLES] + first_strike
-    data_end = heel_strike[_PRE_CYCLES + n_cycles] + float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    heel_strike = heel_strike - heel_strike[_PRE_CYCLES] + first_strike_s
     toe_off = toe_off_p + rng.normal(0.0, _TOE_OFF_JITTER_SD, n_all)
     other_delay = _OTHER_STRIKE_FRACTION + rng.normal(0.0, _OTHER_STRIKE_JITTER_SD, n_all)
     other_strike = heel_strike[:-1] + other_delay * stride_s
     other_toe_off = toe_off_o + rng.normal(0.0, _TOE_OFF_JITTER_SD, n_all)
     return _Timing(
-        n_cycles=n_cycles, stride_mean_s=stride_mean_s, stride_s=stride_s, heel_strike_s=heel_strike,
+        n_cycles=spec.n_cycles, stride_mean_s=stride_mean_s, stride_s=stride_s, heel_strike_s=heel_strike,
         cycle=np.arange(n_all) - _PRE_CYCLES, toe_off_fraction=toe_off, other_heel_strike_s=other_strike,
-        other_toe_off_fraction=other_toe_off, first_frame=first_frame, data_start_s=data_start, data_end_s=data_end,
+        other_toe_off_fraction=other_toe_off,
     )
+
+
+@dataclass(frozen=True)
+class _CaptureWindow:
+    """The stored capture on the capture clock: C3D frame ``f`` at ``(f - 1) / POINT_RATE_HZ`` s."""
+
+    first_frame: int  # C3D header first frame (1 without a C3D)
+    start_s: float  # capture time of the first stored frame (the treadmill CSV's time_s = 0), s
+    end_s: float  # end of the stored capture, s
+
+
+def _capture_margins(spec: TrialSpec, rng: np.random.Generator) -> tuple[int, float, float]:
+    """Draw the C3D first frame and how long the capture runs before and after the analysed strikes.
+
+    Returns
+    -------
+    first_frame : int
+        C3D header first frame (1 without a C3D).
+    lead_s, tail_s : float
+        Capture start to the first analysed heel strike, and the last analysed heel strike to the
+        capture end, s.  Trials without a capture draw them too: they place the gait on the clock.
+    """
+    first_frame = int(rng.integers(*_FIRST_FRAME_RANGE)) if "c3d" in spec.files else 1
+    lead_s = float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    tail_s = float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
+    return first_frame, lead_s, tail_s
+
+
+def _timing_and_capture(
+    spec: TrialSpec, rng: np.random.Generator, *, toe_off_p: float, toe_off_o: float
+) -> tuple[_Timing, _CaptureWindow]:
+    """Draw the gait's timing and the capture window around it, in the trial's draw order.
+
+    The stride times are drawn first, then the capture's first frame and margins, then the
+    toe-offs and the other foot's strikes; the capture places the first analysed heel strike.
+    """
+    stride_mean_s, stride_s = _stride_times(spec, rng)
+    first_frame, lead_s, tail_s = _capture_margins(spec, rng)
+    start_s = (first_frame - 1) / POINT_RATE_HZ
+    timing = _timing(spec, rng, stride_mean_s=stride_mean_s, stride_s=stride_s, first_strike_s=start_s + lead_s,
+                     toe_off_p=toe_off_p, toe_off_o=toe_off_o)
+    end_s = timing.heel_strike_s[_PRE_CYCLES + spec.n_cycles] + tail_s
+    return timing, _CaptureWindow(first_frame=first_frame, start_s=start_s, end_s=end_s)
 
 
 def _toe_off_dynamics(
@@ -733,9 +804,10 @@ def _trial_header_truth(spec: TrialSpec, timing: _Timing, *, has_capture: bool, 
 
 
 def _log_clock(
-    rng: np.random.Generator, spec: TrialSpec, timing: _Timing, *, has_log: bool, has_capture: bool
+    rng: np.random.Generator, spec: TrialSpec, timing: _Timing, *, capture_end_s: float, has_log: bool,
+    has_capture: bool
 ) -> tuple[float, tuple | None]:
-    """Draw where the controller log starts and ends on the capture clock.
+    """Draw where the controller log starts and ends on the capture clock (it ends after the capture's end).
 
     Returns
     -------
@@ -749,7 +821,7 @@ def _log_clock(
         return offset, None
     strikes = timing.heel_strike_s
     log_start = -offset if has_capture else strikes[_PRE_CYCLES] - float(rng.uniform(*_LOG_LEAD_RANGE_S))
-    log_end = (timing.data_end_s if has_capture else strikes[_PRE_CYCLES + spec.n_cycles]) + float(
+    log_end = (capture_end_s if has_capture else strikes[_PRE_CYCLES + spec.n_cycles]) + float(
         rng.uniform(*_LOG_TAIL_RANGE_S))
     return offset, (log_start, log_end)
 
@@ -770,7 +842,7 @@ def _controller_log(
     log_span : tuple of float
         (start, end) of the log on the capture clock, s.
     heel_off : float
-        Heel off of the prosthetic foot, stride fraction (the heel sensor reads 1 until then).
+        Heel off of the prosthetic foot, stride fraction (the heel sensor reads 1 until shortly after).
 
     Returns
     -------
@@ -784,6 +856,7 @@ def _controller_log(
     time_ctrl = np.arange(n_log) / CONTROLLER_RATE_HZ
     time_cap = time_ctrl + log_start
     phase, heel = _controller_phase(timing, time_cap, log_start=log_start, heel_off=heel_off)
+    phase = np.round(phase, _PHASE_DECIMALS)
     log = {"time_s": time_ctrl, "phase": phase}
     columns = {}
     angles = {"ankle": joints.ankle.angle_velocity_rad(time_cap), "knee": joints.knee.angle_velocity_rad(time_cap)}
@@ -812,11 +885,12 @@ def _controller_log(
 def _controller_phase(
     timing: _Timing, time_cap: np.ndarray, *, log_start: float, heel_off: float
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Return the logged phase and heel sensor at capture times ``time_cap`` (s).
+    """Return the controller's phase and heel sensor at its sample times ``time_cap`` (capture clock, s).
 
     The controller detects each heel strike at its first sample ``HEEL_STRIKE_LATENCY_S`` after it;
     the phase grows from 0 with the previous detected stride as duration and saturates at 1
-    (section 3.2.2.2); the heel sensor reads 1 from the detection until heel off.
+    (section 3.2.2.2); the heel sensor reads 1 from the detection until
+    ``_HEEL_SENSOR_RELEASE_DELAY`` after heel off (``heel_off``, stride fraction).
     """
     strikes, stride = timing.heel_strike_s, timing.stride_s
     first_sample = np.ceil((strikes + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ)
@@ -825,8 +899,8 @@ def _controller_phase(
     estimate = np.where(detected > 0, detect[detected] - detect[np.maximum(detected - 1, 0)], timing.stride_mean_s)
     phase = np.clip((time_cap - detect[detected]) / estimate, 0.0, 1.0)
     phase = np.where(time_cap < detect[0], 1.0, phase)
-    phase = np.round(phase, _PHASE_DECIMALS)
-    heel_end = strikes[detected] + heel_off * stride[np.minimum(detected, timing.n_all - 1)]
+    release = heel_off + _HEEL_SENSOR_RELEASE_DELAY
+    heel_end = strikes[detected] + release * stride[np.minimum(detected, timing.n_all - 1)]
     heel = ((time_cap >= detect[detected]) & (time_cap < heel_end)).astype(int)
     return phase, heel
 
@@ -1002,7 +1076,7 @@ class _BeltRecording:
     cop_m: np.ndarray  # (n, 2) noise-free centre of pressure
 
 
-def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log, log_span):
+def _capture(spec, rng, capture, joints, feet, *, side_p, body_weight, mass, log, log_span):
     """Simulate the capture: belt forces (treadmill CSV and/or C3D plates), markers, events, model outputs.
 
     Parameters
@@ -1011,8 +1085,8 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
         The trial (``files`` says which of treadmill and C3D to make).
     rng : numpy.random.Generator
         The trial's random stream (belt offsets and noise, then the sync channel's noise).
-    timing : _Timing
-        From :func:`_timing` (capture window and first frame).
+    capture : _CaptureWindow
+        From :func:`_timing_and_capture`.
     joints : _Joints
         From :func:`_joint_trajectories`.
     feet : dict
@@ -1035,13 +1109,13 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
     c3d : dict or None
         Keyword arguments of :func:`gaitstats.simulate.c3d_writer.write_c3d` plus ``truth``.
     """
-    data_start = timing.data_start_s
-    n_frames = int(np.floor((timing.data_end_s - data_start) * POINT_RATE_HZ))
+    data_start = capture.start_s
+    n_frames = int(np.floor((capture.end_s - data_start) * POINT_RATE_HZ))
     ratio = int(ANALOG_RATE_HZ / POINT_RATE_HZ)
     time_analog = data_start + np.arange(n_frames * ratio) / ANALOG_RATE_HZ
     time_point = data_start + np.arange(n_frames) / POINT_RATE_HZ
     stance_shape = _capture_stance_shape(spec)
-    markers = _markers(spec, time_point, joints.ankle, joints.knee, joints.hip, joints.other, side_p)
+    markers = _markers(spec, time_point, joints, side_p)
     heel_ahead_m = {side: (time_point, -markers[f"{side[0].upper()}HEE"][:, 1] / _MM_PER_M)
                     for side in ("left", "right")}   # the lab walks towards -y
     belts = _belt_recordings(spec, rng, feet, time_analog, side_p=side_p, body_weight=body_weight,
@@ -1051,14 +1125,17 @@ def _capture(spec, rng, timing, joints, feet, *, side_p, body_weight, mass, log,
     if "c3d" in spec.files:
         extra = {}
         if spec.sync_channel and log is not None:
-            extra["Voltage.Sync"] = (_sync_channel(rng, log, time_analog, log_start=log_span[0]), "V")
+            pulses = _sync_pulses(log, time_analog, log_start=log_span[0])
+            extra["Voltage.Sync"] = (_sync_channel(rng, pulses), "V")
         model, model_truth = None, None
         if spec.scheme == "passive":
             u, vert, _ = stance_shape
-            model, model_truth = _passive_model_outputs(spec, time_point, joints.ankle, joints.knee,
-                                                        feet["prosthetic"], side_p, mass, body_weight, u, vert)
+            prosthesis = _passive_prosthesis(spec, time_point, joints.ankle, joints.knee, feet["prosthetic"],
+                                             mass=mass, u=u, vert=vert)
+            model, model_truth = _model_outputs(time_point, prosthesis, feet["prosthetic"], side_p=side_p, mass=mass)
+            model_truth.update(_PASSIVE_MODEL_TRUTH)
         c3d = {
-            "first_frame": timing.first_frame, "n_frames": n_frames,
+            "first_frame": capture.first_frame, "n_frames": n_frames,
             "markers_mm": markers,
             "model_outputs": model, "plate_channels": [_plate_channels(belts[belt], belt) for belt in (1, 2)],
             "extra_analogs": extra, "events": _c3d_events(feet, side_p, data_start=data_start, n_frames=n_frames),
@@ -1160,13 +1237,11 @@ def _plate_channels(recording: _BeltRecording, belt: int) -> np.ndarray:
     return plate_analog_channels(force_lab, cop_lab, np.zeros(n_analog), plate_index=belt - 1)
 
 
-def _sync_channel(rng: np.random.Generator, log: dict, time_analog: np.ndarray, *, log_start: float) -> np.ndarray:
-    """Sync voltage, V per analog sample: a pulse at each controller phase reset, plus white noise.
+def _sync_pulses(log: dict, time_analog: np.ndarray, *, log_start: float) -> np.ndarray:
+    """The controller's sync output, V per analog sample: a pulse at each phase reset of its log.
 
     Parameters
     ----------
-    rng : numpy.random.Generator
-        The trial's random stream.
     log : dict
         The controller log (``time_s``, ``phase``).
     time_analog : ndarray, shape (n,)
@@ -1184,7 +1259,12 @@ def _sync_channel(rng: np.random.Generator, log: dict, time_analog: np.ndarray, 
     for detection in detect_cap:
         pulse = (time_analog >= detection - _TIME_EPS_S) & (time_analog < detection + _SYNC_PULSE_S - _TIME_EPS_S)
         sync[pulse] = _SYNC_PULSE_V
-    return sync + rng.normal(0.0, _SYNC_NOISE_SD_V, len(time_analog))
+    return sync
+
+
+def _sync_channel(rng: np.random.Generator, pulses_V: np.ndarray) -> np.ndarray:
+    """The sync analog channel as the capture records it: the pulses plus white noise, V."""
+    return pulses_V + rng.normal(0.0, _SYNC_NOISE_SD_V, len(pulses_V))
 
 
 def _c3d_events(feet: dict, side_p: str, *, data_start: float, n_frames: int) -> list:
@@ -1201,8 +1281,44 @@ def _c3d_events(feet: dict, side_p: str, *, data_start: float, n_frames: int) ->
     return events
 
 
-def _markers(spec, t, ankle, knee, hip, other, side_p):
-    """Heel, toe, ankle and knee markers (mm) of both legs from a planar leg model.
+def _leg_points(spec, t, ankle, knee, hip):
+    """Knee, ankle, heel and toe of one leg in the sagittal plane, from a planar leg model.
+
+    Parameters
+    ----------
+    spec : TrialSpec
+        The trial (the subject's height scales the segments).
+    t : ndarray, shape (n,)
+        Times on the capture clock, s.
+    ankle, knee, hip : _Trajectory
+        The leg's joints.
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n, 2)
+        ``'knee'``, ``'ankle'``, ``'heel'``, ``'toe'``: position forward of the hip and above the
+        floor, m (the sole, ``_ANKLE_ABOVE_SOLE_M`` below the ankle, at height 0 with the leg straight).
+    """
+    height = spec.subject.height_m
+    thigh, shank = _THIGH_PER_HEIGHT * height, _SHANK_PER_HEIGHT * height
+    hip_z = _LEG_LENGTH_PER_HEIGHT * height
+    ankle_angle = ankle.angle_velocity_rad(t)[0]
+    knee_angle = knee.angle_velocity_rad(t)[0]
+    hip_angle = hip.angle_velocity_rad(t)[0]
+    thigh_angle = hip_angle                       # forward rotation from vertical
+    shank_angle = hip_angle - knee_angle
+    knee_pos = np.column_stack([thigh * np.sin(thigh_angle), hip_z - thigh * np.cos(thigh_angle)])
+    ankle_pos = knee_pos + np.column_stack([shank * np.sin(shank_angle), -shank * np.cos(shank_angle)])
+    foot_angle = shank_angle - ankle_angle        # foot orientation: 0 = flat when shank vertical
+    heel_pos = ankle_pos + np.column_stack([-_HEEL_BEHIND_ANKLE_M * np.cos(foot_angle),
+                                            -_ANKLE_ABOVE_SOLE_M + _HEEL_BEHIND_ANKLE_M * np.sin(foot_angle)])
+    toe_pos = ankle_pos + np.column_stack([_TOE_AHEAD_OF_ANKLE_M * np.cos(foot_angle),
+                                           -_ANKLE_ABOVE_SOLE_M - _TOE_AHEAD_OF_ANKLE_M * np.sin(foot_angle)])
+    return {"knee": knee_pos, "ankle": ankle_pos, "heel": heel_pos, "toe": toe_pos}
+
+
+def _markers(spec, t, joints, side_p):
+    """Heel, toe, ankle and knee markers (mm) of both legs, placed on :func:`_leg_points`.
 
     Parameters
     ----------
@@ -1210,10 +1326,8 @@ def _markers(spec, t, ankle, knee, hip, other, side_p):
         The trial (the subject's height scales the segments).
     t : ndarray, shape (n,)
         Point-frame times on the capture clock, s.
-    ankle, knee, hip : _Trajectory
-        Prosthetic-side joints.
-    other : dict of str to _Trajectory
-        The other leg's ``ankle``, ``knee``, ``hip``.
+    joints : _Joints
+        Both legs' joint trajectories.
     side_p : {'left', 'right'}
         Prosthetic side.
 
@@ -1222,66 +1336,50 @@ def _markers(spec, t, ankle, knee, hip, other, side_p):
     dict of str to ndarray, shape (n, 3)
         ``LKNE``, ``LANK``, ... in the C3D lab frame, mm, sorted by label.
     """
-    height = spec.subject.height_m
-    thigh, shank = _THIGH_PER_HEIGHT * height, _SHANK_PER_HEIGHT * height
-    hip_z = _LEG_LENGTH_PER_HEIGHT * height
     out = {}
     side_o = "left" if side_p == "right" else "right"
-    for side, joints in ((side_p, (ankle, knee, hip)), (side_o, (other["ankle"], other["knee"], other["hip"]))):
-        ankle_angle = joints[0].angle_velocity_rad(t)[0]
-        knee_angle = joints[1].angle_velocity_rad(t)[0]
-        hip_angle = joints[2].angle_velocity_rad(t)[0]
-        thigh_angle = hip_angle                       # forward rotation from vertical
-        shank_angle = hip_angle - knee_angle
-        knee_pos = np.column_stack([thigh * np.sin(thigh_angle), hip_z - thigh * np.cos(thigh_angle)])
-        ankle_pos = knee_pos + np.column_stack([shank * np.sin(shank_angle), -shank * np.cos(shank_angle)])
-        foot_angle = shank_angle - ankle_angle        # foot orientation: 0 = flat when shank vertical
-        heel_pos = ankle_pos + np.column_stack([-_HEEL_BEHIND_ANKLE_M * np.cos(foot_angle),
-                                                -_ANKLE_ABOVE_SOLE_M + _HEEL_BEHIND_ANKLE_M * np.sin(foot_angle)])
-        toe_pos = ankle_pos + np.column_stack([_TOE_AHEAD_OF_ANKLE_M * np.cos(foot_angle),
-                                               -_ANKLE_ABOVE_SOLE_M - _TOE_AHEAD_OF_ANKLE_M * np.sin(foot_angle)])
+    other = joints.other
+    for side, leg in ((side_p, (joints.ankle, joints.knee, joints.hip)),
+                      (side_o, (other["ankle"], other["knee"], other["hip"]))):
+        points = _leg_points(spec, t, *leg)
         x_lat = _FOOT_LATERAL_M[side]
         prefix = "L" if side == "left" else "R"
-        for name, pos, dx in (("KNE", knee_pos, _KNEE_MARKER_LATERAL_M), ("ANK", ankle_pos, _ANKLE_MARKER_LATERAL_M),
-                              ("HEE", heel_pos, 0.0), ("TOE", toe_pos, 0.0)):
+        for name, pos, dx in (("KNE", points["knee"], _KNEE_MARKER_LATERAL_M),
+                              ("ANK", points["ankle"], _ANKLE_MARKER_LATERAL_M),
+                              ("HEE", points["heel"], 0.0), ("TOE", points["toe"], 0.0)):
             lab = np.column_stack([np.full(len(t), (x_lat + np.sign(x_lat) * dx) * _MM_PER_M),
                                    -pos[:, 0] * _MM_PER_M, pos[:, 1] * _MM_PER_M + _MARKER_LIFT_MM])
             out[f"{prefix}{name}"] = np.round(lab, 3)
     return dict(sorted(out.items()))
 
 
-def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, vert):
-    """Plug-in Gait style angles, moments and powers of the passive prosthesis (sagittal).
+def _passive_prosthesis(spec, t, ankle, knee, contacts, *, mass, u, vert):
+    """Sagittal angles, velocities and moments of the passive prosthesis (microprocessor knee, foot spring).
 
     Parameters
     ----------
     spec : TrialSpec
         The trial (downslope walking stiffens the knee damping).
     t : ndarray, shape (n,)
-        Point-frame times on the capture clock, s.
+        Times on the capture clock, s.
     ankle, knee : _Trajectory
         Prosthetic ankle and knee.
-    events : list of tuple
+    contacts : list of tuple
         The prosthetic foot's contacts of :func:`_foot_contacts`.
-    side_p : {'left', 'right'}
-        Prosthetic side (label prefix).
-    mass, bw : float
-        Body mass, kg, and weight, N.
+    mass : float
+        Body mass, kg.
     u, vert : ndarray
         Stance shape of :func:`_stance_force_shape` (contact fraction, vertical force BW).
 
     Returns
     -------
-    model : dict
-        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm/kg, W/kg
-        (the Vicon convention: per kg of body mass, total power in the third component).
-    truth : dict
-        Per complete cycle the heel strike (s), peak ankle power (W/kg) and peak dorsiflexion (deg).
+    dict of str to tuple of ndarray, shape (n,)
+        ``'ankle'``, ``'knee'``: (angle rad, angular velocity rad/s, moment N*m).
     """
     ankle_angle, ankle_velocity = ankle.angle_velocity_rad(t)
     knee_angle, knee_velocity = knee.angle_velocity_rad(t)
     load = np.zeros(len(t))
-    for strike, _, contact, scale in events:
+    for strike, _, contact, scale in contacts:
         in_contact = (t >= strike) & (t < strike + contact)
         load[in_contact] = scale * np.interp((t[in_contact] - strike) / contact, u, vert)
     # passive foot: a spring about -3 deg, loaded in proportion to the vertical force
@@ -1296,6 +1394,43 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
     )
     knee_moment = (knee_damping * knee_velocity
                    + _KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG * spec.slope_deg * mass * np.clip(load, 0.0, None))
+    return {"ankle": (ankle_angle, ankle_velocity, ankle_moment), "knee": (knee_angle, knee_velocity, knee_moment)}
+
+
+#: The passive prosthesis's moment models in words (the truth's ``model_outputs`` repeats them).
+_PASSIVE_MODEL_TRUTH = {
+    "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
+    "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing, "
+                         "plus 0.08 N*m/kg per deg slope x vertical GRF / BW",
+}
+
+
+def _model_outputs(t, joints, contacts, *, side_p, mass):
+    """Plug-in Gait style angles, moments and powers of the prosthetic ankle and knee (sagittal).
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+        Point-frame times on the capture clock, s.
+    joints : dict of str to tuple of ndarray
+        ``'ankle'``, ``'knee'``: (angle rad, angular velocity rad/s, moment N*m) at ``t``.
+    contacts : list of tuple
+        The prosthetic foot's contacts of :func:`_foot_contacts` (the truth's cycles).
+    side_p : {'left', 'right'}
+        Prosthetic side (label prefix).
+    mass : float
+        Body mass, kg.
+
+    Returns
+    -------
+    model : dict
+        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm/kg, W/kg
+        (the Vicon convention: per kg of body mass, total power in the third component).
+    truth : dict
+        Per complete cycle the heel strike (s), peak ankle power (W/kg) and peak dorsiflexion (deg).
+    """
+    ankle_angle, ankle_velocity, ankle_moment = joints["ankle"]
+    knee_angle, knee_velocity, knee_moment = joints["knee"]
     ankle_power = joint_power_W(ankle_moment, ankle_velocity)
     knee_power = joint_power_W(knee_moment, knee_velocity)
     prefix = "R" if side_p == "right" else "L"
@@ -1315,8 +1450,8 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
                    f"{prefix}KneePower": vec(knee_power / mass, True)},
     }
     cycles = []
-    for strike, off, _contact, _ in events:
-        later = [event[0] for event in events if event[0] > strike]
+    for strike, off, _contact, _ in contacts:
+        later = [event[0] for event in contacts if event[0] > strike]
         if not later:
             continue
         in_cycle = (t >= strike) & (t < later[0])
@@ -1326,7 +1461,4 @@ def _passive_model_outputs(spec, t, ankle, knee, events, side_p, mass, bw, u, ve
         cycles.append({"heel_strike_s": float(strike),
                        "peak_ankle_power_W_per_kg": float(ankle_power[in_cycle].max() / mass),
                        "peak_dorsiflexion_deg": float(np.rad2deg(ankle_angle[in_stance].max()))})
-    return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles,
-                   "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
-                   "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing, "
-                                        "plus 0.08 N*m/kg per deg slope x vertical GRF / BW"}
+    return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles}
