@@ -18,7 +18,8 @@ import numpy as np
 
 from gaitstats import __version__
 from gaitstats.simulate._write import write_csv_gz, write_json, write_yaml
-from gaitstats.simulate.gait import Subject, TrialSpec, simulate_trial
+from gaitstats.simulate.gait import simulate_trial
+from gaitstats.simulate.spec import Subject, TrialSpec
 
 __all__ = ["PRESETS", "demo_trials", "simulate_dataset", "tiny_trials"]
 
