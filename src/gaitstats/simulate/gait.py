@@ -4,14 +4,10 @@ How a trial is made
 -------------------
 1. **The walking body** (:mod:`gaitstats.simulate.body`): stride timing, joint angles of
    both legs, the toe-off dynamics and the feet's noise-free loads.
-2. **Controller log** (200 Hz, its own clock): the controller detects heel strike at
-   its first sample at least ``latency`` after the true heel strike; its phase grows
-   linearly from 0 with the previous detected stride time as the duration (section
-   3.2.2.2) and saturates at 1; K, D, theta_ref are :mod:`gaitstats.impedance.published`'s values
-   at the logged phase, rounded to the logged decimals and never clipped (the published
-   K and D go slightly negative in places), and the torque is the impedance law of those
-   logged K, D, theta_ref at the logged angle and velocity.
-   The heel sensor reads 1 from the detected heel strike until shortly after heel off.
+2. **The prosthesis** (:mod:`gaitstats.simulate.prosthesis`): AMPRO II's controller (phase,
+   state, impedance parameters, heel sensor, sync pulses) or the passive knee and foot.
+   **The controller log** (:mod:`gaitstats.simulate.controller_log`, 200 Hz, its own clock)
+   records the controller.
 3. **Ground reaction forces** (1000 Hz): each belt carries one foot's load; recorded belt
    signals add 0.2 % cross-talk from the other belt, a constant unloaded offset of a few
    newtons per channel and white noise.
@@ -28,37 +24,25 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gaitstats.impedance import published
 from gaitstats.conventions import joint_power_W
 from gaitstats.simulate.body import (
     _FOOT_LATERAL_M, _PRE_CYCLES, G_M_S2, _capture_stance_shape, _foot_contacts, _foot_forces, _heel_off_fraction,
-    _joint_trajectories, _Joints, _leg_points, _lyapunov_truth, _stride_times, _timing, _Timing, _toe_off_fraction,
+    _joint_trajectories, _leg_points, _lyapunov_truth, _stride_times, _timing, _Timing, _toe_off_fraction,
     _trial_template_curves,
 )
+from gaitstats.simulate.controller_log import _controller_log, _controller_truth, _log_clock
+from gaitstats.simulate.prosthesis import _PASSIVE_MODEL_TRUTH, _passive_prosthesis, _sync_pulses
 from gaitstats.simulate.spec import TrialSpec
 
 __all__ = ["SimulatedTrial", "simulate_trial"]
 
-CONTROLLER_RATE_HZ = 200.0
 ANALOG_RATE_HZ = 1000.0
 POINT_RATE_HZ = 100.0
-HEEL_STRIKE_LATENCY_S = 0.010
 
-_HEEL_SENSOR_RELEASE_DELAY = 0.02  # the prosthesis's heel sensor releases this much after heel off, stride fraction
 _FIRST_FRAME_RANGE = (20, 90)  # C3D header first frame, drawn from [20, 90), frames
 _CAPTURE_MARGIN_RANGE_S = (0.3, 0.6)  # capture start before the first / end after the last analysed strike, s
 #: Belt under each foot (belt 1 = left, as in the Nexus treadmill file).
 _BELT_OF_SIDE = {"left": 1, "right": 2}
-
-# Controller-log clock (assumptions): log start before the capture and end after it, s.
-_LOG_OFFSET_RANGE_S = (2.0, 6.0)  # controller-log time minus capture time, when there is a capture
-_LOG_LEAD_RANGE_S = (1.5, 3.0)  # log-only trials: log starts this long before the first analysed strike
-_LOG_TAIL_RANGE_S = (0.5, 1.5)  # the log ends this long after the capture (or the last analysed strike)
-_TIME_EPS_S = 1e-9  # tolerance of sample-time comparisons, s
-# Decimals of the logged columns (as gaitstats.simulate._LOG_FORMATS writes them).
-_PHASE_DECIMALS = 6
-_ANGLE_DECIMALS, _VELOCITY_DECIMALS = 6, 5
-_STIFFNESS_DECIMALS, _DAMPING_DECIMALS, _REF_ANGLE_DECIMALS = 4, 5, 6
 
 # Capture (treadmill frame: x forward, y left, z up; assumptions of the simulator).
 _MM_PER_M = 1000.0
@@ -69,26 +53,13 @@ _FORCE_OFFSET_MAX_N = 6.0  # constant unloaded offset per channel, uniform in +-
 _FORCE_NOISE_SD_N = (0.8, 0.8, 1.0)  # white noise of Fx, Fy, Fz, N
 _MOMENT_OFFSET_MAX_NM = 1.0  # constant offset per moment channel, uniform in +-this, N*m
 _MOMENT_NOISE_SD_NM = 0.3  # white noise of the moments, N*m
-_PHASE_RESET_DROP = 0.5  # a phase drop larger than this between log samples is a heel-strike detection
-_SYNC_PULSE_V, _SYNC_PULSE_S = 5.0, 0.05  # sync pulse height, V, and length, s
 _SYNC_NOISE_SD_V = 0.005  # white noise of the sync channel, V
 
 # Markers on the planar leg model (assumptions).
 _KNEE_MARKER_LATERAL_M = 0.05  # knee marker lateral of the foot line
 _ANKLE_MARKER_LATERAL_M = 0.035  # ankle marker lateral of the foot line
 _MARKER_LIFT_MM = 60.0  # added to every marker height (the sole, 0.06 m below the ankle, on the floor)
-# Passive prosthesis model outputs (microprocessor-knee trials; the truth JSON repeats them in words).
-_PASSIVE_ANKLE_STIFFNESS_NM_PER_RAD_PER_KG = 5.5  # foot spring, per kg body mass and per BW of load
-_PASSIVE_ANKLE_NEUTRAL_DEG = -3.0  # angle at which the foot spring is relaxed
-_PASSIVE_ANKLE_MAX_LOAD_BW = 1.2  # load of the spring clipped at this vertical force
-_KNEE_STANCE_LOAD_BW = 0.05  # vertical force above which the knee damps as in stance
-_KNEE_STANCE_DAMPING_NMS_PER_RAD = 4.0
-_KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD = 0.3  # extra stance damping per degree downslope
-_KNEE_SWING_DAMPING_NMS_PER_RAD = 0.4
-# stance knee moment per degree of slope and body weight of load, N*m/kg: extension upslope (pushing the
-# body up), flexion downslope (the yielding knee, section 4.5.1), so the 40-60 % extension moment rises
-# from downslope to upslope as the thesis finds with both devices
-_KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG = 0.08
+# Model outputs of the passive prosthesis (microprocessor-knee trials).
 _MIN_CYCLE_FRAMES = 10  # a cycle in the truth has at least this many point frames ...
 _MAX_CYCLE_START_GAP_S = 0.02  # ... and its first frame within this of the heel strike, s
 
@@ -224,155 +195,6 @@ def _trial_header_truth(spec: TrialSpec, timing: _Timing, *, has_capture: bool, 
     }
 
 
-def _log_clock(
-    rng: np.random.Generator, spec: TrialSpec, timing: _Timing, *, capture_end_s: float, has_log: bool,
-    has_capture: bool
-) -> tuple[float, tuple | None]:
-    """Draw where the controller log starts and ends on the capture clock (it ends after the capture's end).
-
-    Returns
-    -------
-    offset_s : float
-        Controller-log time minus capture time, s (0 without both a log and a capture).
-    log_span : tuple of float or None
-        (start, end) of the log on the capture clock, s; None without a log.
-    """
-    offset = float(rng.uniform(*_LOG_OFFSET_RANGE_S)) if (has_log and has_capture) else 0.0
-    if not has_log:
-        return offset, None
-    strikes = timing.heel_strike_s
-    log_start = -offset if has_capture else strikes[_PRE_CYCLES] - float(rng.uniform(*_LOG_LEAD_RANGE_S))
-    log_end = (capture_end_s if has_capture else strikes[_PRE_CYCLES + spec.n_cycles]) + float(
-        rng.uniform(*_LOG_TAIL_RANGE_S))
-    return offset, (log_start, log_end)
-
-
-def _controller_log(
-    spec: TrialSpec, timing: _Timing, joints: _Joints, *, log_span: tuple, heel_off: float
-) -> tuple[dict, tuple]:
-    """Sample the controller log (200 Hz): phase, state, heel sensor and the impedance law per joint.
-
-    Parameters
-    ----------
-    spec : TrialSpec
-        The trial (``joints``, ``scheme``).
-    timing : _Timing
-        From :func:`_timing`.
-    joints : _Joints
-        From :func:`_joint_trajectories`.
-    log_span : tuple of float
-        (start, end) of the log on the capture clock, s.
-    heel_off : float
-        Heel off of the prosthetic foot, stride fraction (the heel sensor reads 1 until shortly after).
-
-    Returns
-    -------
-    log : dict of str to ndarray
-        The log's columns in file order.
-    ankle : tuple of ndarray
-        (capture time s, angle rad, velocity rad/s, torque N*m) of the ankle, for the truth.
-    """
-    log_start, log_end = log_span
-    n_log = int(np.floor((log_end - log_start) * CONTROLLER_RATE_HZ))
-    time_ctrl = np.arange(n_log) / CONTROLLER_RATE_HZ
-    time_cap = time_ctrl + log_start
-    phase, heel = _controller_phase(timing, time_cap, log_start=log_start, heel_off=heel_off)
-    phase = np.round(phase, _PHASE_DECIMALS)
-    log = {"time_s": time_ctrl, "phase": phase}
-    columns = {}
-    angles = {"ankle": joints.ankle.angle_velocity_rad(time_cap), "knee": joints.knee.angle_velocity_rad(time_cap)}
-    for joint in spec.joints:
-        stiffness, damping, ref = _controller_parameters(spec, joint, phase, joints.ankle_curve, joints.knee_curve)
-        theta = np.round(angles[joint][0], _ANGLE_DECIMALS)
-        omega = np.round(angles[joint][1], _VELOCITY_DECIMALS)
-        stiffness = np.round(stiffness, _STIFFNESS_DECIMALS)
-        damping = np.round(damping, _DAMPING_DECIMALS)
-        ref = np.round(ref, _REF_ANGLE_DECIMALS)
-        torque = published.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=stiffness,
-                                               damping_Nms_per_rad=damping, ref_angle_rad=ref)
-        columns[joint] = (theta, omega, torque, stiffness, damping, ref)
-    log["state"] = _controller_state(spec, phase)
-    log["heel_contact"] = heel
-    for joint, (theta, omega, torque, stiffness, damping, ref) in columns.items():
-        log[f"{joint}_angle_rad"] = theta
-        log[f"{joint}_velocity_rad_s"] = omega
-        log[f"{joint}_torque_Nm"] = torque
-        log[f"{joint}_stiffness_Nm_per_rad"] = stiffness
-        log[f"{joint}_damping_Nms_per_rad"] = damping
-        log[f"{joint}_ref_angle_rad"] = ref
-    return log, (time_cap, *columns["ankle"][:3])
-
-
-def _controller_phase(
-    timing: _Timing, time_cap: np.ndarray, *, log_start: float, heel_off: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """Return the controller's phase and heel sensor at its sample times ``time_cap`` (capture clock, s).
-
-    The controller detects each heel strike at its first sample ``HEEL_STRIKE_LATENCY_S`` after it;
-    the phase grows from 0 with the previous detected stride as duration and saturates at 1
-    (section 3.2.2.2); the heel sensor reads 1 from the detection until
-    ``_HEEL_SENSOR_RELEASE_DELAY`` after heel off (``heel_off``, stride fraction).
-    """
-    strikes, stride = timing.heel_strike_s, timing.stride_s
-    first_sample = np.ceil((strikes + HEEL_STRIKE_LATENCY_S - log_start) * CONTROLLER_RATE_HZ)
-    detect = first_sample / CONTROLLER_RATE_HZ + log_start
-    detected = np.clip(np.searchsorted(detect, time_cap + _TIME_EPS_S, side="right") - 1, 0, len(detect) - 2)
-    estimate = np.where(detected > 0, detect[detected] - detect[np.maximum(detected - 1, 0)], timing.stride_mean_s)
-    phase = np.clip((time_cap - detect[detected]) / estimate, 0.0, 1.0)
-    phase = np.where(time_cap < detect[0], 1.0, phase)
-    release = heel_off + _HEEL_SENSOR_RELEASE_DELAY
-    heel_end = strikes[detected] + release * stride[np.minimum(detected, timing.n_all - 1)]
-    heel = ((time_cap >= detect[detected]) & (time_cap < heel_end)).astype(int)
-    return phase, heel
-
-
-def _controller_truth(
-    timing: _Timing, ankle: tuple, *, mass: float, offset: float, log_span: tuple, has_capture: bool
-) -> dict:
-    """Return the truth of the controller log: clock offset and per-cycle peaks from the generating law.
-
-    Parameters
-    ----------
-    timing : _Timing
-        From :func:`_timing`.
-    ankle : tuple of ndarray
-        (capture time s, angle rad, velocity rad/s, torque N*m) of :func:`_controller_log`.
-    mass : float
-        Body mass, kg.
-    offset : float
-        Controller-log time minus capture time, s.
-    log_span : tuple of float
-        (start, end) of the log on the capture clock, s.
-    has_capture : bool
-        Whether the trial has a capture (else offset and log start are null).
-
-    Returns
-    -------
-    dict
-    """
-    time_cap, theta, omega, torque = ankle
-    strikes, stride, toe_off = timing.heel_strike_s, timing.stride_s, timing.toe_off_fraction
-    power_W_per_kg = joint_power_W(torque, omega) / mass
-    per_cycle = []
-    for i in timing.analysed:
-        in_cycle = (time_cap >= strikes[i]) & (time_cap < strikes[i + 1])
-        in_stance = in_cycle & (time_cap < strikes[i] + toe_off[i] * stride[i])
-        per_cycle.append({
-            "cycle": int(timing.cycle[i]),
-            "peak_ankle_power_W_per_kg": float(power_W_per_kg[in_cycle].max()) if in_cycle.any() else None,
-            "peak_dorsiflexion_deg": float(np.rad2deg(theta[in_stance].max())) if in_stance.any() else None,
-        })
-    return {
-        "time_offset_s": offset if has_capture else None,
-        "time_offset_definition": "controller-log time minus capture (C3D / treadmill) time",
-        "log_start_capture_s": log_span[0] if has_capture else None,
-        "heel_strike_latency_s": HEEL_STRIKE_LATENCY_S,
-        "heel_contact": "1 from the detected heel strike until heel off",
-        "per_cycle_from": "controller-log samples (200 Hz), power = torque x (-velocity) / mass",
-        "cycles": per_cycle,
-    }
-
-
 def _event_truth(timing: _Timing, feet: dict, sides: dict, *, window: tuple, zero: float) -> dict:
     """Return the truth's ``window_s``, ``events`` per side and ``analysed_cycles``.
 
@@ -410,36 +232,6 @@ def _event_truth(timing: _Timing, feet: dict, sides: dict, *, window: tuple, zer
         for i in timing.analysed
     ]
     return {"window_s": [low - zero, high - zero], "events": events, "analysed_cycles": analysed}
-
-
-def _controller_parameters(spec, joint, phase, ankle_curve, knee_curve):
-    def swing_knee(p):
-        return np.deg2rad(knee_curve.value(np.atleast_1d(np.asarray(p, dtype=float))))
-
-    def swing_ankle(p):
-        return np.deg2rad(ankle_curve.value(np.atleast_1d(np.asarray(p, dtype=float))))
-
-    traj = swing_knee if joint == "knee" else swing_ankle
-    scalar = {"swing_trajectory": lambda p: traj(p)[0] if np.ndim(p) == 0 else traj(p)}
-    if spec.scheme == "level_set":
-        return published.level_set_parameters(spec.set_name, phase, tuned=True)
-    if spec.scheme == "continuous":
-        return published.continuous_parameters(joint, phase, **scalar)
-    if spec.scheme == "discrete":
-        return published.discrete_parameters(joint, phase, mass_kg=spec.subject.mass_kg, **scalar)
-    if spec.scheme == "slope":
-        extra = scalar if joint == "knee" else {}
-        return published.slope_parameters(joint, phase, slope_deg=spec.slope_deg, mass_kg=spec.subject.mass_kg,
-                                           **extra)
-    raise ValueError(f"scheme {spec.scheme!r} has no controller log")
-
-
-def _controller_state(spec, phase):
-    if spec.scheme == "level_set":
-        return published.level_set_state(spec.set_name, phase)
-    if spec.scheme == "slope":
-        return published.slope_state(phase, slope_deg=spec.slope_deg)
-    return published.level_set_state("A", phase)   # continuous / discrete: set-A state bounds (3.3.3)
 
 
 @dataclass(frozen=True)
@@ -601,31 +393,6 @@ def _plate_channels(recording: _BeltRecording, belt: int) -> np.ndarray:
     return plate_analog_channels(force_lab, cop_lab, np.zeros(n_analog), plate_index=belt - 1)
 
 
-def _sync_pulses(log: dict, time_analog: np.ndarray, *, log_start: float) -> np.ndarray:
-    """The controller's sync output, V per analog sample: a pulse at each phase reset of its log.
-
-    Parameters
-    ----------
-    log : dict
-        The controller log (``time_s``, ``phase``).
-    time_analog : ndarray, shape (n,)
-        Analog sample times on the capture clock, s.
-    log_start : float
-        Capture time of the log's first sample, s.
-
-    Returns
-    -------
-    ndarray, shape (n,)
-    """
-    resets = np.nonzero(np.diff(log["phase"]) < -_PHASE_RESET_DROP)[0] + 1
-    detect_cap = log["time_s"][resets] + log_start
-    sync = np.zeros(len(time_analog))
-    for detection in detect_cap:
-        pulse = (time_analog >= detection - _TIME_EPS_S) & (time_analog < detection + _SYNC_PULSE_S - _TIME_EPS_S)
-        sync[pulse] = _SYNC_PULSE_V
-    return sync
-
-
 def _sync_channel(rng: np.random.Generator, pulses_V: np.ndarray) -> np.ndarray:
     """The sync analog channel as the capture records it: the pulses plus white noise, V."""
     return pulses_V + rng.normal(0.0, _SYNC_NOISE_SD_V, len(pulses_V))
@@ -679,58 +446,6 @@ def _markers(spec, t, joints, side_p):
                                    -pos[:, 0] * _MM_PER_M, pos[:, 1] * _MM_PER_M + _MARKER_LIFT_MM])
             out[f"{prefix}{name}"] = np.round(lab, 3)
     return dict(sorted(out.items()))
-
-
-def _passive_prosthesis(spec, t, ankle, knee, contacts, *, mass, u, vert):
-    """Sagittal angles, velocities and moments of the passive prosthesis (microprocessor knee, foot spring).
-
-    Parameters
-    ----------
-    spec : TrialSpec
-        The trial (downslope walking stiffens the knee damping).
-    t : ndarray, shape (n,)
-        Times on the capture clock, s.
-    ankle, knee : _Trajectory
-        Prosthetic ankle and knee.
-    contacts : list of tuple
-        The prosthetic foot's contacts of :func:`_foot_contacts`.
-    mass : float
-        Body mass, kg.
-    u, vert : ndarray
-        Stance shape of :func:`_stance_force_shape` (contact fraction, vertical force BW).
-
-    Returns
-    -------
-    dict of str to tuple of ndarray, shape (n,)
-        ``'ankle'``, ``'knee'``: (angle rad, angular velocity rad/s, moment N*m).
-    """
-    ankle_angle, ankle_velocity = ankle.angle_velocity_rad(t)
-    knee_angle, knee_velocity = knee.angle_velocity_rad(t)
-    load = np.zeros(len(t))
-    for strike, _, contact, scale in contacts:
-        in_contact = (t >= strike) & (t < strike + contact)
-        load[in_contact] = scale * np.interp((t[in_contact] - strike) / contact, u, vert)
-    # passive foot: a spring about -3 deg, loaded in proportion to the vertical force
-    ankle_moment = (_PASSIVE_ANKLE_STIFFNESS_NM_PER_RAD_PER_KG * mass
-                    * (ankle_angle - np.deg2rad(_PASSIVE_ANKLE_NEUTRAL_DEG))
-                    * np.clip(load, 0.0, _PASSIVE_ANKLE_MAX_LOAD_BW))
-    # hydraulic microprocessor knee: damping resists flexion velocity, stiffer in stance
-    knee_damping = np.where(
-        load > _KNEE_STANCE_LOAD_BW,
-        _KNEE_STANCE_DAMPING_NMS_PER_RAD + _KNEE_DAMPING_PER_DOWNSLOPE_DEG_NMS_PER_RAD * max(-spec.slope_deg, 0.0),
-        _KNEE_SWING_DAMPING_NMS_PER_RAD,
-    )
-    knee_moment = (knee_damping * knee_velocity
-                   + _KNEE_MOMENT_PER_SLOPE_DEG_NM_PER_KG * spec.slope_deg * mass * np.clip(load, 0.0, None))
-    return {"ankle": (ankle_angle, ankle_velocity, ankle_moment), "knee": (knee_angle, knee_velocity, knee_moment)}
-
-
-#: The passive prosthesis's moment models in words (the truth's ``model_outputs`` repeats them).
-_PASSIVE_MODEL_TRUTH = {
-    "ankle_moment_model": "5.5 N*m/rad/kg x (theta + 3 deg) x vertical GRF / BW",
-    "knee_moment_model": "damping 4 N*m*s/rad in stance (+0.3 per deg downslope), 0.4 in swing, "
-                         "plus 0.08 N*m/kg per deg slope x vertical GRF / BW",
-}
 
 
 def _model_outputs(t, joints, contacts, *, side_p, mass):
