@@ -1,21 +1,22 @@
-"""Simulate one treadmill walking trial with AMPRO II (or a passive prosthesis).
+"""Simulate one treadmill walking trial: the walking body, the prosthesis and what records them.
 
-How a trial is made
--------------------
-1. **The walking body** (:mod:`gaitstats.simulate.body`): stride timing, joint angles of
-   both legs, the toe-off dynamics and the feet's noise-free loads.
-2. **The prosthesis** (:mod:`gaitstats.simulate.prosthesis`): AMPRO II's controller (phase,
-   state, impedance parameters, heel sensor, sync pulses) or the passive knee and foot.
-   **The controller log** (:mod:`gaitstats.simulate.controller_log`, 200 Hz, its own clock)
-   records the controller.
-3. **Ground reaction forces** (1000 Hz): each belt carries one foot's load; recorded belt
-   signals add 0.2 % cross-talk from the other belt, a constant unloaded offset of a few
-   newtons per channel and white noise.
+:func:`simulate_trial` makes a trial in stages, each from its own module:
 
-Truth times are on the capture clock (C3D / treadmill time) when the trial has a
-capture, else on the controller log's clock (its ``time_s``; truth ``clock``).
+1. **The walking body** (:mod:`gaitstats.simulate.body`): stride timing, the joint angles of both
+   legs, the toe-off dynamics and the feet's noise-free loads.
+2. **The prosthesis** (:mod:`gaitstats.simulate.prosthesis`): AMPRO II's controller (phase, state,
+   impedance parameters, heel sensor, sync pulses), or the passive knee and foot.
+3. **What records them**: the controller's log (:mod:`gaitstats.simulate.controller_log`, 200 Hz,
+   its own clock), the treadmill's belts (:mod:`gaitstats.simulate.treadmill`, 1000 Hz) and the
+   Vicon capture (:mod:`gaitstats.simulate.vicon`: markers, plates, events, sync channel and
+   model outputs of the C3D, 100 Hz).
 
-All randomness comes from the ``numpy.random.Generator`` passed in.
+It places the gait on the capture clock and writes the truth: truth times are on the capture
+clock (C3D / treadmill time) when the trial has a capture, else on the controller log's clock
+(its ``time_s``; truth ``clock``).
+
+All randomness comes from the ``numpy.random.Generator`` passed in, drawn in the order that
+:func:`simulate_trial` lists; the same generator gives the same files, bit for bit.
 """
 
 from __future__ import annotations
@@ -24,44 +25,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from gaitstats.conventions import joint_power_W
 from gaitstats.simulate.body import (
-    _FOOT_LATERAL_M, _PRE_CYCLES, G_M_S2, _capture_stance_shape, _foot_contacts, _foot_forces, _heel_off_fraction,
-    _joint_trajectories, _leg_points, _lyapunov_truth, _stride_times, _timing, _Timing, _toe_off_fraction,
-    _trial_template_curves,
+    _PRE_CYCLES, G_M_S2, _capture_stance_shape, _foot_contacts, _heel_off_fraction, _joint_trajectories,
+    _lyapunov_truth, _stride_times, _timing, _Timing, _toe_off_fraction, _trial_template_curves,
 )
 from gaitstats.simulate.controller_log import _controller_log, _controller_truth, _log_clock
 from gaitstats.simulate.prosthesis import _PASSIVE_MODEL_TRUTH, _passive_prosthesis, _sync_pulses
 from gaitstats.simulate.spec import TrialSpec
+from gaitstats.simulate.treadmill import _BELT_OF_SIDE, ANALOG_RATE_HZ, _belt_recordings, _treadmill_table
+from gaitstats.simulate.vicon import (
+    _MM_PER_M, POINT_RATE_HZ, _c3d_events, _capture_margins, _CaptureWindow, _markers, _model_outputs,
+    _plate_channels, _sync_channel,
+)
 
 __all__ = ["SimulatedTrial", "simulate_trial"]
-
-ANALOG_RATE_HZ = 1000.0
-POINT_RATE_HZ = 100.0
-
-_FIRST_FRAME_RANGE = (20, 90)  # C3D header first frame, drawn from [20, 90), frames
-_CAPTURE_MARGIN_RANGE_S = (0.3, 0.6)  # capture start before the first / end after the last analysed strike, s
-#: Belt under each foot (belt 1 = left, as in the Nexus treadmill file).
-_BELT_OF_SIDE = {"left": 1, "right": 2}
-
-# Capture (treadmill frame: x forward, y left, z up; assumptions of the simulator).
-_MM_PER_M = 1000.0
-_BELT_CENTER_Y_M = 0.25  # belt 1 (left) centred at +0.25 m, belt 2 at -0.25 m; moments are about the centre
-_UNLOADED_COP_X_MM = 250.0  # C3D CoP of an unloaded plate: its centre, lab x (= treadmill y), mm
-_BELT_CROSSTALK = 0.002  # fraction of the other belt's force a belt records
-_FORCE_OFFSET_MAX_N = 6.0  # constant unloaded offset per channel, uniform in +-this, N
-_FORCE_NOISE_SD_N = (0.8, 0.8, 1.0)  # white noise of Fx, Fy, Fz, N
-_MOMENT_OFFSET_MAX_NM = 1.0  # constant offset per moment channel, uniform in +-this, N*m
-_MOMENT_NOISE_SD_NM = 0.3  # white noise of the moments, N*m
-_SYNC_NOISE_SD_V = 0.005  # white noise of the sync channel, V
-
-# Markers on the planar leg model (assumptions).
-_KNEE_MARKER_LATERAL_M = 0.05  # knee marker lateral of the foot line
-_ANKLE_MARKER_LATERAL_M = 0.035  # ankle marker lateral of the foot line
-_MARKER_LIFT_MM = 60.0  # added to every marker height (the sole, 0.06 m below the ankle, on the floor)
-# Model outputs of the passive prosthesis (microprocessor-knee trials).
-_MIN_CYCLE_FRAMES = 10  # a cycle in the truth has at least this many point frames ...
-_MAX_CYCLE_START_GAP_S = 0.02  # ... and its first frame within this of the heel strike, s
 
 
 @dataclass
@@ -133,32 +110,6 @@ def simulate_trial(spec: TrialSpec, *, rng: np.random.Generator) -> SimulatedTri
         if model_truth is not None:
             truth["model_outputs"] = model_truth
     return out
-
-
-@dataclass(frozen=True)
-class _CaptureWindow:
-    """The stored capture on the capture clock: C3D frame ``f`` at ``(f - 1) / POINT_RATE_HZ`` s."""
-
-    first_frame: int  # C3D header first frame (1 without a C3D)
-    start_s: float  # capture time of the first stored frame (the treadmill CSV's time_s = 0), s
-    end_s: float  # end of the stored capture, s
-
-
-def _capture_margins(spec: TrialSpec, rng: np.random.Generator) -> tuple[int, float, float]:
-    """Draw the C3D first frame and how long the capture runs before and after the analysed strikes.
-
-    Returns
-    -------
-    first_frame : int
-        C3D header first frame (1 without a C3D).
-    lead_s, tail_s : float
-        Capture start to the first analysed heel strike, and the last analysed heel strike to the
-        capture end, s.  Trials without a capture draw them too: they place the gait on the clock.
-    """
-    first_frame = int(rng.integers(*_FIRST_FRAME_RANGE)) if "c3d" in spec.files else 1
-    lead_s = float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
-    tail_s = float(rng.uniform(*_CAPTURE_MARGIN_RANGE_S))
-    return first_frame, lead_s, tail_s
 
 
 def _timing_and_capture(
@@ -234,16 +185,6 @@ def _event_truth(timing: _Timing, feet: dict, sides: dict, *, window: tuple, zer
     return {"window_s": [low - zero, high - zero], "events": events, "analysed_cycles": analysed}
 
 
-@dataclass(frozen=True)
-class _BeltRecording:
-    """One belt's force plate: recorded (offset, cross-talk, noise) and true load, treadmill frame."""
-
-    force_N: np.ndarray  # (n, 3) recorded force
-    moment_Nm: np.ndarray  # (n, 3) recorded moment about the belt centre
-    true_force_N: np.ndarray  # (n, 3) noise-free force of the foot on this belt
-    cop_m: np.ndarray  # (n, 2) noise-free centre of pressure
-
-
 def _capture(spec, rng, capture, joints, feet, *, side_p, body_weight, mass, log, log_span):
     """Simulate the capture: belt forces (treadmill CSV and/or C3D plates), markers, events, model outputs.
 
@@ -312,196 +253,3 @@ def _capture(spec, rng, capture, joints, feet, *, side_p, body_weight, mass, log
     return treadmill, c3d
 
 
-def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stance_shape, heel_ahead_m) -> dict:
-    """Load each belt with its foot and record it with cross-talk, a constant offset and white noise.
-
-    Parameters
-    ----------
-    spec : TrialSpec
-        The trial (walking speed moves the CoP back along the belt).
-    rng : numpy.random.Generator
-        The trial's random stream; per belt: force offset, force noise, moment offset, moment noise.
-    feet : dict
-        From :func:`_foot_contacts`.
-    time_analog : ndarray, shape (n,)
-        Analog sample times, s.
-    side_p : {'left', 'right'}
-        Prosthetic side.
-    body_weight : float
-        N.
-    stance_shape : tuple of ndarray
-        (u, vertical BW, anterior BW) of :func:`_stance_force_shape`.
-    heel_ahead_m : dict of str to (ndarray, ndarray)
-        Per side, point times and the heel marker's position along the belt, m: the CoP
-        starts under the heel at each heel strike.
-
-    Returns
-    -------
-    dict of int to _BeltRecording
-        Belt 1 and 2.
-    """
-    u, vert, ant = stance_shape
-    side_o = "left" if side_p == "right" else "right"
-    true_load = {}
-    for foot, side in (("prosthetic", side_p), ("other", side_o)):
-        force, cop = _foot_forces(feet[foot], time_analog, body_weight, u, vert, ant, spec.speed_m_s,
-                                  _FOOT_LATERAL_M[side], heel_ahead_m[side])
-        true_load[_BELT_OF_SIDE[side]] = (force, cop)
-    n_analog = len(time_analog)
-    recorded = {}
-    for belt in (1, 2):
-        force, cop = true_load[belt]
-        other_force = true_load[3 - belt][0]
-        belt_center_y = _BELT_CENTER_Y_M if belt == 1 else -_BELT_CENTER_Y_M
-        lever = np.column_stack([cop[:, 0], cop[:, 1] - belt_center_y, np.zeros(n_analog)])
-        moment = np.cross(lever, force)
-        force_rec = (force + _BELT_CROSSTALK * other_force
-                     + rng.uniform(-_FORCE_OFFSET_MAX_N, _FORCE_OFFSET_MAX_N, 3)
-                     + rng.normal(0.0, list(_FORCE_NOISE_SD_N), (n_analog, 3)))
-        moment_rec = (moment + rng.uniform(-_MOMENT_OFFSET_MAX_NM, _MOMENT_OFFSET_MAX_NM, 3)
-                      + rng.normal(0.0, _MOMENT_NOISE_SD_NM, (n_analog, 3)))
-        recorded[belt] = _BeltRecording(force_N=force_rec, moment_Nm=moment_rec, true_force_N=force, cop_m=cop)
-    return recorded
-
-
-def _treadmill_table(belts: dict, time_s: np.ndarray) -> dict:
-    """Columns of the treadmill CSV: ``time_s`` then per belt Fx, Fy, Fz (N) and Mx, My, Mz (N*m)."""
-    treadmill = {"time_s": time_s}
-    for belt in (1, 2):
-        recording = belts[belt]
-        for axis_index, axis in enumerate("xyz"):
-            treadmill[f"belt{belt}_F{axis}_N"] = recording.force_N[:, axis_index]
-        for axis_index, axis in enumerate("xyz"):
-            treadmill[f"belt{belt}_M{axis}_Nm"] = recording.moment_Nm[:, axis_index]
-    return treadmill
-
-
-def _plate_channels(recording: _BeltRecording, belt: int) -> np.ndarray:
-    """The six C3D analog channels of one belt (:func:`~gaitstats.simulate.c3d_writer.plate_analog_channels`).
-
-    The lab frame of the C3D walks towards -y with left = +x and z up; while the belt is unloaded the CoP
-    is put at the belt's centre.
-    """
-    from gaitstats.simulate.c3d_writer import plate_analog_channels
-
-    n_analog = len(recording.force_N)
-    cop = recording.cop_m
-    recorded = recording.force_N
-    force_lab = np.column_stack([recorded[:, 1], -recorded[:, 0], recorded[:, 2]])
-    cop_lab = np.column_stack([cop[:, 1] * _MM_PER_M, -cop[:, 0] * _MM_PER_M, np.zeros(n_analog)])
-    cop_lab[recording.true_force_N[:, 2] <= 0, 0] = _UNLOADED_COP_X_MM if belt == 1 else -_UNLOADED_COP_X_MM
-    return plate_analog_channels(force_lab, cop_lab, np.zeros(n_analog), plate_index=belt - 1)
-
-
-def _sync_channel(rng: np.random.Generator, pulses_V: np.ndarray) -> np.ndarray:
-    """The sync analog channel as the capture records it: the pulses plus white noise, V."""
-    return pulses_V + rng.normal(0.0, _SYNC_NOISE_SD_V, len(pulses_V))
-
-
-def _c3d_events(feet: dict, side_p: str, *, data_start: float, n_frames: int) -> list:
-    """Nexus-style (context, label, time s) events inside the stored frames, rounded to a point frame."""
-    side_o = "left" if side_p == "right" else "right"
-    data_end = data_start + n_frames / POINT_RATE_HZ
-    events = []
-    for foot, side in (("prosthetic", side_p), ("other", side_o)):
-        context = side.capitalize()
-        for strike, off, _, _ in feet[foot]:
-            for label, time in (("Foot Strike", strike), ("Foot Off", off)):
-                if data_start <= time < data_end:
-                    events.append((context, label, round(time * POINT_RATE_HZ) / POINT_RATE_HZ))
-    return events
-
-
-def _markers(spec, t, joints, side_p):
-    """Heel, toe, ankle and knee markers (mm) of both legs, placed on :func:`_leg_points`.
-
-    Parameters
-    ----------
-    spec : TrialSpec
-        The trial (the subject's height scales the segments).
-    t : ndarray, shape (n,)
-        Point-frame times on the capture clock, s.
-    joints : _Joints
-        Both legs' joint trajectories.
-    side_p : {'left', 'right'}
-        Prosthetic side.
-
-    Returns
-    -------
-    dict of str to ndarray, shape (n, 3)
-        ``LKNE``, ``LANK``, ... in the C3D lab frame, mm, sorted by label.
-    """
-    out = {}
-    side_o = "left" if side_p == "right" else "right"
-    other = joints.other
-    for side, leg in ((side_p, (joints.ankle, joints.knee, joints.hip)),
-                      (side_o, (other["ankle"], other["knee"], other["hip"]))):
-        points = _leg_points(spec, t, *leg)
-        x_lat = _FOOT_LATERAL_M[side]
-        prefix = "L" if side == "left" else "R"
-        for name, pos, dx in (("KNE", points["knee"], _KNEE_MARKER_LATERAL_M),
-                              ("ANK", points["ankle"], _ANKLE_MARKER_LATERAL_M),
-                              ("HEE", points["heel"], 0.0), ("TOE", points["toe"], 0.0)):
-            lab = np.column_stack([np.full(len(t), (x_lat + np.sign(x_lat) * dx) * _MM_PER_M),
-                                   -pos[:, 0] * _MM_PER_M, pos[:, 1] * _MM_PER_M + _MARKER_LIFT_MM])
-            out[f"{prefix}{name}"] = np.round(lab, 3)
-    return dict(sorted(out.items()))
-
-
-def _model_outputs(t, joints, contacts, *, side_p, mass):
-    """Plug-in Gait style angles, moments and powers of the prosthetic ankle and knee (sagittal).
-
-    Parameters
-    ----------
-    t : ndarray, shape (n,)
-        Point-frame times on the capture clock, s.
-    joints : dict of str to tuple of ndarray
-        ``'ankle'``, ``'knee'``: (angle rad, angular velocity rad/s, moment N*m) at ``t``.
-    contacts : list of tuple
-        The prosthetic foot's contacts of :func:`_foot_contacts` (the truth's cycles).
-    side_p : {'left', 'right'}
-        Prosthetic side (label prefix).
-    mass : float
-        Body mass, kg.
-
-    Returns
-    -------
-    model : dict
-        ``{'ANGLES' | 'MOMENTS' | 'POWERS': {label: ndarray (n, 3)}}``, deg, N*mm/kg, W/kg
-        (the Vicon convention: per kg of body mass, total power in the third component).
-    truth : dict
-        Per complete cycle the heel strike (s), peak ankle power (W/kg) and peak dorsiflexion (deg).
-    """
-    ankle_angle, ankle_velocity, ankle_moment = joints["ankle"]
-    knee_angle, knee_velocity, knee_moment = joints["knee"]
-    ankle_power = joint_power_W(ankle_moment, ankle_velocity)
-    knee_power = joint_power_W(knee_moment, knee_velocity)
-    prefix = "R" if side_p == "right" else "L"
-    zeros = np.zeros(len(t))
-
-    def vec(x, total=False):
-        return np.round(np.column_stack([x, zeros, x if total else zeros]), 4)
-
-    # as Plug-in Gait / Nexus write them: moments in N*mm per kg and powers in W per kg
-    # (while POINT:MOMENT_UNITS / POWER_UNITS say Nmm / W), total power in the third component
-    model = {
-        "ANGLES": {f"{prefix}AnkleAngles": vec(np.rad2deg(ankle_angle)),
-                   f"{prefix}KneeAngles": vec(np.rad2deg(knee_angle))},
-        "MOMENTS": {f"{prefix}AnkleMoment": vec(ankle_moment * _MM_PER_M / mass),
-                    f"{prefix}KneeMoment": vec(knee_moment * _MM_PER_M / mass)},
-        "POWERS": {f"{prefix}AnklePower": vec(ankle_power / mass, True),
-                   f"{prefix}KneePower": vec(knee_power / mass, True)},
-    }
-    cycles = []
-    for strike, off, _contact, _ in contacts:
-        later = [event[0] for event in contacts if event[0] > strike]
-        if not later:
-            continue
-        in_cycle = (t >= strike) & (t < later[0])
-        in_stance = in_cycle & (t < off)
-        if in_cycle.sum() < _MIN_CYCLE_FRAMES or t[in_cycle][0] - strike > _MAX_CYCLE_START_GAP_S or later[0] > t[-1]:
-            continue
-        cycles.append({"heel_strike_s": float(strike),
-                       "peak_ankle_power_W_per_kg": float(ankle_power[in_cycle].max() / mass),
-                       "peak_dorsiflexion_deg": float(np.rad2deg(ankle_angle[in_stance].max()))})
-    return model, {"per_cycle_from": "C3D model outputs (100 Hz)", "cycles": cycles}
