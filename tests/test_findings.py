@@ -422,7 +422,7 @@ def test_demo_run_gives_every_measurable_finding_a_verdict(demo_findings):
 
 @pytest.mark.slow
 def test_demo_run_reproduces_every_measurable_finding(demo_findings):
-    """The simulator is built to the thesis's findings (simulate.gait effects, simulate.brace._DESIGN)."""
+    """The simulator is built to the thesis's findings (simulate.body effects, simulate.brace._DESIGN)."""
     failing = _failing(demo_findings)
     assert failing == [], "\n".join(failing)
 

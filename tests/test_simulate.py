@@ -181,8 +181,8 @@ def test_logged_ankle_state_at_toe_off_matches_truth(tiny):
 
 def test_controller_only_truth_times_are_on_the_log_clock():
     from gaitstats.simulate import AB01
-    from gaitstats.simulate.gait import simulate_trial
     from gaitstats.simulate.spec import TrialSpec
+    from gaitstats.simulate.trial import simulate_trial
 
     spec = TrialSpec(AB01, "set_A", "reference_angle_sets", {"set": "A"}, "level_set", 0.7, 4,
                      ("controller_log",), joints=("ankle",), set_name="A")

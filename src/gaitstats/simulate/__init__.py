@@ -3,10 +3,11 @@
 :func:`simulate_dataset` writes a raw folder in the format of ``docs/raw-data.md``
 (``subject.yaml`` manifests, ``controller/*.csv.gz``, ``treadmill/*.csv.gz``,
 ``c3d/*.c3d``, a ``README.md`` saying the data are simulated) and one ground-truth JSON
-per trial under ``truth_dir/<subject>/<trial>.json``.  The signals are made by
-:mod:`gaitstats.simulate.gait`; see its docstring for the models.  Every trial draws
-from its own ``numpy.random.Generator`` seeded by ``SeedSequence([seed, crc32(id)])``,
-so trials are independent and the output is byte-identical for the same seed.
+per trial under ``truth_dir/<subject>/<trial>.json``.  :mod:`gaitstats.simulate.trial`
+makes each trial from the walking body, the prosthesis and the instruments (its docstring
+names their modules, whose docstrings give the models).  Every trial draws from its own
+``numpy.random.Generator`` seeded by ``SeedSequence([seed, crc32(id)])``, so trials are
+independent and the output is byte-identical for the same seed.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import numpy as np
 
 from gaitstats import __version__
 from gaitstats.simulate._write import write_csv_gz, write_json, write_yaml
-from gaitstats.simulate.gait import simulate_trial
 from gaitstats.simulate.spec import Subject, TrialSpec
+from gaitstats.simulate.trial import simulate_trial
 
 __all__ = ["PRESETS", "demo_trials", "simulate_dataset", "tiny_trials"]
 

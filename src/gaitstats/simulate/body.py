@@ -1,7 +1,8 @@
 """The walking body: gait timing, the joint angles of both legs, the toe-off dynamics and the feet's loads.
 
-Nothing here records anything: :mod:`gaitstats.simulate.gait` adds what the prosthesis does and
-what the instruments record of it (sampled, offset, rounded and with noise).
+Nothing here records anything: :mod:`gaitstats.simulate.prosthesis` adds what the prosthesis does,
+and :mod:`~gaitstats.simulate.controller_log`, :mod:`~gaitstats.simulate.treadmill` and
+:mod:`~gaitstats.simulate.vicon` what the instruments record (sampled, offset, rounded, with noise).
 
 1. **Timing.**  Stride times ``T_k`` vary around a speed-dependent mean (AR(1), 1.2 %).
    The prosthetic foot strikes at the start of each cycle ``k``; the other foot half a

@@ -2,7 +2,7 @@
 
 :class:`TrialSpec` names the study, the controller scheme and the walking conditions (speed, slope),
 how many cycles to analyse and which files the trial has (controller log, treadmill CSV, C3D); the
-presets of :mod:`gaitstats.simulate` list them.  :func:`gaitstats.simulate.gait.simulate_trial`
+presets of :mod:`gaitstats.simulate` list them.  :func:`gaitstats.simulate.trial.simulate_trial`
 turns one into data.
 """
 
