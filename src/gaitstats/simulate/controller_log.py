@@ -67,9 +67,9 @@ def _controller_log(
     spec : TrialSpec
         The trial (``joints``, ``scheme``).
     timing : _Timing
-        From :func:`_timing`.
+        From :func:`~gaitstats.simulate.body._timing`.
     joints : _Joints
-        From :func:`_joint_trajectories`.
+        From :func:`~gaitstats.simulate.body._joint_trajectories`.
     log_span : tuple of float
         (start, end) of the log on the capture clock, s.
     heel_off : float
@@ -121,7 +121,7 @@ def _controller_truth(
     Parameters
     ----------
     timing : _Timing
-        From :func:`_timing`.
+        From :func:`~gaitstats.simulate.body._timing`.
     ankle : tuple of ndarray
         (capture time s, angle rad, velocity rad/s, torque N*m) of :func:`_controller_log`.
     mass : float

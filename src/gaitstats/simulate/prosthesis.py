@@ -142,11 +142,11 @@ def _passive_prosthesis(spec, t, ankle, knee, contacts, *, mass, u, vert):
     ankle, knee : _Trajectory
         Prosthetic ankle and knee.
     contacts : list of tuple
-        The prosthetic foot's contacts of :func:`_foot_contacts`.
+        The prosthetic foot's contacts of :func:`~gaitstats.simulate.body._foot_contacts`.
     mass : float
         Body mass, kg.
     u, vert : ndarray
-        Stance shape of :func:`_stance_force_shape` (contact fraction, vertical force BW).
+        Stance shape of :func:`~gaitstats.simulate.body._stance_force_shape` (contact fraction, vertical force BW).
 
     Returns
     -------

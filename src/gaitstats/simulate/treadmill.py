@@ -50,7 +50,7 @@ def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stanc
     rng : numpy.random.Generator
         The trial's random stream; per belt: force offset, force noise, moment offset, moment noise.
     feet : dict
-        From :func:`_foot_contacts`.
+        From :func:`~gaitstats.simulate.body._foot_contacts`.
     time_analog : ndarray, shape (n,)
         Analog sample times, s.
     side_p : {'left', 'right'}
@@ -58,7 +58,7 @@ def _belt_recordings(spec, rng, feet, time_analog, *, side_p, body_weight, stanc
     body_weight : float
         N.
     stance_shape : tuple of ndarray
-        (u, vertical BW, anterior BW) of :func:`_stance_force_shape`.
+        (u, vertical BW, anterior BW) of :func:`~gaitstats.simulate.body._stance_force_shape`.
     heel_ahead_m : dict of str to (ndarray, ndarray)
         Per side, point times and the heel marker's position along the belt, m: the CoP
         starts under the heel at each heel strike.

@@ -152,9 +152,9 @@ def _event_truth(timing: _Timing, feet: dict, sides: dict, *, window: tuple, zer
     Parameters
     ----------
     timing : _Timing
-        From :func:`_timing`.
+        From :func:`~gaitstats.simulate.body._timing`.
     feet : dict
-        From :func:`_foot_contacts`.
+        From :func:`~gaitstats.simulate.body._foot_contacts`.
     sides : dict
         ``{'prosthetic': side, 'other': side}``.
     window : tuple of float
@@ -197,9 +197,9 @@ def _capture(spec, rng, capture, joints, feet, *, side_p, body_weight, mass, log
     capture : _CaptureWindow
         From :func:`_timing_and_capture`.
     joints : _Joints
-        From :func:`_joint_trajectories`.
+        From :func:`~gaitstats.simulate.body._joint_trajectories`.
     feet : dict
-        From :func:`_foot_contacts`.
+        From :func:`~gaitstats.simulate.body._foot_contacts`.
     side_p : {'left', 'right'}
         Prosthetic side.
     body_weight : float

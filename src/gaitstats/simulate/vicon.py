@@ -75,7 +75,7 @@ def _capture_margins(spec: TrialSpec, rng: np.random.Generator) -> tuple[int, fl
 
 
 def _markers(spec, t, joints, side_p):
-    """Heel, toe, ankle and knee markers (mm) of both legs, placed on :func:`_leg_points`.
+    """Heel, toe, ankle and knee markers (mm) of both legs, placed on :func:`~gaitstats.simulate.body._leg_points`.
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ def _model_outputs(t, joints, contacts, *, side_p, mass):
     joints : dict of str to tuple of ndarray
         ``'ankle'``, ``'knee'``: (angle rad, angular velocity rad/s, moment N*m) at ``t``.
     contacts : list of tuple
-        The prosthetic foot's contacts of :func:`_foot_contacts` (the truth's cycles).
+        The prosthetic foot's contacts of :func:`~gaitstats.simulate.body._foot_contacts` (the truth's cycles).
     side_p : {'left', 'right'}
         Prosthetic side (label prefix).
     mass : float
