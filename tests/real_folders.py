@@ -4,7 +4,7 @@ Four Vicon Nexus C3D files with Plug-in-Gait model outputs (one subject folder e
 legs, since none has a device) and the four Fukuchi et al. (2018) treadmill force files
 (one subject, imported with ``gaitstats import fukuchi``).  Mass and height come from the
 files' PROCESSING:Bodymass / Height where they have them.  Used by
-tests/test_real_recordings.py and shown in README "Your own data".
+tests/test_real_recordings.py and shown in docs/running.md "Your own data".
 """
 
 from __future__ import annotations
