@@ -1,4 +1,4 @@
-"""Time every thesis figure: data, build, PDF and PNG, in one warm process.
+"""Time every thesis figure: data, build, and its PDF and PNG, in one warm process.
 
     .venv/bin/python benchmarks/bench_figures.py --results /path/to/results   # a finished run's results/
     .venv/bin/python benchmarks/bench_figures.py                              # runs the demo first (~1 min)
@@ -9,10 +9,8 @@ the best time of each part over the rounds is kept (each round's total in ``tota
 
 * ``data_s``: reading the input tables and ``figure_data``;
 * ``build_s``: ``build`` (artists only);
-* ``pdf_s``: the PDF save, which solves the constrained layout, draws once and embeds font subsets;
-* ``png_s``: the 200-dpi PNG, which reuses the solved layout (Agg draw, then encoding);
-* ``pdf_no_subsetting_s``: the same PDF with Type 3 fonts, which need no TrueType
-  subsetting: the difference to ``pdf_s`` bounds what font embedding costs;
+* ``save_s``: ``save_figure``: the PDF (constrained layout solved, drawn, font subsets embedded)
+  and the 200-dpi PNG with the PDF's layout;
 * ``artists``: the number of artists drawn, which drives the rest.
 
 Goal (issue #19): median ``total_s`` (data + build + PDF + PNG) ≤ 0.5 s.  The goal is a time, not a
@@ -60,8 +58,7 @@ def _count_artists(fig) -> int:
 
 
 def time_figure(spec, out: Path) -> dict:
-    """One rendering of a figure as ``save_figure`` makes it, timed part by part (module docstring)."""
-    import matplotlib
+    """One rendering of a figure as the workflow makes it, timed part by part (module docstring)."""
     import pandas as pd
 
     from gaitstats.figures import _style, catalog
@@ -75,19 +72,10 @@ def time_figure(spec, out: Path) -> dict:
     fig = mod.build(data)
     parts["build_s"] = time.perf_counter() - start
     start = time.perf_counter()
-    _style.save_figure(fig, out / "f.pdf")
-    parts["pdf_s"] = time.perf_counter() - start
-    start = time.perf_counter()
-    fig.set_layout_engine("none")   # the layout solved for the PDF, as save_figure keeps it
-    _style._save_png(fig, out / "f.png")
-    parts["png_s"] = time.perf_counter() - start
+    _style.save_figure(fig, out / "f.pdf", out / "f.png")
+    parts["save_s"] = time.perf_counter() - start
     parts["artists"] = _count_artists(fig)
-    fig = mod.build(data)
-    start = time.perf_counter()
-    with _style.figure_style(), matplotlib.rc_context({"pdf.fonttype": 3}):
-        _style._write_pdf(fig, out / "f3.pdf")   # as save_figure writes it, but Type 3 fonts
-    parts["pdf_no_subsetting_s"] = time.perf_counter() - start
-    parts["total_s"] = parts["data_s"] + parts["build_s"] + parts["pdf_s"] + parts["png_s"]
+    parts["total_s"] = parts["data_s"] + parts["build_s"] + parts["save_s"]
     return parts
 
 
@@ -131,10 +119,7 @@ def main(argv=None) -> int:
         shutil.rmtree(work, ignore_errors=True)
     median = statistics.median(f["total_s"] for f in figures)
     typical = statistics.median(f["median_total_s"] for f in figures)
-    # the bound: the same figures with fonts that need no TrueType subsetting (two draw passes remain)
-    bound = statistics.median(f["total_s"] - f["pdf_s"] + f["pdf_no_subsetting_s"] for f in figures)
     print(json.dumps({"goal_median_total_s": GOAL_MEDIAN_S, "median_total_s": round(median, 4),
-                      "median_total_without_font_embedding_s": round(bound, 4),
                       "median_of_each_figures_median_s": round(typical, 4),
                       "meets_goal": median <= GOAL_MEDIAN_S,
                       # the best and the typical round agree, or the VM decided it

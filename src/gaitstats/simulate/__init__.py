@@ -95,7 +95,8 @@ def _trial_rng(seed: int, subject: str, trial: str):
     return np.random.default_rng(ss), [int(seed), int(key)]
 
 
-def simulate_dataset(out_dir: Path, truth_dir: Path, *, seed: int = 20240601, preset: str = "demo") -> dict:
+def simulate_dataset(out_dir: Path, truth_dir: Path, *, seed: int = 20240601, preset: str = "demo",
+                     trials: list[TrialSpec] | None = None) -> dict:
     """Write a simulated raw folder and its ground truth.
 
     Parameters
@@ -109,6 +110,9 @@ def simulate_dataset(out_dir: Path, truth_dir: Path, *, seed: int = 20240601, pr
     preset : {'demo', 'tiny'}
         ``demo``: every gait study of the thesis; ``tiny``: two AMP01 trials (and two
         brace participants) for the workflow tests.
+    trials : list of TrialSpec, optional
+        Gait trials to write instead of the preset's (``benchmarks/bench_lab.py`` writes a
+        lab-sized study this way); the preset still sets the brace participants.
 
     Returns
     -------
@@ -118,7 +122,7 @@ def simulate_dataset(out_dir: Path, truth_dir: Path, *, seed: int = 20240601, pr
     if preset not in PRESETS:
         raise ValueError(f"preset must be one of {list(PRESETS)}; got {preset!r}.")
     out_dir, truth_dir = Path(out_dir), Path(truth_dir)
-    specs = demo_trials() if preset == "demo" else tiny_trials()
+    specs = trials if trials is not None else demo_trials() if preset == "demo" else tiny_trials()
     by_subject: dict[str, list] = {}
     for spec in specs:
         rng, seeds = _trial_rng(seed, spec.subject.id, spec.trial_id)
