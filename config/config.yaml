@@ -11,6 +11,7 @@ treadmill:
   scale: {}
   offset: {window_s: 0.05, band_N: 20.0, max_offset_N: 100.0, min_quiet_s: 0.2}   # unloaded offset from quiet swing
 brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}, saturation_min_s: 0.5}
+markers: {preset: auto, map: {}}   # C3D marker labels -> roles (heel, toe, pelvis...); auto detects the lab's set
 
 alignment:                        # controller log -> capture clock
   heel_strikes: {match_tolerance_s: 0.06, min_matched: 3, max_residual_rms_s: 0.03}

@@ -17,7 +17,7 @@ from typing import Any, Mapping
 from gaitstats.errors import GaitDataError
 from gaitstats.schema import load_yaml, schema, schema_problems
 
-__all__ = ["apply_defaults", "check_config", "load_config"]
+__all__ = ["TRIAL_SETTINGS", "apply_defaults", "check_config", "load_config", "trial_config"]
 
 _SCHEMA = "config.schema.yaml"
 
@@ -86,3 +86,41 @@ def load_config(path: Path) -> dict:
         Naming the file and every key that does not follow the schema.
     """
     return check_config(load_yaml(Path(path)), source=str(path))
+
+
+#: Config sections a subject.yaml ``settings`` block may override (schemas/subject.schema.yaml).
+TRIAL_SETTINGS = ("events", "markers", "model_outputs")
+
+
+def trial_config(config: Mapping[str, Any], settings: Mapping[str, Any], *, source: str) -> dict:
+    """The config one trial is analysed with: ``config`` with the trial's ``settings`` over it.
+
+    Parameters
+    ----------
+    config : mapping
+        The checked config (:func:`check_config`).
+    settings : mapping
+        ``Trial.settings`` (the subject's and the trial's subject.yaml ``settings``); keys
+        other than :data:`TRIAL_SETTINGS` (``analysed_side``) are not config keys and are skipped.
+    source : str
+        Where the settings come from, for messages (``raw/AB01/subject.yaml, trial walk``).
+
+    Raises
+    ------
+    GaitDataError
+        Naming ``source`` and each overridden key that does not follow the config schema.
+
+    Examples
+    --------
+    >>> cfg = load_config(Path("config/config.yaml"))
+    >>> trial_config(cfg, {"events": {"source": "auto"}}, source="x")["events"]["source"]
+    'auto'
+    """
+    sections = {key: value for key, value in settings.items() if key in TRIAL_SETTINGS}
+    if not sections:
+        return dict(config)
+    merged = copy.deepcopy(dict(config))
+    for key, value in sections.items():
+        merged[key] = {**merged.get(key, {}), **value}
+    return check_config(merged, source=f"{source} settings (over config/config.yaml)")
+

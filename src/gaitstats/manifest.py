@@ -11,7 +11,7 @@ the readers in :mod:`gaitstats.io` (see :func:`gaitstats.commands.validate.valid
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -52,6 +52,7 @@ class Trial:
     exclude_cycles: tuple = ()   # ((cycle number, reason, side or None), ...)
     belt_sides: Mapping[str, str] = field(default_factory=dict)   # belt1 -> left, ... (declared)
     rate_hz: Mapping[str, float] = field(default_factory=dict)   # file kind -> declared rate, Hz
+    settings: Mapping[str, Any] = field(default_factory=dict)   # config overrides: the subject's, then the trial's
 
 
 @dataclass(frozen=True)
@@ -78,6 +79,11 @@ class Subject:
         """The sides whose cycles are analysed: ``analysed_side``, else the device side, else both."""
         chosen = self.analysed_side or self.device_side or "both"
         return ("left", "right") if chosen == "both" else (chosen,)
+
+    def for_trial(self, trial: Trial) -> "Subject":
+        """This subject as one of its trials is analysed: with the trial's ``settings.analysed_side``."""
+        side = trial.settings.get("analysed_side")
+        return self if side is None or side == self.analysed_side else replace(self, analysed_side=side)
 
     def trial(self, trial_id: str) -> Trial:
         """Return the trial called ``trial_id``; GaitDataError if there is none."""
@@ -261,6 +267,21 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
     return problems
 
 
+def merged_settings(subject_settings: Mapping[str, Any] | None, trial_settings: Mapping[str, Any] | None) -> dict:
+    """A trial's ``settings``: the subject's, with the trial's over them section by section.
+
+    Examples
+    --------
+    >>> merged_settings({"events": {"source": "auto"}, "markers": {"preset": "bts"}},
+    ...                 {"events": {"source": "markers"}})
+    {'events': {'source': 'markers'}, 'markers': {'preset': 'bts'}}
+    """
+    out = {key: dict(value) if isinstance(value, Mapping) else value for key, value in (subject_settings or {}).items()}
+    for key, value in (trial_settings or {}).items():
+        out[key] = {**out.get(key, {}), **value} if isinstance(value, Mapping) else value
+    return out
+
+
 def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | None = None) -> Subject:
     """Read and check ``raw_dir/subject/subject.yaml``.
 
@@ -288,6 +309,7 @@ def load_subject(raw_dir: Path, subject: str, *, studies: Mapping[str, Any] | No
                                  for c in t.get("exclude_cycles") or ()),
             belt_sides=dict(t.get("belt_sides") or {}),
             rate_hz={kind: float(rate) for kind, rate in (t.get("rate_hz") or {}).items()},
+            settings=merged_settings(data.get("settings"), t.get("settings")),
         )
         for t in data["trials"]
     )

@@ -116,9 +116,12 @@ def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], l
     events and cycles (``n_cycles_expected``).  The study's cycle selection is left to the
     run: it depends on how many cycles the study asks for, not on the folder.
     """
+    from gaitstats.workflow.jobs import for_trial
+
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", GaitDataWarning)
+            subject, config = for_trial(subject, trial, config)
             signals, grf, report = steps.ingest_trial(subject, trial, config)
             if trial_kind(trial) == "gait":
                 filtered, filtered_grf = steps.filter_trial(signals, grf, report, config)

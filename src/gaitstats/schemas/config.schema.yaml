@@ -126,12 +126,47 @@ properties:
     default: {}
     additionalProperties: false
     properties:
+      use:
+        type: boolean
+        default: true
+        description: >-
+          false: leave the file's model outputs unread, as if the C3D had none (the trial then gives events,
+          cycles, GRF and spatio-temporal results only; kinematics are reported absent).
       label_suffix:
         type: string
         default: ""
         description: >-
           Suffix of the model's labels: "" for Plug-in Gait (LAnkleAngles, LAnkleMoment, LAnklePower),
           "_CGM_2.4" for pyCGM2's CGM 2.4 outputs (LAnkleAngles_CGM_2.4).
+  markers:
+    description: >-
+      Which marker labels of a C3D file are the heel, toe, pelvis, knee and ankle landmarks
+      (gaitstats.io.c3d.marker_names; docs/raw-data.md "Marker names"). Overridable per subject or trial in
+      subject.yaml `settings.markers`.
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      preset:
+        enum: [auto, none, plug_in_gait, cortex, qualisys, bts]
+        default: auto
+        description: >-
+          Built-in label set: auto picks the one whose labels the file has most of (Plug-in Gait / Helen Hayes,
+          Cortex, Qualisys IOR/CAST, BTS Davis); none uses the map alone. The ingest report says which was used.
+      map:
+        type: object
+        default: {}
+        description: >-
+          Role -> the file's label, overriding the preset for that role, e.g. {left_heel: TLNG, right_heel: TLND}.
+          Roles: left_/right_ heel, toe, first_metatarsal, fifth_metatarsal, asis, psis, lateral_knee,
+          lateral_malleolus, and sacrum. Labels match ignoring case, spaces, dots, underscores and a subject
+          prefix.
+        propertyNames:
+          enum: [left_heel, left_toe, left_first_metatarsal, left_fifth_metatarsal, left_asis, left_psis,
+                 left_lateral_knee, left_lateral_malleolus, right_heel, right_toe, right_first_metatarsal,
+                 right_fifth_metatarsal, right_asis, right_psis, right_lateral_knee, right_lateral_malleolus,
+                 sacrum]
+        additionalProperties: {type: string, minLength: 1}
   alignment:
     type: object
     default: {}

@@ -53,11 +53,27 @@ properties:
     description: Knee width at the joint line, m (brace studies).
   notes:
     type: [string, "null"]
+  settings: {$ref: "#/$defs/settings"}
   trials:
     type: array
     minItems: 1
     items: {$ref: "#/$defs/trial"}
 $defs:
+  settings:
+    type: object
+    additionalProperties: false
+    description: >-
+      This subject's (or, inside a trial, this trial's) values of config settings that differ between labs and
+      recordings; they override config/config.yaml for this subject's job only (a trial's over the subject's),
+      so changing them re-runs this subject alone. Each section takes the keys of the config section of the same
+      name (docs/configuration.md).
+    properties:
+      analysed_side:
+        enum: [left, right, both]
+        description: Which side's cycles are analysed (as the subject's analysed_side, for this trial or subject).
+      events: {type: object, description: "Keys of config `events`, e.g. {source: auto}."}
+      markers: {type: object, description: "Keys of config `markers`: {preset: ..., map: {left_heel: L_FCC, ...}}."}
+      model_outputs: {type: object, description: "Keys of config `model_outputs`: {preset: ..., map: {...}}."}
   path:
     type: string
     pattern: "^[^/][^\\\\]*$"
@@ -98,6 +114,7 @@ $defs:
           treadmill: {type: number, exclusiveMinimum: 0, description: "Treadmill export rate, Hz."}
           controller_log: {type: number, exclusiveMinimum: 0, description: "Controller log rate, Hz."}
           brace_force: {type: number, exclusiveMinimum: 0, description: "Brace strap-force log rate, Hz."}
+      settings: {$ref: "#/$defs/settings"}
       belt_sides:
         type: object
         description: >-

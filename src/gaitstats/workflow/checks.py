@@ -284,19 +284,22 @@ def check_brace_sources(subject, trial, log, config: Mapping[str, Any]) -> None:
                  + brace_problems(log, trial, config))
 
 
-def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, grf, signals) -> None:
+def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, grf, signals,
+                       marker_events: bool = False) -> None:
     """Refuse a gait trial whose subject, files or signals are implausible, or that lacks a sensor it needs.
 
     Runs where the data are ingested (:func:`gaitstats.workflow.steps.ingest_trial`), before the
     clocks are aligned, so that a unit mistake is named as such and not as a failed alignment.
+    ``marker_events``: the C3D's markers gave gait events (a marker-only walking trial).
     """
     problems = subject_plausibility_problems(subject, config) + duplicate_file_problems(subject, trial)
-    if grf is None and log is None:
+    if grf is None and log is None and not marker_events and not (c3d is not None and c3d.events):
         where = trial.files.get("c3d", next(iter(trial.files.values())))
         problems.append(
             f"{where}: trial {trial.id} has no force plates (FORCE_PLATFORM with analog channels), no treadmill "
-            "file and no controller log, so nothing tells when the feet strike the ground; expected one of them "
-            "(a C3D with plate data, files.treadmill, or files.controller_log with heel_contact)."
+            "file, no controller log, no gait events and no pelvis and foot markers (heel, toe, ASIS and PSIS or "
+            "sacrum) to find them from, so nothing tells when the feet strike the ground; expected one of them. "
+            "If the file has those markers under other names, map them (config markers.map, docs/raw-data.md)."
         )
     if log is not None and grf is None:
         heel = log.heel_contact

@@ -60,6 +60,23 @@ def gait_sources(trial: Trial, read, config: Mapping):
     return log, c3d, grf
 
 
+def mapped_markers(c3d, report: dict, config: Mapping):
+    """The C3D trial with each marker role also under its canonical label (config ``markers``), into the report.
+
+    :func:`gaitstats.io.c3d.marker_names.find_marker_map` finds the file's label of each role
+    (heel, toe, pelvis, knee, ankle) from the preset it detects or is told and the explicit
+    map; the rest of the pipeline reads the canonical (Plug-in Gait) labels.
+    """
+    from dataclasses import replace
+
+    from gaitstats.io.c3d.marker_names import canonical_markers, find_marker_map
+
+    spec = config["markers"]
+    found = find_marker_map(c3d.markers, preset=spec["preset"], explicit=spec["map"], source=str(c3d.path))
+    report["markers"] = found.summary()
+    return replace(c3d, markers=canonical_markers(c3d.markers, found))
+
+
 # --------------------------------------------------------------------------- joint signals
 def _valid_span(table: pd.DataFrame) -> slice:
     """Rows from the first to the last where every angle is known (Nexus leaves the ends empty)."""
@@ -118,8 +135,16 @@ def joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config
         return log.signals().assign(side=subject.device_side)
     report["sides"] = list(subject.sides)
     if c3d is None:
-        report.update(rate_hz=None, joints=[])
+        report.update(rate_hz=None, joints=[], kinematics="absent: the trial has no C3D file or controller log")
         return pd.DataFrame({"time_s": pd.Series(dtype=float), "side": pd.Series(dtype=object)})
+    unused = not config["model_outputs"]["use"]
+    if unused or not c3d.model_outputs.get("angles"):   # markers and plates only: no joints, the point clock kept
+        why = ("model_outputs.use is false" if unused
+               else f"no model outputs in the file ({c3d.path.name}: POINT:ANGLES lists none)")
+        report.update(rate_hz=float(c3d.point_rate_hz), joints=[], kinematics=f"absent: {why}")
+        time = np.asarray(c3d.point_time_s, dtype=float)
+        return pd.concat([pd.DataFrame({"time_s": time, "side": side}) for side in subject.sides],
+                         ignore_index=True)
     blocks = [model_output_signals(subject, trial, c3d, side, report, config).assign(side=side)
               for side in subject.sides]
     signals = pd.concat(blocks, ignore_index=True)

@@ -47,6 +47,7 @@ from gaitstats.manifest import Subject, Trial, trial_kind
 __all__ = [
     "analyse_study",
     "check_declared",
+    "for_trial",
     "lyapunov_wanted",
     "process_subject",
     "process_trial",
@@ -96,6 +97,14 @@ def subject_outputs(subject: Subject, config: Mapping) -> list[str]:
     return files
 
 
+def for_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[Subject, dict]:
+    """The subject and the config a trial is analysed with: its subject.yaml ``settings`` applied."""
+    from gaitstats.config import trial_config
+
+    source = f"{subject.folder / 'subject.yaml'}, trial {trial.id}"
+    return subject.for_trial(trial), trial_config(config, trial.settings, source=source)
+
+
 def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, Any]:
     """Run every step of :mod:`gaitstats.workflow.steps` on one trial.
 
@@ -106,6 +115,7 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
     """
     from gaitstats.workflow import steps as P
 
+    subject, config = for_trial(subject, trial, config)
     signals, grf, report = P.ingest_trial(subject, trial, config)
     filtered, filtered_grf = P.filter_trial(signals, grf, report, config)
     out: dict[str, Any] = {"ingest_report": report, "ingest_signals": signals, "ingest_grf": grf,

@@ -229,6 +229,8 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     from gaitstats.workflow import ingest
 
     log, c3d, grf = ingest.gait_sources(trial, read, config)
+    if c3d is not None:
+        c3d = ingest.mapped_markers(c3d, report, config)
     signals = ingest.joint_signals(subject, trial, log, c3d, report, config)
     report["device_side"] = subject.device_side
     file_events = _file_event_table(c3d)
@@ -238,11 +240,14 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
 
         report["marker_events"] = marker_gait_events(c3d.point_time_s, c3d.markers,
                                                      vertical_axis=c3d.vertical_axis or 2).values.tolist()
-    for _, block in signals.groupby("side", sort=False):
+    marker_events = bool(report.get("marker_events"))
+    joint_columns = [c for c in signals.columns if c not in ("time_s", "side")]
+    for _, block in signals.groupby("side", sort=False) if joint_columns else ():
         checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf,
-                                  signals=block.drop(columns="side"))
-    if not len(signals):
-        checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None)
+                                  signals=block.drop(columns="side"), marker_events=marker_events)
+    if not joint_columns:
+        checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None,
+                                  marker_events=marker_events)
     if grf is None:
         report.update(clock="controller", belt_sides={}, time_offset_s=None)
         return signals, empty_grf(), report
@@ -860,9 +865,13 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
             rows = [pd.DataFrame({"signal": name, "cycle_pct": stats["cycle_pct"], "mean": stats[f"{name}_mean"],
                                   "sd": stats[f"{name}_sd"], "n_cycles": counts[name].to_numpy()})
                     for name in signals if counts[name].max() > 0]
-            out.append(_label(pd.concat(rows, ignore_index=True), subject, trial, side=side))
-    if not out:
+            if rows:   # a side with no signal in any analysed cycle (no angles, no clean strike) has no curves
+                out.append(_label(pd.concat(rows, ignore_index=True), subject, trial, side=side))
+    if not items:
         raise GaitDataError(f"study {study!r}: no gait trials.")
+    if not out:
+        return pd.DataFrame(columns=["subject", "trial", "study", "side", "signal", "cycle_pct", "mean", "sd",
+                                     "n_cycles"])
     return pd.concat(out, ignore_index=True)
 
 
