@@ -71,7 +71,7 @@ def runs():
     for trial_id in TRIALS:
         truth = json.loads((TRUTH / "AMP01" / f"{trial_id}.json").read_text())
         trial = subject.trial(trial_id)
-        signals, grf, report = P.ingest_trial(subject, trial, config)
+        signals, grf, report, _ = P.ingest_trial(subject, trial, config)
         as_run = _downstream(subject, trial, config, signals, grf, report)
         aligned_signals = signals.copy()
         # put the log on the capture clock with the simulator's offset instead of the estimate

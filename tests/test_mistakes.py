@@ -107,7 +107,7 @@ def _cycles(folder: Path, config) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
     (subject_id,) = find_subjects(folder, studies=config["studies"])
     subject = load_subject(folder, subject_id, studies=config["studies"])
     trial = subject.trials[0]
-    signals, grf, report = steps.ingest_trial(subject, trial, config)
+    signals, grf, report, _ = steps.ingest_trial(subject, trial, config)
     filtered, filtered_grf = steps.filter_trial(signals, grf, report, config)
     events = steps.detect_trial_events(filtered, filtered_grf, report, config)
     cycles, table = steps.normalize_trial_cycles(filtered, filtered_grf, events, report, config)

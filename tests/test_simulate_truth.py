@@ -42,7 +42,7 @@ def set_events():
     subject = load_subject(RAW, "AB01", studies=config["studies"])
     out = {}
     for name in "ABCD":
-        signals, grf, report = pipeline.ingest_trial(subject, subject.trial(f"set_{name}"), config)
+        signals, grf, report, _ = pipeline.ingest_trial(subject, subject.trial(f"set_{name}"), config)
         signals, grf = pipeline.filter_trial(signals, grf, report, config)
         out[name] = (report, pipeline.detect_trial_events(signals, grf, report, config))
     return out

@@ -122,7 +122,7 @@ def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], l
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", GaitDataWarning)
             subject, config = for_trial(subject, trial, config)
-            signals, grf, report = steps.ingest_trial(subject, trial, config)
+            signals, grf, report, _ = steps.ingest_trial(subject, trial, config)
             if trial_kind(trial) == "gait":
                 filtered, filtered_grf = steps.filter_trial(signals, grf, report, config)
                 events = steps.detect_trial_events(filtered, filtered_grf, report, config)

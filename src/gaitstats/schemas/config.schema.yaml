@@ -138,6 +138,25 @@ properties:
         description: >-
           Suffix of the model's labels: "" for Plug-in Gait (LAnkleAngles, LAnkleMoment, LAnklePower),
           "_CGM_2.4" for pyCGM2's CGM 2.4 outputs (LAnkleAngles_CGM_2.4).
+  spatiotemporal:
+    description: "Spatio-temporal parameters per cycle (gaitstats.metrics.spatiotemporal)."
+    type: object
+    default: {}
+    additionalProperties: false
+    properties:
+      stationary_speed_m_s:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: >-
+          Below this mean travel speed of the heels over the trial the subject walks in place (a treadmill):
+          stride length is then the heel's travel relative to the belt (belt speed x stride time added).
+      belt_speed_condition:
+        type: string
+        default: speed_m_s
+        description: >-
+          The trial condition that holds a treadmill's belt speed in m/s (subject.yaml
+          measurements.belt_speed_m_s overrides it).
   markers:
     description: >-
       Which marker labels of a C3D file are the heel, toe, pelvis, knee and ankle landmarks

@@ -132,6 +132,7 @@ $defs:
           brace_f0_bottom_N: {type: number, exclusiveMinimum: 0, description: "Fit force, bottom strap, N."}
           migration_mm: {type: number, minimum: 0, description: "Brace migration after the trial, mm."}
           n_cycles_expected: {type: integer, minimum: 1}
+          belt_speed_m_s: {type: number, minimum: 0, maximum: 5, description: "Treadmill belt speed, m/s."}
       exclude_cycles:
         type: array
         description: >-

@@ -77,6 +77,27 @@ def mapped_markers(c3d, report: dict, config: Mapping):
     return replace(c3d, markers=canonical_markers(c3d.markers, found))
 
 
+def foot_marker_table(c3d, report: dict) -> pd.DataFrame:
+    """The heel and toe markers of each foot (canonical labels, :func:`mapped_markers`), lab frame, m.
+
+    Columns ``time_s`` (capture clock) and ``<side>_<heel|toe>_<x|y|z>_m`` for the markers the
+    file has; the lab's vertical axis goes to ``report["vertical_axis"]`` (from the plates, else
+    Z, as C3D files are written).  No rows without a C3D.
+    """
+    if c3d is None:
+        return pd.DataFrame({"time_s": pd.Series(dtype=float)})
+    report["vertical_axis"] = int(c3d.vertical_axis if c3d.vertical_axis is not None else 2)
+    columns = {"time_s": np.asarray(c3d.point_time_s, dtype=float)}
+    for side in SIDES:
+        for role, tail in (("heel", "HEE"), ("toe", "TOE")):
+            xyz = c3d.markers.get(side[0].upper() + tail)
+            if xyz is None:
+                continue
+            for k, axis in enumerate("xyz"):
+                columns[f"{side}_{role}_{axis}_m"] = np.asarray(xyz, dtype=float)[:, k]
+    return pd.DataFrame(columns)
+
+
 # --------------------------------------------------------------------------- joint signals
 def _valid_span(table: pd.DataFrame) -> slice:
     """Rows from the first to the last where every angle is known (Nexus leaves the ends empty)."""

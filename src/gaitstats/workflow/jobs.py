@@ -81,9 +81,11 @@ def trial_outputs(trial: Trial, config: Mapping) -> dict[str, str]:
         "filtered_grf": f"{RESULTS}/filtered/{base}.grf.parquet",
     }
     if trial_kind(trial) == "gait":
-        out.update(events=f"{RESULTS}/events/{base}.csv", cycles=f"{RESULTS}/cycles/{base}.csv.gz",
-                   cycle_table=f"{RESULTS}/cycles/{base}.table.csv")
+        out.update(ingest_markers=f"{RESULTS}/ingest/{base}.markers.parquet", events=f"{RESULTS}/events/{base}.csv",
+                   cycles=f"{RESULTS}/cycles/{base}.csv.gz", cycle_table=f"{RESULTS}/cycles/{base}.table.csv")
     out["metrics"] = f"{RESULTS}/metrics/{base}.csv"
+    if trial_kind(trial) == "gait":
+        out["spatiotemporal"] = f"{RESULTS}/spatiotemporal/{base}.csv"
     if lyapunov_wanted(trial, config):
         out.update(lyapunov=f"{RESULTS}/lyapunov/{base}.json", portrait=f"{RESULTS}/portrait/{base}.csv.gz")
     return out
@@ -116,7 +118,7 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
     from gaitstats.workflow import steps as P
 
     subject, config = for_trial(subject, trial, config)
-    signals, grf, report = P.ingest_trial(subject, trial, config)
+    signals, grf, report, markers = P.ingest_trial(subject, trial, config)
     filtered, filtered_grf = P.filter_trial(signals, grf, report, config)
     out: dict[str, Any] = {"ingest_report": report, "ingest_signals": signals, "ingest_grf": grf,
                            "filtered_signals": filtered, "filtered_grf": filtered_grf}
@@ -125,8 +127,11 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
         return out
     events = P.detect_trial_events(filtered, filtered_grf, report, config)
     cycles, table = P.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
-    out.update(events=events, cycles=cycles, cycle_table=table,
-               metrics=P.compute_trial_metrics(subject, trial, config, cycles=cycles, cycle_table=table))
+    out.update(ingest_markers=markers, events=events, cycles=cycles, cycle_table=table,
+               metrics=P.compute_trial_metrics(subject, trial, config, cycles=cycles, cycle_table=table),
+               spatiotemporal=P.compute_trial_spatiotemporal(subject, trial, config, events=events,
+                                                             cycle_table=table, foot_markers=markers,
+                                                             report=report))
     if lyapunov_wanted(trial, config):
         out["lyapunov"], out["portrait"] = P.estimate_trial_lyapunov(
             subject, trial, config, signals=filtered, cycles=cycles, cycle_table=table)

@@ -35,6 +35,7 @@ __all__ = [
     "compute_study_stats",
     "collect_study_metrics",
     "compute_trial_metrics",
+    "compute_trial_spatiotemporal",
     "detect_trial_events",
     "estimate_trial_lyapunov",
     "filter_trial",
@@ -203,7 +204,8 @@ def _align_controller_log(subject: Subject, trial: Trial, log, c3d, strikes, rep
     return float(offset)
 
 
-def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.DataFrame, pd.DataFrame, dict]:
+def ingest_trial(subject: Subject, trial: Trial, config: Mapping,
+                 ) -> tuple[pd.DataFrame, pd.DataFrame, dict, pd.DataFrame]:
     """Read every raw file of a trial and put them on one clock, in SI units.
 
     Returns
@@ -219,11 +221,15 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     report : dict
         Kind, clock, sampling rates, which belt carries the prosthetic foot, the clock
         offset and how it was found, and every reader warning.
+    foot_markers : DataFrame
+        ``time_s`` (capture clock) and the heel and toe markers of each foot the C3D has,
+        lab frame, m (``left_heel_x_m`` ...; :func:`gaitstats.workflow.ingest.foot_marker_table`);
+        no rows without a C3D.
     """
     report = _new_report(subject, trial)
     read = _reader(trial, report, config)
     if report["kind"] == "brace":
-        return _ingest_brace(subject, trial, read, report, config)
+        return (*_ingest_brace(subject, trial, read, report, config), ingest_markers_none())
     from gaitstats.workflow import checks
 
     from gaitstats.workflow import ingest
@@ -248,9 +254,11 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     if not joint_columns:
         checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None,
                                   marker_events=marker_events)
+    markers = ingest.foot_marker_table(c3d, report)
     if grf is None:
-        report.update(clock="controller", belt_sides={}, time_offset_s=None)
-        return signals, empty_grf(), report
+        report.update(clock="controller" if log is not None else "capture", belt_sides={},
+                      time_offset_s=None if log is not None else 0.0)
+        return signals, empty_grf(), report, markers
     weight_N = body_weight_N(subject.mass_kg)
     belt_events = _belt_event_tables(grf, body_weight_N=weight_N, config=config)
     strikes = {b: t.loc[t["kind"] == "heel_strike", "time_s"].to_numpy() for b, t in belt_events.items()}
@@ -278,7 +286,12 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     report["clock"] = "capture"
     report["grf_rate_hz"] = float(grf.rate_hz_measured)
     report["body_weight_N"] = weight_N
-    return signals, ingest.grf_table(grf, sides, plates), report
+    return signals, ingest.grf_table(grf, sides, plates), report, markers
+
+
+def ingest_markers_none() -> pd.DataFrame:
+    """The foot-marker table of a trial without a C3D: ``time_s`` only, no rows."""
+    return pd.DataFrame({"time_s": pd.Series(dtype=float)})
 
 
 def _file_event_table(c3d) -> pd.DataFrame:
@@ -685,6 +698,61 @@ def compute_trial_metrics(subject: Subject, trial: Trial, config: Mapping, *, cy
         per_cycle = per_cycle.merge(chosen[["cycle", "stance_pct"]], on="cycle")
         out.append(_label(summarize_trial_metrics(per_cycle), subject, trial, side=side))
     return pd.concat(out, ignore_index=True)
+
+
+def _belt_speed_m_s(trial: Trial, config: Mapping) -> float:
+    """A treadmill trial's belt speed: ``measurements.belt_speed_m_s``, else the condition config names; NaN."""
+    speed = trial.measurements.get("belt_speed_m_s")
+    if speed is None:
+        speed = trial.conditions.get(config["spatiotemporal"]["belt_speed_condition"])
+    try:
+        return float(speed)
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def compute_trial_spatiotemporal(subject: Subject, trial: Trial, config: Mapping, *, events: pd.DataFrame,
+                                 cycle_table: pd.DataFrame, foot_markers: pd.DataFrame, report: dict,
+                                 ) -> pd.DataFrame:
+    """Stride and step times, cadence, stance / swing / double support, step length and width, speed per cycle.
+
+    :func:`gaitstats.metrics.spatiotemporal.cycle_spatiotemporal` on the trial's events and
+    cycles; the distances need both heel markers on the capture clock.  The walking
+    direction and whether the subject walks in place come from the heels
+    (:func:`gaitstats.metrics.spatiotemporal.forward_direction`, config
+    ``spatiotemporal.stationary_speed_m_s``); on a treadmill the belt speed is the trial's
+    ``measurements.belt_speed_m_s`` or its condition ``spatiotemporal.belt_speed_condition``.
+    What was (not) computed and why goes to ``report["spatiotemporal"]``.
+    """
+    from gaitstats.metrics.spatiotemporal import cycle_spatiotemporal, forward_direction
+
+    heels = {side: foot_markers[[f"{side}_heel_{a}_m" for a in "xyz"]].to_numpy(dtype=float) for side in SIDES
+             if f"{side}_heel_x_m" in foot_markers}
+    toes = {side: foot_markers[[f"{side}_toe_{a}_m" for a in "xyz"]].to_numpy(dtype=float) for side in SIDES
+            if f"{side}_toe_x_m" in foot_markers}
+    note = {"times": "from the events"}
+    forward, belt = None, 0.0
+    time = foot_markers["time_s"].to_numpy(dtype=float)
+    if len(heels) == 2 and report.get("clock") == "capture":
+        forward, in_place, how = forward_direction(heels, toes, vertical_axis=int(report["vertical_axis"]),
+                                                   stationary_speed_m_s=config["spatiotemporal"][
+                                                       "stationary_speed_m_s"], time_s=time)
+        note["walking"] = how
+        if in_place:
+            belt = _belt_speed_m_s(trial, config)
+            note["belt_speed_m_s"] = belt if np.isfinite(belt) else (
+                f"unknown: no measurements.belt_speed_m_s or condition "
+                f"{config['spatiotemporal']['belt_speed_condition']!r}; stride length and speed not computed")
+        note["distances"] = "from the heel markers" if forward is not None else f"absent: {how}"
+    else:
+        note["distances"] = ("absent: no heel markers of both feet in the C3D" if len(heels) < 2
+                             else "absent: the markers are not on the clock of the events")
+    report["spatiotemporal"] = note
+    table = cycle_spatiotemporal(cycle_table, events, heels_m=heels if forward is not None else None,
+                                 point_time_s=time, forward=forward,
+                                 vertical_axis=report.get("vertical_axis"), belt_speed_m_s=belt)
+    table = table.merge(cycle_table[["side", "cycle", "excluded"]], on=["side", "cycle"], how="left")
+    return _label(table, subject, trial)
 
 
 def _label(table: pd.DataFrame, subject: Subject, trial: Trial, side: str | None = None) -> pd.DataFrame:
