@@ -23,3 +23,7 @@ rule all:
     default_target: True
     input:
         all_outputs(),
+
+
+onerror:
+    print(failure_summary(log), file=sys.stderr)

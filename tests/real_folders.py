@@ -103,3 +103,87 @@ def build(dest: Path, **events) -> Path:
     import_fukuchi(raw)
     write_config(dest, **events)
     return dest
+
+
+# --------------------------------------------------------------------------- other labs, no model outputs
+#: subject id -> (folder under shared/data, file, condition `mode`, lab, subject.yaml settings).  Every walking
+#: trial with force plates of ../shared/data that the pipeline can analyse, and one marker-only walking file,
+#: each with its own lab's marker names and with the file's model outputs left unread (``model_outputs.use``).
+NO_OUTPUTS = {"model_outputs": {"use": False}}
+OTHER_LABS = {
+    "TRE01": ("c3d", "treadmill_events.c3d", "treadmill", "python-gaitalytics (Nexus 2.14)", NO_OUTPUTS),
+    "SMA01": ("c3d", "test_small.c3d", "overground", "python-gaitalytics (Nexus 2.10)", NO_OUTPUTS),
+    "CGM02": ("c3d", "pyCGM2_lower_limb_CGM24_Walking01.c3d", "overground", "pyCGM2 / c3d.org", NO_OUTPUTS),
+    "PIG02": ("c3d", "gait-pig.c3d", "overground", "c3d.org sample 03", NO_OUTPUTS),
+    "ZWR01": ("c3d", "vicon_zerowire.c3d", "overground", "c3d.org sample 32 (Nexus 1.6, no model)", {}),
+    "GEN01": ("c3d-corpus", "sample_11_2198928.c3d", "overground", "c3d.org sample 11", NO_OUTPUTS),
+    # French labels (talon = heel, gauche / droite), no plates, no pelvis markers: the trochanters give the body
+    "MAR01": ("c3d-corpus", "sample_30_marche281.c3d", "overground", "c3d.org sample 30 (markers only)",
+              {"markers": {"map": {"left_heel": "TLNG", "right_heel": "TLND", "left_toe": "MT1G",
+                                   "right_toe": "MT1D", "left_greater_trochanter": "GTG",
+                                   "right_greater_trochanter": "GTD"}}}),
+}
+#: Walking files with plates that the pipeline refuses, each with the cause its one-line refusal must name.
+OTHER_LABS_REFUSED = {
+    "EVA01": ("c3d-corpus", "sample_11_evart.c3d", "ANALOG:SCALE has 24 values for ANALOG:USED = 28"),
+}
+
+
+def other_labs_available() -> bool:
+    """True when ../shared holds the other labs' recordings."""
+    return (SHARED / "c3d").is_dir() and (SHARED / "c3d-corpus").is_dir()
+
+
+def _mass_kg(path: Path) -> float:
+    """PROCESSING:Bodymass when the file states it, else 70 kg (a GRF in N does not depend on it)."""
+    import ezc3d
+
+    try:
+        value = ezc3d.c3d(str(path), extract_forceplat_data=False)["parameters"]["PROCESSING"]["Bodymass"]["value"]
+        mass = float(value[0])
+    except (KeyError, IndexError, RuntimeError, ValueError):
+        return 70.0
+    return mass if 10 < mass < 300 else 70.0
+
+
+def write_other_lab_subject(raw: Path, subject: str, table: dict | None = None) -> Path:
+    """One subject folder holding one real C3D file as trial ``walk``, with its :data:`OTHER_LABS` settings."""
+    folder_name, name, mode, lab, settings = (table or OTHER_LABS)[subject]
+    source = SHARED / folder_name / name
+    folder = raw / subject
+    (folder / "c3d").mkdir(parents=True)
+    shutil.copy2(source, folder / "c3d" / name)
+    manifest = {
+        "format": "gaitstats-raw/1", "id": subject, "simulated": False, "sex": "X", "age_years": None,
+        "height_m": 1.70, "mass_kg": _mass_kg(source), "group": "able-bodied", "device_side": None,
+        "notes": f"Real recording {name} ({lab}), shared/data/{folder_name}; see its README for provenance.",
+        "settings": settings,
+        "trials": [{"id": "walk", "study": "other_labs", "conditions": {"mode": mode, "lab": lab},
+                    "files": {"c3d": f"c3d/{name}"}}],
+    }
+    if not settings:
+        del manifest["settings"]
+    (folder / "subject.yaml").write_text(yaml.safe_dump(manifest, sort_keys=False))
+    return folder
+
+
+def build_other_labs(dest: Path, subjects=None) -> Path:
+    """A work folder: the workflow, raw/ with the :data:`OTHER_LABS` subjects, a config with their study."""
+    ignore = shutil.ignore_patterns("__pycache__", ".snakemake")
+    dest.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
+    shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True, ignore=ignore)
+    shutil.copytree(ROOT / "profiles", dest / "profiles", ignore=ignore)
+    shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
+    for subject in subjects or OTHER_LABS:
+        write_other_lab_subject(dest / "raw", subject)
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"other_labs": {
+        "title": "Real walking trials of other labs and systems, without model outputs",
+        "within": "mode", "conditions": {"mode": {"type": "string"}, "lab": {"type": "string"}}}}
+    config["impedance"]["reference"] = None
+    config["events"]["source"] = "auto"
+    path = dest / "config" / "config.yaml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(yaml.safe_dump(config, sort_keys=False))
+    return dest

@@ -9,6 +9,7 @@ from snakemake.io import report as _report
 from gaitstats import manifest
 from gaitstats.config import check_config
 from gaitstats.workflow import jobs, provenance
+from gaitstats.workflow.joblog import failure_summary
 from gaitstats.workflow import impedance as _impedance
 from gaitstats.figures import catalog
 from gaitstats.errors import GaitDataError

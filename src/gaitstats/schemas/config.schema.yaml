@@ -48,6 +48,15 @@ $defs:
           first: {type: integer, minimum: 0, default: 0}
           count: {type: [integer, "null"], minimum: 1, default: null, description: "null: all usable cycles."}
       lyapunov: {type: boolean, default: false, description: "Estimate the toe-off Lyapunov exponent of each trial (thesis §3.3.4)."}
+      requires:
+        type: array
+        default: []
+        uniqueItems: true
+        items:
+          enum: [ankle_angle, ankle_moment, ankle_power, knee_angle, knee_moment, knee_power, grf, heel_markers]
+        description: >-
+          What every trial of the study must give (docs/raw-data.md "What your C3D needs"): a trial without it
+          is refused by name at validate and in its subject's job, instead of entering the study without it.
       stats_metrics:
         type: array
         items: {type: string}
@@ -177,14 +186,14 @@ properties:
         default: {}
         description: >-
           Role -> the file's label, overriding the preset for that role, e.g. {left_heel: TLNG, right_heel: TLND}.
-          Roles: left_/right_ heel, toe, first_metatarsal, fifth_metatarsal, asis, psis, lateral_knee,
-          lateral_malleolus, and sacrum. Labels match ignoring case, spaces, dots, underscores and a subject
+          Roles: left_/right_ heel, toe, first_metatarsal, fifth_metatarsal, asis, psis, greater_trochanter,
+          lateral_knee, lateral_malleolus, and sacrum. Labels match ignoring case, spaces, dots, underscores and a subject
           prefix.
         propertyNames:
           enum: [left_heel, left_toe, left_first_metatarsal, left_fifth_metatarsal, left_asis, left_psis,
-                 left_lateral_knee, left_lateral_malleolus, right_heel, right_toe, right_first_metatarsal,
-                 right_fifth_metatarsal, right_asis, right_psis, right_lateral_knee, right_lateral_malleolus,
-                 sacrum]
+                 left_greater_trochanter, left_lateral_knee, left_lateral_malleolus, right_heel, right_toe,
+                 right_first_metatarsal, right_fifth_metatarsal, right_asis, right_psis, right_greater_trochanter,
+                 right_lateral_knee, right_lateral_malleolus, sacrum]
         additionalProperties: {type: string, minLength: 1}
   alignment:
     type: object

@@ -152,6 +152,9 @@ def foot_plate_distance_m(foot: Mapping[str, np.ndarray], corners_m: np.ndarray,
 def pelvis_frame(markers: Mapping[str, np.ndarray], vertical_axis: int) -> tuple[np.ndarray, np.ndarray] | None:
     """Pelvis centre and its horizontal forward direction per frame, from ASIS and PSIS/SACR markers.
 
+    Without them, overground, the greater trochanters' midpoint and its travel
+    (:func:`_trochanter_frame`; canonical labels ``LGTR``, ``RGTR``).
+
     Returns
     -------
     (centre, forward) : ndarray, shape (n, 3) each, or None
@@ -162,7 +165,7 @@ def pelvis_frame(markers: Mapping[str, np.ndarray], vertical_axis: int) -> tuple
     front = [by_tail[n] for n in ("LASI", "RASI") if n in by_tail]
     back = [by_tail[n] for n in ("LPSI", "RPSI") if n in by_tail] or [by_tail[n] for n in ("SACR",) if n in by_tail]
     if len(front) < 2 or not back:
-        return None
+        return _trochanter_frame(by_tail, vertical_axis)
     front_mid = np.mean(front, axis=0)
     back_mid = np.mean(back, axis=0)
     forward = front_mid - back_mid
@@ -171,6 +174,29 @@ def pelvis_frame(markers: Mapping[str, np.ndarray], vertical_axis: int) -> tuple
     with np.errstate(all="ignore"):
         forward = forward / norm
     return (front_mid + back_mid) / 2.0, forward
+
+
+#: Least horizontal travel of the trochanters' midpoint over a trial for it to give the walking direction, m.
+MIN_TROCHANTER_TRAVEL_M = 0.5
+
+
+def _trochanter_frame(by_tail: Mapping[str, np.ndarray], vertical_axis: int):
+    """Without ASIS and PSIS/sacrum markers: the trochanters' midpoint, and its travel as the forward direction.
+
+    Only overground (the midpoint travels at least :data:`MIN_TROCHANTER_TRAVEL_M`); the
+    direction is then the same in every frame.  None otherwise.
+    """
+    if not {"LGTR", "RGTR"} <= set(by_tail):
+        return None
+    centre = (by_tail["LGTR"] + by_tail["RGTR"]) / 2.0
+    ok = np.flatnonzero(np.isfinite(centre).all(axis=1))
+    if ok.size < 2:
+        return None
+    travel = centre[ok[-1]] - centre[ok[0]]
+    travel[vertical_axis] = 0.0
+    if np.linalg.norm(travel) < MIN_TROCHANTER_TRAVEL_M:
+        return None
+    return centre, np.tile(travel / np.linalg.norm(travel), (len(centre), 1))
 
 
 def _fill(x: np.ndarray, time_s: np.ndarray) -> np.ndarray:

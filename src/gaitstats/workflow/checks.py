@@ -405,3 +405,45 @@ def event_side_problems(c3d, side: str, belt: str, strikes_s, *, what: str) -> l
             "contexts of the C3D events are swapped (or device_side in subject.yaml is wrong)."
         ]
     return []
+
+
+#: A study requirement (config ``studies.<study>.requires``) -> the columns that give it, any of (all of) each.
+_REQUIREMENTS = {
+    "ankle_angle": [["ankle_angle_rad"]], "knee_angle": [["knee_angle_rad"]],
+    "ankle_moment": [["ankle_moment_Nm"]], "knee_moment": [["knee_moment_Nm"]],
+    "ankle_power": [["ankle_power_W"], ["ankle_moment_Nm", "ankle_velocity_rad_s"]],
+    "knee_power": [["knee_power_W"], ["knee_moment_Nm", "knee_velocity_rad_s"]],
+}
+
+
+def requirement_problems(trial, config: Mapping[str, Any], *, signals, has_force: bool, foot_markers,
+                         report) -> list[str]:
+    """What the trial's study requires (``studies.<study>.requires``) and the trial lacks, one line each.
+
+    Joint signals count when any side has them (a power also as moment x angular velocity, as
+    the filter step derives it); ``grf``: force plates or a treadmill file (``has_force``);
+    ``heel_markers``: both heels in the C3D.
+    """
+    wanted = config["studies"][trial.study]["requires"]
+    if not wanted:
+        return []
+    where = trial.files.get("c3d", next(iter(trial.files.values())))
+    have = set(signals.columns)
+    problems = []
+    for name in wanted:
+        if name in _REQUIREMENTS:
+            ok = any(set(group) <= have for group in _REQUIREMENTS[name])
+            why = report.get("kinematics", "the file's model outputs (or controller log) do not have it")
+        elif name == "grf":
+            ok = has_force
+            why = "the trial has no force plates or treadmill file"
+        else:   # heel_markers
+            ok = {"left_heel_x_m", "right_heel_x_m"} <= set(foot_markers.columns)
+            why = f"heel markers of both feet were not found (marker preset {report.get('markers', {}).get('preset')}; " \
+                  "map them with markers.map)"
+        if not ok:
+            problems.append(f"{where}: study {trial.study!r} requires {name} (studies.{trial.study}.requires), which "
+                            f"trial {trial.id} does not give: {why}. Add it to the recording, or leave the trial out "
+                            "of the study.")
+    return problems
+

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import re
 import sys
 import warnings
 from pathlib import Path
 
 from gaitstats.errors import GaitDataError
 
-__all__ = ["job_log"]
+__all__ = ["failure_summary", "job_log"]
 
 
 @contextlib.contextmanager
@@ -43,3 +44,50 @@ def job_log(log_path: str | Path):
         finally:
             warnings.showwarning = previous
             logging.getLogger().removeHandler(handler)
+
+
+#: Rule name -> the job log it writes (workflow/rules/): the jobs whose failures name a subject or study.
+_JOB_LOGS = (("process_", "results/logs/process_subject/{}.log", "subject"),
+             ("analyse_", "results/logs/analyse_study/{}.log", "study"))
+
+
+def failure_summary(snakemake_log: str | Path, workdir: str | Path = ".") -> str:
+    """The failed jobs of a Snakemake run, one line each: who failed and the first line of its error.
+
+    Parameters
+    ----------
+    snakemake_log : str or Path
+        The run's own log (Snakemake's ``log`` in ``onerror:``); its ``Error in rule`` lines
+        say which jobs failed in this run.
+    workdir : str or Path, optional
+        The workflow's folder (the job logs are relative to it).
+
+    Returns
+    -------
+    str
+        Empty when no job failed.
+    """
+    try:
+        text = Path(snakemake_log).read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return ""
+    lines = []
+    for rule in dict.fromkeys(re.findall(r"Error in rule (\S+?):", text)):
+        for prefix, pattern, what in _JOB_LOGS:
+            if rule.startswith(prefix):
+                name = rule[len(prefix):]
+                log = Path(workdir) / pattern.format(name)
+                first = ""
+                if log.exists():
+                    errors = [x for x in log.read_text(encoding="utf-8", errors="replace").splitlines()
+                              if x.startswith("error: ")]
+                    first = errors[0][len("error: "):] if errors else ""
+                lines.append(f"  {what} {name}: {first or f'failed; see {log}'}")
+                break
+        else:
+            lines.append(f"  {rule}: failed; see the Snakemake log {snakemake_log}")
+    if not lines:
+        return ""
+    return "gaitstats: these jobs failed (the others ran; fix and re-run, only they and what needs them run):\n" + \
+        "\n".join(lines)
+

@@ -159,7 +159,7 @@ def process_subject(subject: Subject, config: Mapping) -> Iterator[tuple[Trial, 
 
 
 #: The products of a trial that its study's job reads.
-STUDY_INPUTS = ("metrics", "cycles", "cycle_table", "lyapunov", "portrait")
+STUDY_INPUTS = ("metrics", "cycles", "cycle_table", "lyapunov", "portrait", "spatiotemporal")
 
 
 def study_inputs(trial: Trial, config: Mapping) -> dict[str, str]:
@@ -192,7 +192,7 @@ def read_study_inputs(config: Mapping, pairs) -> list[tuple[Subject, Trial, dict
 def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str, str]:
     """The files of a study's job: product name -> path.
 
-    ``metrics``; with gait trials ``curves``; when the study asks for it ``lyapunov`` and
+    ``metrics``; with gait trials ``curves`` and ``spatiotemporal``; when the study asks for it ``lyapunov`` and
     ``portrait``; and for each tested metric ``stats.<metric>.<table>`` with the tables
     ``json``, ``anova``, ``posthoc``, ``shapiro``.
     """
@@ -200,6 +200,7 @@ def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str,
     out = {"metrics": f"{RESULTS}/metrics/{study}.csv"}
     if any(trial_kind(t) == "gait" for t in trials):
         out["curves"] = f"{RESULTS}/curves/{study}.csv"
+        out["spatiotemporal"] = f"{RESULTS}/spatiotemporal/{study}.csv"
         if cfg["lyapunov"]:
             out.update(lyapunov=f"{RESULTS}/lyapunov/{study}.csv", portrait=f"{RESULTS}/portrait/{study}.csv")
     for metric in cfg["stats_metrics"]:
@@ -236,6 +237,8 @@ def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial
     gait = [(s, t, p) for s, t, p in trials if "cycles" in p]
     if gait:
         out["curves"] = P.collect_curves([(s, t, p["cycles"], p["cycle_table"]) for s, t, p in gait], study, config)
+        out["spatiotemporal"] = P.collect_spatiotemporal(
+            [(s, t, p["spatiotemporal"], p["cycle_table"]) for s, t, p in gait], study, config)
         if config["studies"][study]["lyapunov"]:
             out["lyapunov"] = P.collect_lyapunov([p["lyapunov"] for _, _, p in gait])
             out["portrait"] = pd.concat([p["portrait"] for _, _, p in gait], ignore_index=True)

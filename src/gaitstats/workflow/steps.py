@@ -32,6 +32,7 @@ __all__ = [
     "GRF_COLUMNS",
     "collect_curves",
     "collect_lyapunov",
+    "collect_spatiotemporal",
     "compute_study_stats",
     "collect_study_metrics",
     "compute_trial_metrics",
@@ -255,6 +256,8 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping,
         checks.check_gait_sources(subject, trial, config, log=log, c3d=c3d, grf=grf, signals=None,
                                   marker_events=marker_events)
     markers = ingest.foot_marker_table(c3d, report)
+    checks._raise_first(checks.requirement_problems(trial, config, signals=signals, has_force=grf is not None,
+                                                    foot_markers=markers, report=report))
     if grf is None:
         report.update(clock="controller" if log is not None else "capture", belt_sides={},
                       time_offset_s=None if log is not None else 0.0)
@@ -439,7 +442,7 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
         time = (grf if len(grf) else signals)["time_s"].to_numpy()
         table = pd.DataFrame(report["file_events"], columns=["side", "kind", "time_s"])
         ev = config["events"]
-        if all(file_events_cover(table, side=side, start_s=float(time[0]), end_s=float(time[-1]),
+        if all(file_events_cover(table, side=side, start_s=float(np.min(time)), end_s=float(np.max(time)),
                                  min_strikes=ev["file_min_strikes"], min_span_fraction=ev["file_min_span_fraction"])
                for side in sides):
             return "file"
@@ -455,7 +458,8 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
 
 
 def _sampled(table: pd.DataFrame, signals: pd.DataFrame, grf: pd.DataFrame, source: str) -> pd.DataFrame:
-    time = (grf if len(grf) else signals)["time_s"].to_numpy()
+    # the signals of a C3D hold one block of rows per side: their frames are the union of the blocks' times
+    time = grf["time_s"].to_numpy() if len(grf) else np.unique(signals["time_s"].to_numpy())
     table["sample"] = np.clip(np.searchsorted(time, table["time_s"].to_numpy()), 0, len(time) - 1).astype(np.int64)
     table["source"] = source
     return table
@@ -941,6 +945,32 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
         return pd.DataFrame(columns=["subject", "trial", "study", "side", "signal", "cycle_pct", "mean", "sd",
                                      "n_cycles"])
     return pd.concat(out, ignore_index=True)
+
+
+def collect_spatiotemporal(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]], study: str,
+                           config: Mapping) -> pd.DataFrame:
+    """Mean, SD and n of each spatio-temporal parameter over each trial side's analysed cycles (long table).
+
+    ``items``: (subject, trial, spatio-temporal table, cycle table) of the study's gait trials;
+    the analysed cycles are the study's (config ``studies.<study>.cycles``), as for the metrics.
+    """
+    from gaitstats.metrics.spatiotemporal import SPATIOTEMPORAL_COLUMNS
+
+    rows = []
+    for subject, trial, table, cycles in items:
+        for side in cycles["side"].unique():
+            chosen = _analysed(cycles[cycles["side"] == side], config["studies"][study],
+                               f"{_source(subject, trial)} {side}")
+            mine = table[(table["side"] == side) & table["cycle"].isin(chosen["cycle"])]
+            for name in SPATIOTEMPORAL_COLUMNS:
+                values = mine[name].to_numpy(dtype=float)
+                values = values[np.isfinite(values)]
+                rows.append({"subject": subject.id, "trial": trial.id, "study": study, **trial.conditions,
+                             "side": side, "parameter": name,
+                             "mean": float(values.mean()) if values.size else np.nan,
+                             "sd": float(values.std(ddof=1)) if values.size > 1 else np.nan,
+                             "n_cycles": int(values.size)})
+    return pd.DataFrame(rows)
 
 
 # --------------------------------------------------------------------------- glue for the job functions

@@ -33,14 +33,15 @@ __all__ = [
 ]
 
 #: Landmark roles on each side (``left_<role>`` / ``right_<role>``), and the pelvis's ``sacrum``.
-SIDED_ROLES = ("heel", "toe", "first_metatarsal", "fifth_metatarsal", "asis", "psis", "lateral_knee",
-               "lateral_malleolus")
+SIDED_ROLES = ("heel", "toe", "first_metatarsal", "fifth_metatarsal", "asis", "psis", "greater_trochanter",
+               "lateral_knee", "lateral_malleolus")
 #: Every role a map may name: ``left_heel`` ... ``right_lateral_malleolus`` and ``sacrum``.
 ROLES = tuple(f"{side}_{role}" for side in ("left", "right") for role in SIDED_ROLES) + ("sacrum",)
 _TAIL = {"heel": "HEE", "toe": "TOE", "first_metatarsal": "MT1", "fifth_metatarsal": "MT5", "asis": "ASI",
-         "psis": "PSI", "lateral_knee": "KNE", "lateral_malleolus": "ANK"}
+         "psis": "PSI", "greater_trochanter": "GTR", "lateral_knee": "KNE", "lateral_malleolus": "ANK"}
 #: Role -> the label the rest of gaitstats reads it by (Plug-in Gait's, with ``MT1``/``MT5`` for the
-#: metatarsal heads, as :data:`gaitstats.signals.foot_placement.FOOT_MARKER_NAMES`).
+#: metatarsal heads, as :data:`gaitstats.signals.foot_placement.FOOT_MARKER_NAMES`, and ``GTR`` for the
+#: greater trochanter, which Plug-in Gait does not place).
 CANONICAL_LABELS = {**{f"{side}_{role}": side[0].upper() + tail for side in ("left", "right")
                        for role, tail in _TAIL.items()}, "sacrum": "SACR"}
 
@@ -53,15 +54,17 @@ CANONICAL_LABELS = {**{f"{side}_{role}": side[0].upper() + tail for side in ("le
 PRESETS: dict[str, dict[str, tuple[str, ...]]] = {
     "plug_in_gait": {"heel": ("{S}HEE",), "toe": ("{S}TOE",), "first_metatarsal": ("{S}MT1",),
                      "fifth_metatarsal": ("{S}MT5",), "asis": ("{S}ASI",), "psis": ("{S}PSI",),
-                     "lateral_knee": ("{S}KNE",), "lateral_malleolus": ("{S}ANK",), "sacrum": ("SACR",)},
+                     "greater_trochanter": ("{S}GTR", "{S}TRO"), "lateral_knee": ("{S}KNE",),
+                     "lateral_malleolus": ("{S}ANK",), "sacrum": ("SACR",)},
     "cortex": {"heel": ("{S}HEEL", "{S}HEE"), "toe": ("{S}TOE", "{S}TO"), "fifth_metatarsal": ("{S}MT5",),
                "asis": ("{S}ASIS", "{S}ASI"), "psis": ("{S}PSIS", "{S}PSI"), "lateral_knee": ("{S}KNEE", "{S}KNE"),
                "lateral_malleolus": ("{S}ANKLE", "{S}ANK"), "sacrum": ("VSACRAL", "VSAC", "SACRAL", "SACR")},
     "qualisys": {"heel": ("{S}FCC",), "toe": ("{S}FM2", "{S}FM1"), "first_metatarsal": ("{S}FM1",),
                  "fifth_metatarsal": ("{S}FM5",), "asis": ("{S}IAS",), "psis": ("{S}IPS",),
-                 "lateral_knee": ("{S}FLE",), "lateral_malleolus": ("{S}FAL",), "sacrum": ("SACR", "SACRUM")},
+                 "greater_trochanter": ("{S}FTC",), "lateral_knee": ("{S}FLE",), "lateral_malleolus": ("{S}FAL",), "sacrum": ("SACR", "SACRUM")},
     "bts": {"heel": ("{S}HEEL",), "toe": ("{S}MET", "{S}MT5", "{S}TOE"), "first_metatarsal": ("{S}MT1",),
             "fifth_metatarsal": ("{S}MET", "{S}MT5"), "asis": ("{S}ASIS",), "psis": ("{S}PSIS",),
+            "greater_trochanter": ("{S}TROCH", "{S}GT"),
             "lateral_knee": ("{S}KNEE1", "{S}KNEELAT", "{S}KNEE"),
             "lateral_malleolus": ("{S}MALL", "{S}ANKLELAT", "{S}ANKLE"), "sacrum": ("SACRUM", "SACR")},
 }
