@@ -98,3 +98,30 @@ def test_without_markers_the_times_are_kept_and_the_distances_are_missing():
                                  vertical_axis=None, belt_speed_m_s=0.0)
     assert table["stride_time_s"].to_numpy() == pytest.approx(1.0)
     assert table[["step_length_m", "step_width_m", "walking_speed_m_s"]].isna().all().all()
+
+
+def test_the_simulated_treadmill_trial_gives_the_simulators_stride_time_step_width_and_belt_speed():
+    """tests/data/raw AMP01 cont_01 through the job's steps, against the simulator's ground truth."""
+    import json
+    from pathlib import Path
+
+    from gaitstats.config import load_config
+    from gaitstats.manifest import load_subject
+    from gaitstats.simulate.body import _FOOT_LATERAL_M   # the feet's lateral CoP positions of the simulated body
+    from gaitstats.workflow.jobs import process_trial
+
+    root = Path(__file__).resolve().parents[1]
+    config = load_config(root / "config" / "config.yaml")
+    config["studies"]["continuous_vs_discrete"].update(cycles={"first": 0, "count": None}, lyapunov=False)
+    subject = load_subject(root / "tests" / "data" / "raw", "AMP01", studies=config["studies"])
+    trial = subject.trial("cont_01")
+    truth = json.loads((root / "tests" / "data" / "truth_tiny" / "AMP01" / "cont_01.json").read_text())
+    out = process_trial(subject, trial, config)
+    table = out["spatiotemporal"]
+    assert out["ingest_report"]["spatiotemporal"]["distances"] == "from the heel markers"
+    assert table["stride_time_s"].mean() == pytest.approx(truth["stride_time_mean_s"], abs=0.01)
+    assert table["step_width_m"].to_numpy() == pytest.approx(_FOOT_LATERAL_M["left"] - _FOOT_LATERAL_M["right"],
+                                                               abs=0.01)
+    belt = float(trial.conditions["speed_m_s"])
+    assert table["walking_speed_m_s"].to_numpy() == pytest.approx(belt, rel=0.02)
+    assert table["cadence_steps_per_min"].to_numpy() == pytest.approx(120.0 / table["stride_time_s"].to_numpy())

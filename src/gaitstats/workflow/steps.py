@@ -453,8 +453,15 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
     for option in ("controller", "markers"):
         if has[option]:
             return option
+    markers = report.get("markers") or {}
+    missing = [r for r in markers.get("missing", ()) if r.endswith(("heel", "toe", "asis", "psis", "sacrum",
+                                                                    "greater_trochanter"))]
+    hint = (f" The marker roles {missing} were not found (preset {markers.get('preset')}): if the file has them "
+            "under other names, map them (config markers.map or subject.yaml settings.markers.map, "
+            "docs/other-labs.md)." if markers else "")
     raise GaitDataError(f"{name}: no gait events: no C3D events covering the trial for {sides}, no treadmill belt "
-                        "per foot, no controller log with a heel sensor and no pelvis and foot markers.")
+                        "per foot, no controller log with a heel sensor and no pelvis and foot markers; add "
+                        "events to the file, or analyse one side only (analysed_side)." + hint)
 
 
 def _sampled(table: pd.DataFrame, signals: pd.DataFrame, grf: pd.DataFrame, source: str) -> pd.DataFrame:
