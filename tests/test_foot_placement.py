@@ -188,13 +188,14 @@ def _two_sided_trial(stance_left=0.6):
 
 
 def _config():
-    from gaitstats.config import load_config
     from pathlib import Path
 
+    from gaitstats.config import check_config, load_config
+
     config = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
-    config["studies"] = {"walk": {"within": "mode", "cycles": {"first": 0, "count": None}, "lyapunov": False,
-                                  "stats_metrics": [], "conditions": {"mode": {"type": "string"}}}}
-    return config
+    config["studies"] = {"walk": {"title": "walking", "within": "mode", "cycles": {"first": 0, "count": None},
+                                  "lyapunov": False, "stats_metrics": [], "conditions": {"mode": {"type": "string"}}}}
+    return check_config(config)
 
 
 def test_both_legs_have_their_own_cycles_and_a_stance_outside_the_band_is_excluded():

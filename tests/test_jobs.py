@@ -42,8 +42,10 @@ def test_a_gait_trial_of_a_lyapunov_study_also_writes_events_cycles_and_exponent
     assert config["studies"]["continuous_vs_discrete"]["lyapunov"]
     out = jobs.trial_outputs(trial, config)
     assert set(out) == {"ingest_report", "ingest_signals", "ingest_grf", "filtered_signals", "filtered_grf",
-                        "events", "cycles", "cycle_table", "metrics", "lyapunov", "portrait"}
-    assert set(jobs.study_inputs(trial, config)) == {"metrics", "cycles", "cycle_table", "lyapunov", "portrait"}
+                        "ingest_markers", "events", "cycles", "cycle_table", "metrics", "spatiotemporal", "lyapunov",
+                        "portrait"}
+    assert set(jobs.study_inputs(trial, config)) == {"metrics", "cycles", "cycle_table", "lyapunov", "portrait",
+                                                     "spatiotemporal"}
 
 
 def test_a_subjects_job_writes_its_stamp_first_then_each_trial_in_manifest_order(config):

@@ -293,8 +293,15 @@ def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, g
     ``marker_events``: the C3D's markers gave gait events (a marker-only walking trial).
     """
     problems = subject_plausibility_problems(subject, config) + duplicate_file_problems(subject, trial)
-    if grf is None and log is None and not marker_events and not (c3d is not None and c3d.events):
-        where = trial.files.get("c3d", next(iter(trial.files.values())))
+    where = trial.files.get("c3d", next(iter(trial.files.values())))
+    if grf is None and log is None and config["events"]["source"] == "force":
+        problems.append(
+            f"{where}: events.source is 'force' (events from the force plates), but trial {trial.id} has no force "
+            "plates (FORCE_PLATFORM with analog channels), no treadmill file and no controller log, so nothing tells "
+            "when the feet strike the ground from the forces. Use events.source auto (the file's events, else the "
+            "markers'), in config or in subject.yaml settings."
+        )
+    elif grf is None and log is None and not marker_events and not (c3d is not None and c3d.events):
         problems.append(
             f"{where}: trial {trial.id} has no force plates (FORCE_PLATFORM with analog channels), no treadmill "
             "file, no controller log, no gait events and no pelvis and foot markers (heel, toe, ASIS and PSIS or "

@@ -450,6 +450,9 @@ def _event_source(signals: pd.DataFrame, grf: pd.DataFrame, report: Mapping, con
         return "force"
     if has["file"] and all(((table["side"] == side) & (table["kind"] == "heel_strike")).sum() >= 2 for side in sides):
         return "file"   # overground: the file's events are all the events there are
+    if has["file"] and not has["markers"] and any(
+            ((table["side"] == side) & (table["kind"] == "heel_strike")).sum() >= 2 for side in sides):
+        return "file"   # the file's events give one side's cycles, and nothing gives the other's
     for option in ("controller", "markers"):
         if has[option]:
             return option
@@ -533,7 +536,15 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
 
     source = f"{report['subject']}/{report['trial']}"
     longs, tables = [], []
+    strikes = {side: int(((events["side"] == side) & (events["kind"] == "heel_strike")).sum())
+               for side in report["sides"]}
     for side in report["sides"]:
+        if strikes[side] < 2 and any(n >= 2 for n in strikes.values()):   # the file allows the other side only
+            note = (f"{source} {side}: no cycles: {strikes[side]} heel strike(s) of the {side} foot (events from "
+                    f"{', '.join(sorted(set(events['source']))) or 'nowhere'}); the other side is analysed alone.")
+            report["warnings"].append(note)
+            report.setdefault("sides_without_cycles", {})[side] = note
+            continue
         block = signals[signals["side"] == side].drop(columns="side").reset_index(drop=True)
         long, table = _side_cycles(block, grf, events[events["side"] == side], side, report, config,
                                    f"{source} {side}")
@@ -542,7 +553,8 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
     long = pd.concat(longs, ignore_index=True)
     table = _mark_excluded_cycles(pd.concat(tables, ignore_index=True), report, source)
     expected = report.get("n_cycles_expected")
-    note = cycle_count_warning(int((table["side"] == report["sides"][0]).sum()), expected,
+    counted = next(s for s in report["sides"] if s not in report.get("sides_without_cycles", {}))
+    note = cycle_count_warning(int((table["side"] == counted).sum()), expected,
                                tolerance=config["plausibility"]["n_cycles_tolerance"], source=source)
     if note and note not in report["warnings"]:
         report["warnings"].append(note)
