@@ -56,9 +56,9 @@ def failure_summary(snakemake_log: str | Path, workdir: str | Path = ".") -> str
 
     Parameters
     ----------
-    snakemake_log : str or Path
-        The run's own log (Snakemake's ``log`` in ``onerror:``); its ``Error in rule`` lines
-        say which jobs failed in this run.
+    snakemake_log : str, Path or list of them
+        The run's own log (Snakemake's ``log`` in ``onerror:``, a list in Snakemake 9); its
+        ``Error in rule`` lines say which jobs failed in this run.
     workdir : str or Path, optional
         The workflow's folder (the job logs are relative to it).
 
@@ -67,10 +67,13 @@ def failure_summary(snakemake_log: str | Path, workdir: str | Path = ".") -> str
     str
         Empty when no job failed.
     """
-    try:
-        text = Path(snakemake_log).read_text(encoding="utf-8", errors="replace")
-    except OSError:
-        return ""
+    paths = [snakemake_log] if isinstance(snakemake_log, (str, Path)) else list(snakemake_log or ())
+    text = ""
+    for path in paths:
+        try:
+            text += Path(path).read_text(encoding="utf-8", errors="replace")
+        except OSError:
+            continue
     lines = []
     for rule in dict.fromkeys(re.findall(r"Error in rule (\S+?):", text)):
         for prefix, pattern, what in _JOB_LOGS:
@@ -85,7 +88,7 @@ def failure_summary(snakemake_log: str | Path, workdir: str | Path = ".") -> str
                 lines.append(f"  {what} {name}: {first or f'failed; see {log}'}")
                 break
         else:
-            lines.append(f"  {rule}: failed; see the Snakemake log {snakemake_log}")
+            lines.append(f"  {rule}: failed; see the Snakemake log {', '.join(map(str, paths))}")
     if not lines:
         return ""
     return "gaitstats: these jobs failed (the others ran; fix and re-run, only they and what needs them run):\n" + \
