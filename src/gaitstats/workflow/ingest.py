@@ -163,14 +163,19 @@ def plate_strikes(c3d, belt_events: Mapping[str, pd.DataFrame], *, start_s: floa
                                cop_max_distance_m=p["cop_max_distance_m"])
 
 
-def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str) -> dict:
-    """Belt -> side from the file's Foot Strike events of each side matching a belt's load onsets."""
+def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str,
+                            file_events) -> dict:
+    """Belt -> side from the file's heel strikes of each side (any convention) matching a belt's load onsets.
+
+    ``file_events`` is ``report["file_events"]``: ``[side, kind, time_s]`` rows of
+    :func:`gaitstats.signals.file_events.file_gait_events`.
+    """
     from gaitstats.signals.file_events import belt_matching_file_events
 
     out = {}
     for side in SIDES:
         context = side.capitalize()
-        file_strikes = [t for ctx, label, t in c3d.events if ctx == context and label == "Foot Strike"]
+        file_strikes = [t for s, kind, t in file_events if s == side and kind == "heel_strike"]
         belt = belt_matching_file_events(file_strikes, strikes, **config["alignment"]["file_events"])
         for factor in (2.0, 0.5) if belt is None and file_strikes else ():   # a time base off by 2 is a rate
             if belt_matching_file_events([t * factor for t in file_strikes], strikes,
@@ -204,7 +209,8 @@ def sides_of_belts(subject: Subject, trial: Trial, c3d, grf, strikes_by_belt: Ma
                                 f"{unknown}; the trial's force data have belts {names}.")
         report["belt_sides_from"] = "subject.yaml"
         return dict(trial.belt_sides)
-    from_events = _belts_from_file_events(c3d, strikes_by_belt, config, str(c3d.path)) if c3d and c3d.events else {}
+    from_events = (_belts_from_file_events(c3d, strikes_by_belt, config, str(c3d.path), report.get("file_events") or [])
+                   if c3d and c3d.events else {})
     from_markers = (belt_sides_from_strikes(plate_table, min_contacts=config["plates"]["min_belt_contacts"])
                     if plate_table is not None else {})
     conflicts = {b: s for b, s in from_events.items() if b in from_markers and from_markers[b] != s}

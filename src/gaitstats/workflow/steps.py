@@ -231,7 +231,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     log, c3d, grf = ingest.gait_sources(trial, read, config)
     signals = ingest.joint_signals(subject, trial, log, c3d, report, config)
     report["device_side"] = subject.device_side
-    file_events = _file_event_table(c3d)
+    file_events = _file_event_table(c3d, report)
     report["file_events"] = file_events[["side", "kind", "time_s"]].values.tolist()
     if c3d is not None and c3d.markers:
         from gaitstats.signals.foot_placement import marker_gait_events
@@ -276,12 +276,17 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
     return signals, ingest.grf_table(grf, sides, plates), report
 
 
-def _file_event_table(c3d) -> pd.DataFrame:
+def _file_event_table(c3d, report: dict) -> pd.DataFrame:
+    """The file's heel strikes and toe-offs; the warning naming the events left out goes to the report."""
     from gaitstats.signals.file_events import file_gait_events
 
     if c3d is None:
         return pd.DataFrame({"side": [], "kind": [], "time_s": []})
-    return file_gait_events(c3d.events)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", GaitDataWarning)
+        table = file_gait_events(c3d.events, source=str(c3d.path))
+    report["warnings"].extend(str(w.message) for w in caught)
+    return table
 
 
 def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, str], strikes) -> None:

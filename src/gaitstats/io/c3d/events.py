@@ -1,4 +1,12 @@
-"""Events of a C3D file: the EVENT group and the header's event block, on the capture clock."""
+"""Events of a C3D file: the EVENT group and the header's event block, on the capture clock.
+
+Every event is kept as the file has it, ``(context, label, time_s)``; header-block events
+(the 18 four-character labels and times of the C3D header, as ezc3d 1.7.2 exposes them in
+``c3d["header"]["events"]``) get the context ``"Header"``.  Which of them are heel strikes
+and toe-offs, of which side, is decided once, in
+:func:`gaitstats.signals.file_events.classify_file_events` (header events count only when the
+EVENT group holds none).
+"""
 
 from __future__ import annotations
 
