@@ -162,7 +162,7 @@ def test_never_unloaded_c3d_plate_is_refused_when_belts_are_built(corpus):
 
     path = corpus["c3d_plate_never_unloaded"] / "AMP01" / "c3d" / "walk_01.c3d"
     trial = read_c3d(path, require_unloaded=False)   # read_c3d itself refuses it by default
-    with pytest.raises(GaitDataError, match=rf"{re.escape(str(path))}: belt1: the plate is never unloaded: its "
+    with pytest.raises(GaitDataError, match=rf"{re.escape(str(path))}: plate1: the plate is never unloaded: its "
                                             r"lowest vertical force level is \d+(\.\d+)? N"):
         belts_from_c3d(trial)
 

@@ -187,13 +187,25 @@ def _offset_settings(offset: Mapping[str, float] | None) -> dict[str, float]:
     return {key: float(value) for key, value in offset.items()}
 
 
-def _make_belt(name, force, moment, *, sampling_rate_hz, remove_offset, source, offset=None):
+def _make_belt(name, force, moment, *, sampling_rate_hz, remove_offset, source, offset=None, label=None,
+               never_loaded=False):
+    """A :class:`Belt` with its unloaded offset removed; ``label`` names it in messages (default ``name``).
+
+    A plate ``never_loaded`` (``ForcePlate.loaded`` False: no stance in the recording) is
+    unloaded throughout, so when no quiet level near 0 N is found its offset is the median
+    of the whole recording.
+    """
     force = np.asarray(force, dtype=float)
     moment = np.asarray(moment, dtype=float)
     if remove_offset:
-        values, quiet_s = unloaded_offset(np.hstack([force, moment]),
-                                          sampling_rate_hz=sampling_rate_hz,
-                                          source=f"{source}: {name}", **_offset_settings(offset))
+        channels = np.hstack([force, moment])
+        try:
+            values, quiet_s = unloaded_offset(channels, sampling_rate_hz=sampling_rate_hz,
+                                              source=f"{source}: {label or name}", **_offset_settings(offset))
+        except GaitDataError:
+            if not never_loaded:
+                raise
+            values, quiet_s = np.nanmedian(channels, axis=0), channels.shape[0] / float(sampling_rate_hz)
     else:
         values, quiet_s = np.zeros(6), 0.0
     return Belt(name=name, force_N=force - values[:3], moment_Nm=moment - values[3:],
@@ -343,7 +355,11 @@ def belts_from_c3d(trial, *, remove_offset: bool = True,
                    offset: Mapping[str, float] | None = None) -> TreadmillGRF:
     """Put the force platforms of a C3D treadmill trial into the per-belt structure.
 
-    Platform ``i`` (FORCE_PLATFORM order) becomes ``belt<i>``.  Forces and moments are
+    Platform ``i`` (FORCE_PLATFORM order) becomes ``belt<i>`` (messages call it ``plate<i>``:
+    whether it is a treadmill belt or an overground plate is decided later, from which feet
+    walk on it; :func:`gaitstats.workflow.ingest.plate_roles`).  A platform that is never
+    loaded (``ForcePlate.loaded`` False) and rests far from 0 N is unused, not refused: its
+    offset is the median of its recording.  Forces and moments are
     rotated from the C3D lab frame into the belt frame of docs §3.2: x along the walking
     direction (``trial.walking_direction``; without one, the first horizontal lab axis),
     y lateral (z × x, to the left of walking), z up.  Moments stay about the plate's
@@ -388,6 +404,7 @@ def belts_from_c3d(trial, *, remove_offset: bool = True,
                                 f"the analog clock {time.size}; expected the same.")
         belts.append(_make_belt(f"belt{index}", force, moment, sampling_rate_hz=rate,
                                 remove_offset=remove_offset and plate.offset is None,
-                                source=source, offset=offset))
+                                source=source, offset=offset, label=f"plate{index}",
+                                never_loaded=not getattr(plate, "loaded", True)))
     return TreadmillGRF(path=getattr(trial, "path", None), time_s=time, belts=tuple(belts),
                         rate_hz_measured=rate)

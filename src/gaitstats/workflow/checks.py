@@ -24,8 +24,8 @@ from gaitstats.signals.kinematics import ankle_angle_from_c3d
 from gaitstats.workflow.provenance import file_sha256
 
 __all__ = ["angle_agreement_problems", "brace_problems", "check_brace_sources", "check_gait_sources",
-           "duplicate_file_problems", "event_side_problems", "grf_problems", "joint_signal_problems",
-           "read_trial_file", "subject_plausibility_problems", "write_validation_report"]
+           "duplicate_file_problems", "event_side_problems", "force_flat_run_problems", "grf_problems",
+           "joint_signal_problems", "read_trial_file", "subject_plausibility_problems", "write_validation_report"]
 
 # kind -> (module, function, config section with the reader's settings)
 _READERS = {
@@ -193,7 +193,8 @@ def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mappi
     return problems
 
 
-def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: bool | None = None) -> list[str]:
+def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: bool | None = None,
+                 flat_runs: bool = True, names: Mapping[str, str] | None = None) -> list[str]:
     """Belt / plate forces in body weights, and body weight from the plates against ``mass_kg``.
 
     Parameters
@@ -204,7 +205,14 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
         Whether someone stands on the plates throughout (a treadmill): then every belt must
         be stepped on and the mean total force must equal body weight.  Default: decided
         from the data (the summed vertical force above 20 % of body weight in 95 % of the samples).
+    flat_runs : bool, optional
+        Also refuse a belt whose vertical force repeats one value for longer than
+        ``plausibility.flat_run_max_s`` (a treadmill export).  C3D plates are checked after
+        it is known which carry a foot (:func:`force_flat_run_problems`).
+    names : mapping of str to str, optional
+        Name of each belt in the messages (C3D plates: ``plate1`` ...); default its own.
     """
+    names = dict(names or {})
     p = config["plausibility"]
     source = str(grf.path) if grf.path is not None else "force plates"
     weight = body_weight_N(mass_kg)
@@ -212,7 +220,7 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
     if continuous is None:
         continuous = bool(np.mean(total > 0.2 * weight) >= 0.95)
     problems = []
-    peaks = {b.name: float(np.nanmax(b.vertical_N)) for b in grf.belts}
+    peaks = {names.get(b.name, b.name): float(np.nanmax(b.vertical_N)) for b in grf.belts}
     checked = list(peaks) if continuous else [max(peaks, key=peaks.get)]
     for name in checked:
         problem = value_problem(peaks[name] / weight, band=p["grf_peak_BW"], field=name, unit="BW", source=source,
@@ -231,12 +239,43 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
                                         (0.5, "only one of two belts is connected")])
         if problem:
             problems.append(problem)
+    if flat_runs:
+        problems += force_flat_run_problems(grf, spans={b.name: [(-np.inf, np.inf)] for b in grf.belts},
+                                            names=names, config=config)
+    return problems
+
+
+def force_flat_run_problems(grf, *, spans: Mapping[str, list], config: Mapping[str, Any],
+                            names: Mapping[str, str] | None = None) -> list[str]:
+    """Stuck or dead force sensors: a vertical force repeating one value longer than ``plausibility.flat_run_max_s``.
+
+    Parameters
+    ----------
+    grf : gaitstats.io.treadmill.TreadmillGRF
+        The belts / plates.
+    spans : mapping of str to list of (float, float)
+        Per belt / plate, the intervals checked, s (capture clock): a treadmill belt's whole
+        recording (``(-inf, inf)``), an overground plate's span from its first to its last
+        contact with a foot.  Plates not named (unused, or carrying no foot) are not
+        checked: an overground plate reads its unloaded level, often exactly 0 N, while
+        nobody stands on it.
+    names : mapping of str to str, optional
+        Name of each belt in the messages.
+    """
+    p = config["plausibility"]
+    source = str(grf.path) if grf.path is not None else "force plates"
+    names = dict(names or {})
     rate = float(grf.rate_hz_measured)
+    time = np.asarray(grf.time_s, dtype=float)
+    problems = []
     for belt in grf.belts:
-        problem = flat_run_problem(belt.vertical_N, sampling_rate_hz=rate, max_s=p["flat_run_max_s"],
-                                   column=f"{belt.name} vertical force", unit="N", source=source, time_s=grf.time_s)
-        if problem:
-            problems.append(problem)
+        for start, end in spans.get(belt.name, []):
+            inside = (time >= start) & (time <= end)
+            problem = flat_run_problem(belt.vertical_N[inside], sampling_rate_hz=rate, max_s=p["flat_run_max_s"],
+                                       column=f"{names.get(belt.name, belt.name)} vertical force", unit="N",
+                                       source=source, time_s=time[inside])
+            if problem:
+                problems.append(problem)
     return problems
 
 
@@ -310,8 +349,10 @@ def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, g
         problems += joint_signal_problems(signals, source=_signal_source(log, c3d), mass_kg=subject.mass_kg,
                                           config=config, from_log=log is not None)
     if grf is not None:
-        problems += grf_problems(grf, mass_kg=subject.mass_kg, config=config,
-                                 continuous=True if "treadmill" in trial.files else None)
+        treadmill = "treadmill" in trial.files
+        problems += grf_problems(grf, mass_kg=subject.mass_kg, config=config, continuous=True if treadmill else None,
+                                 flat_runs=treadmill,
+                                 names=None if treadmill else {b.name: f"plate{k}" for k, b in enumerate(grf.belts, 1)})
     _raise_first(problems)
 
 

@@ -29,8 +29,8 @@ import pandas as pd
 from gaitstats.errors import GaitDataError
 from gaitstats.manifest import Subject, Trial
 
-__all__ = ["GRF_COLUMNS", "SIDES", "empty_grf", "gait_sources", "grf_table", "joint_signals", "plate_strikes",
-           "sides_of_belts"]
+__all__ = ["GRF_COLUMNS", "SIDES", "empty_grf", "foot_carrying_spans", "gait_sources", "grf_table", "joint_signals",
+           "plate_roles", "plate_strikes", "sides_of_belts"]
 
 SIDES = ("left", "right")
 #: Columns of the ingested / filtered GRF table (capture clock).
@@ -248,6 +248,63 @@ def _refuse_swapped_events(c3d, conflicts: Mapping[str, str], from_markers: Mapp
         f"markers put the {from_markers[belt]} foot on {belt}; expected the events' Left/Right contexts to name the "
         "foot on the plate. Likely cause: the Left/Right contexts of the C3D events are swapped."
     )
+
+
+def plate_roles(c3d, grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None,
+                belt_sides_from: str) -> dict[str, tuple[str, str]]:
+    """Name and role of each C3D force plate once the feet are assigned: treadmill belt, overground or unused.
+
+    A plate is a treadmill belt when one foot walks on it throughout the trial: ``belt_sides``
+    (from subject.yaml, a controller log, the foot markers of ``plates.min_belt_contacts``
+    contacts all of one foot, or the file's heel strikes matching its load onsets) names it;
+    it keeps the name ``belt<k>``.  Every other plate is an overground plate, ``plate<k>``;
+    one whose vertical force never changes by 50 N (:attr:`gaitstats.io.c3d.ForcePlate.loaded`,
+    e.g. exactly 0 N as BTS writes unused plates) is unused.
+
+    Returns
+    -------
+    dict of str to (str, str)
+        Internal belt name (``belt<k>``, as :func:`gaitstats.io.treadmill.belts_from_c3d`) ->
+        (name in reports and messages, role).
+    """
+    roles = {}
+    for k, belt in enumerate(grf.belts, start=1):
+        plate = c3d.force_plates[k - 1] if c3d is not None and k <= len(c3d.force_plates) else None
+        if belt.name in belt_sides:
+            roles[belt.name] = (belt.name, f"treadmill belt of the {belt_sides[belt.name]} foot (from {belt_sides_from})")
+        elif plate is not None and not plate.loaded:
+            roles[belt.name] = (f"plate{k}", "unused: never loaded (its vertical force stays within 50 N of one "
+                                             "level the whole trial)")
+        else:
+            mine = plate_table[plate_table["plate"] == belt.name] if plate_table is not None else None
+            if mine is None:
+                roles[belt.name] = (f"plate{k}", "overground (no foot markers to tell which foot)")
+            else:
+                feet = mine["side"].dropna()
+                roles[belt.name] = (f"plate{k}", f"overground: {len(mine)} contact(s), {int(mine['clean'].sum())} "
+                                                 f"clean; feet {sorted(set(feet)) or 'none'}")
+    return roles
+
+
+def foot_carrying_spans(grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None,
+                        contacts: Mapping[str, list], roles: Mapping[str, tuple[str, str]]) -> dict[str, list]:
+    """Per plate, the interval over which it carries a foot, s: a belt's whole recording; an overground plate's
+    first to last contact assigned to a foot (any contact, without foot markers); none for an unused plate."""
+    spans = {}
+    for belt in grf.belts:
+        if belt.name in belt_sides:
+            spans[belt.name] = [(-np.inf, np.inf)]
+            continue
+        if roles[belt.name][1].startswith("unused"):
+            continue
+        if plate_table is not None:
+            mine = plate_table[(plate_table["plate"] == belt.name) & plate_table["side"].notna()]
+            intervals = list(zip(mine["start_s"], mine["end_s"]))
+        else:
+            intervals = list(contacts.get(belt.name, []))
+        if intervals:
+            spans[belt.name] = [(min(a for a, _ in intervals), max(b for _, b in intervals))]
+    return spans
 
 
 def grf_table(grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None) -> pd.DataFrame:

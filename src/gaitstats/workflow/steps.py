@@ -270,10 +270,30 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping) -> tuple[pd.Da
         _check_device_belt(subject, trial, c3d, sides, strikes)
         report.update(time_offset_s=0.0, offset_method="same clock (C3D)" if c3d is not None else "one file")
     report["belt_sides"] = sides
+    if "treadmill" not in trial.files:   # C3D force plates: belts or overground plates, by the verdicts
+        _name_c3d_plates(c3d, grf, sides, plates, belt_events, report, config)
     report["clock"] = "capture"
     report["grf_rate_hz"] = float(grf.rate_hz_measured)
     report["body_weight_N"] = weight_N
     return signals, ingest.grf_table(grf, sides, plates), report
+
+
+def _name_c3d_plates(c3d, grf, sides: Mapping[str, str], plates: pd.DataFrame | None,
+                     belt_events: Mapping[str, pd.DataFrame], report: dict, config: Mapping) -> None:
+    """Name each C3D plate (``belt<k>`` or ``plate<k>``), note the unused ones, refuse a stuck one that carries a foot."""
+    from gaitstats.signals.events import belt_contacts_s
+    from gaitstats.workflow import checks, ingest
+
+    roles = ingest.plate_roles(c3d, grf, sides, plates, str(report.get("belt_sides_from")))
+    report["plates"] = {name: role for name, role in roles.values()}
+    report["warnings"].extend(f"{c3d.path}: {name} is {role}; it gives no events or GRF."
+                              for name, role in roles.values() if role.startswith("unused"))
+    if plates is not None:
+        report["plate_strikes"] = plates.assign(plate=plates["plate"].map(lambda b: roles[b][0])).values.tolist()
+    contacts = {b: belt_contacts_s(t, start_s=float(grf.time_s[0])) for b, t in belt_events.items()}
+    spans = ingest.foot_carrying_spans(grf, sides, plates, contacts, roles)
+    checks._raise_first(checks.force_flat_run_problems(grf, spans=spans, config=config,
+                                                       names={b: name for b, (name, _) in roles.items()}))
 
 
 def _file_event_table(c3d, report: dict) -> pd.DataFrame:

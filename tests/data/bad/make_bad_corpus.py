@@ -778,7 +778,7 @@ FUNCTION_CASES = [
      "GaitDataWarning; the subject is dropped listwise and recorded in `data.dropped`",
      "dropped 1 subject(s) listwise for missing cells: BR03"),
     ("fn_plate_never_unloaded_c3d", "the `c3d_plate_never_unloaded` file through `belts_from_c3d`",
-     "GaitDataError", "belt1: the plate is never unloaded"),
+     "GaitDataError", "plate1: the plate is never unloaded"),
 ]
 
 
