@@ -114,7 +114,75 @@ def test_text_output_lists_detected_events_per_plate(capsys):
     assert (code, err) == (0, "")
     assert "    detected heel strikes (10): 1.068 s" in out
     assert "    detected toe-offs (10): " in out
-    assert "toe-off below 54.8 N (10 % of 548.4 N body weight" in out
+    assert "toe-off below 54.8 N (10 % of 547.7 N body weight, estimated from the plates (whole gait cycles" in out
+
+
+@needs_c3d
+def test_events_show_the_side_and_kind_the_pipeline_reads_and_the_raw_label(capsys):
+    """Eb015pi.c3d: the header's RIC, RHS, RTO are right heel strikes and a right toe-off; pyCGM2's General:Left-FP
+    is named as left out."""
+    from gaitstats.commands.inspect import c3d_summary
+
+    events = c3d_summary(C3D_DIR / "Eb015pi.c3d")["events"]
+    assert [(e["context"], e["label"], e["side"], e["kind"], e["used"]) for e in events] == [
+        ("Header", "RIC", "right", "heel_strike", ""), ("Header", "RHS", "right", "heel_strike", ""),
+        ("Header", "RTO", "right", "toe_off", "")]
+    code, out, _ = _inspect(capsys, C3D_DIR / "pyCGM2_lower_limb_CGM24_Walking01.c3d")
+    assert code == 0
+    assert "  events (18; 17 used as left heel strike 4, left toe off 4, right heel strike 5, right toe off 4):" in out
+    assert ("    Left:Foot Strike (4) -> left heel strike (side in the context, kind in the label (Nexus)): "
+            "1.59, 2.732, 3.8, 4.84 s") in out
+    assert "    General:Left-FP (1): left out, neither a heel strike nor a toe-off: 2.82 s" in out
+
+
+@needs_c3d
+def test_plate_verdicts_give_each_overground_contact_its_foot_and_name_the_unused_plate():
+    """test_small.c3d (README): plates 1, 2, 4 carry the right, left, right foot once each; plate 3 is never stepped on."""
+    from gaitstats.commands.inspect import c3d_summary
+
+    verdicts = c3d_summary(C3D_DIR / "test_small.c3d")["plate_verdicts"]
+    assert verdicts["stances_from"] == "file events" and verdicts["belt_sides"] == {}
+    assert [(s["plate"], s["side"], s["clean"]) for s in verdicts["strikes"]] == [
+        ("plate1", "right", True), ("plate2", "left", True), ("plate4", "right", True)]
+    assert verdicts["plates"]["plate3"].startswith("unused: never loaded")
+    assert verdicts["body_weight_from"] == "PROCESSING:Bodymass of the file, 63.6 kg"
+
+
+@needs_c3d
+def test_plate_verdicts_of_the_treadmill_name_the_belt_of_each_foot(treadmill_summary):
+    verdicts = treadmill_summary["plate_verdicts"]
+    assert verdicts["belt_sides"] == {"belt1": "left", "belt2": "right"}           # README: plate 1 under the left foot
+    assert set(verdicts["plates"]) == {"belt1", "belt2"}
+    crossings = [s for s in verdicts["strikes"] if not s["clean"]]
+    assert len(crossings) >= 10 and all("cross-over" in s["reason"] or "straddles" in s["reason"] for s in crossings)
+
+
+@needs_c3d
+def test_body_mass_estimate_of_the_treadmill_is_its_stored_mass_within_the_uncertainty(treadmill_summary):
+    est = treadmill_summary["body_mass_estimate"]
+    assert est["method"] == "whole gait cycles" and est["plausible"]
+    assert abs(est["mass_kg"] - 55.33) <= est["uncertainty_kg"]                   # PROCESSING:Bodymass 55.33 kg
+    assert "mass_kg: 55.85 in subject.yaml" in est["advice"]
+
+
+@needs_c3d
+def test_without_an_estimate_the_advice_is_to_weigh_the_subject(capsys):
+    code, out, _ = _inspect(capsys, C3D_DIR / "test_small.c3d")
+    assert code == 0
+    assert "  body mass from the plates: none (no quiet standing of 1 s on the plates" in out
+    assert ("    no usable estimate from the plates: weigh the subject and set mass_kg in subject.yaml" in out
+            and "PROCESSING:Bodymass 63.6 kg" in out)
+
+
+def test_an_implausible_estimate_says_to_weigh_the_subject():
+    from gaitstats.commands.inspect import _estimate_summary
+    from gaitstats.config import apply_defaults
+    from gaitstats.metrics.body_mass import BodyMassEstimate
+
+    out = _estimate_summary(BodyMassEstimate(7.4, 0.1, "whole gait cycles", "..."), apply_defaults({}))
+    assert not out["plausible"]
+    assert out["advice"] == ("7.4 kg is implausible (config plausibility.mass_kg: 20-250 kg): weigh the subject and "
+                             "set mass_kg in subject.yaml.")
 
 
 @needs_c3d

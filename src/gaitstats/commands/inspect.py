@@ -9,10 +9,23 @@ Detected gait events are those of the pipeline (:func:`gaitstats.signals.events.
 the offset-corrected vertical force of each plate, low-pass filtered as in
 ``config/config.yaml`` (``filter.grf``: 20 Hz, order 2), toe-off below 10 % of body
 weight, heel strike at the load onset (20 N, or the toe-off threshold if lower).
-Body weight is ``--body-mass-kg`` × g, or else estimated by
-:func:`gaitstats.signals.events.estimate_body_weight_N` (mean total vertical force of the
-loaded plates), which holds only while the subject stays on the plates (treadmill);
-a note says so when the total force is near 0 N for more than 10 % of the trial.
+Body weight is ``--body-mass-kg`` × g, or else the plates' estimate of
+:func:`gaitstats.metrics.body_mass.body_mass_from_plates` (quiet standing, else the mean
+total vertical force over whole gait cycles on the plates, / g; ``body_mass_estimate`` says
+which, with its uncertainty, and what to do when there is none or it is implausible against
+config ``plausibility.mass_kg``).  Without an estimate the detection falls back to the mean
+total vertical force of the loaded plates
+(:func:`gaitstats.signals.events.estimate_body_weight_N`), with a note that it is too low.
+
+As the pipeline will use them (config: ``--config``, else ``config/config.yaml`` of the
+working folder, else the schema's defaults):
+
+* each file event's side and kind, the convention it was read by and whether it is used
+  (:func:`gaitstats.signals.file_events.classify_file_events`);
+* with foot markers for both feet, the plate-to-foot verdicts: each plate contact's foot
+  and whether it is a clean strike (:func:`gaitstats.workflow.ingest.plate_strikes`),
+  which plates are one foot's treadmill belt and which are overground plates or unused
+  (:func:`gaitstats.workflow.ingest.plate_roles`).
 """
 
 from __future__ import annotations
@@ -50,9 +63,12 @@ def add_arguments(parser):
     parser.add_argument("--body-mass-kg", type=float, default=None,
                         help="body mass, kg, for the 10 %% body-weight toe-off threshold of the detected "
                              "events (default: body weight estimated from the plates)")
+    parser.add_argument("--config", type=Path, default=None,
+                        help="config/config.yaml whose event, plate and plausibility settings to use (default: "
+                             "config/config.yaml of the working folder, else the schema's defaults)")
 
 
-def _detected_events(trial, corrected, *, body_mass_kg=None):
+def _detected_events(trial, corrected, *, body_mass_kg=None, estimate=None):
     """Heel strikes and toe-offs per plate (:func:`gaitstats.signals.events.belt_events`), and how."""
     from gaitstats.signals.events import STANDARD_GRAVITY_M_S2, belt_events, estimate_body_weight_N
     from gaitstats.signals.filtering import butterworth_lowpass
@@ -66,6 +82,9 @@ def _detected_events(trial, corrected, *, body_mass_kg=None):
             raise GaitDataError(f"--body-mass-kg must be positive; got {body_mass_kg} kg.")
         body_weight = body_mass_kg * STANDARD_GRAVITY_M_S2
         info["body_weight_source"] = f"--body-mass-kg {body_mass_kg:g} x g"
+    elif estimate is not None and estimate.mass_kg is not None:
+        body_weight = estimate.mass_kg * STANDARD_GRAVITY_M_S2
+        info["body_weight_source"] = f"estimated from the plates ({estimate.method}; body_mass_estimate)"
     elif loaded:
         total = np.sum([p.vertical_force_N for p in loaded], axis=0)
         body_weight = estimate_body_weight_N(time, [p.vertical_force_N for p in loaded])
@@ -74,7 +93,7 @@ def _detected_events(trial, corrected, *, body_mass_kg=None):
         if off > 0.10:
             info["note"] = (f"the total vertical force is below {_OFF_PLATES_N:g} N for {100 * off:.0f} % of "
                             "the trial, so the subject is not on the plates throughout and the estimated "
-                            "body weight is too low; pass --body-mass-kg.")
+                            "body weight is too low; pass --body-mass-kg (and set mass_kg in subject.yaml).")
     else:
         return info, {p.number: None for p in corrected}
     if not body_weight > 0:
@@ -109,7 +128,7 @@ def _detected_events(trial, corrected, *, body_mass_kg=None):
     return info, events
 
 
-def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
+def c3d_summary(path, *, threshold_N=None, body_mass_kg=None, config=None):
     """Return a JSON-ready summary of a C3D file.
 
     Parameters
@@ -121,6 +140,8 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
     body_mass_kg : float, optional
         Body mass for the detected events, kg; default: body weight estimated from
         the plates (module notes).
+    config : mapping, optional
+        A loaded config (:func:`gaitstats.config.load_config`); default the schema's defaults.
 
     Returns
     -------
@@ -128,21 +149,135 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None):
         Keys ``file, kind, processor, point_rate_hz, analog_rate_hz, n_frames,
         first_frame, start_time_s, n_points, n_analog_channels, declared_plate_types,
         manufacturer, subjects, markers, model_outputs, model_output_units, body_mass_kg,
-        analog_channels, force_plates,
-        walking_direction, detected_events, events, warnings``.  The file is read as
+        analog_channels, force_plates, walking_direction, detected_events, body_mass_estimate,
+        events, plate_verdicts, warnings``.  The file is read as
         ezc3d 1.7.2 reads it (``read_c3d(strict=False)``): ``warnings`` lists each odd
         parameter, what was found and what was assumed.
         Each plate has ``detected_events`` (``heel_strikes_s``, ``toe_offs_s``, or
         ``error``, or None without a body weight); the top-level ``detected_events``
-        says how they were found.  ``events`` are the file's own events.
+        says how they were found.  ``events`` are the file's own events, each with the
+        ``side`` and ``kind`` the pipeline reads from it, the ``convention`` and ``used``
+        (``""``, or why it is left out).  ``body_mass_estimate``: ``mass_kg``,
+        ``uncertainty_kg``, ``method``, ``detail``, ``plausible`` and ``advice``.
+        ``plate_verdicts``: None without force plates, else ``body_weight_from`` (the mass
+        whose 10 % sets the toe-off threshold: ``--body-mass-kg``, the estimate, the file's
+        PROCESSING:Bodymass), ``stances_from``, ``plates``
+        (name -> role), ``belt_sides``, ``strikes`` (one per plate contact: ``plate``,
+        ``start_s``, ``end_s``, ``side``, ``clean``, ``reason``) and ``note``.
     """
+    from gaitstats.config import apply_defaults
+
+    config = apply_defaults({}) if config is None else config
     trial = read_c3d(path, strict=False)
     t0 = float(trial.analog_time_s[0]) if trial.analog_time_s.size else 0.0
-    return _summary(trial, _plate_summaries(trial, t0, threshold_N=threshold_N, body_mass_kg=body_mass_kg))
+    detection, plates, estimate = _plate_summaries(trial, t0, threshold_N=threshold_N, body_mass_kg=body_mass_kg,
+                                                   config=config)
+    summary = _summary(trial, (detection, plates))
+    summary["body_mass_estimate"] = _estimate_summary(estimate, config, file_mass_kg=trial.body_mass_kg)
+    summary["plate_verdicts"] = _plate_verdicts(trial, *_verdict_body_weight(trial, body_mass_kg, estimate),
+                                                config)
+    return summary
 
 
-def _plate_summaries(trial, t0, *, threshold_N, body_mass_kg):
-    """(detection info, one dict per plate): offset, contacts and detected events of each plate."""
+def _verdict_body_weight(trial, body_mass_kg, estimate):
+    """Body weight (N) for the pipeline's contact thresholds, and where it came from; (None, why) without one."""
+    from gaitstats.conventions import body_weight_N
+
+    if body_mass_kg is not None:
+        return body_weight_N(body_mass_kg), f"--body-mass-kg {body_mass_kg:g}"
+    if estimate is not None and estimate.mass_kg is not None:
+        return body_weight_N(estimate.mass_kg), f"the plates' estimate, {estimate.mass_kg:.1f} kg"
+    if trial.body_mass_kg:
+        return body_weight_N(trial.body_mass_kg), f"PROCESSING:Bodymass of the file, {trial.body_mass_kg:g} kg"
+    return None, "no body mass: pass --body-mass-kg"
+
+
+def _estimate_summary(estimate, config, *, file_mass_kg=None):
+    """The plates' body-mass estimate, whether it is plausible, and what to do when it is not usable."""
+    low, high = config["plausibility"]["mass_kg"]
+    out = {"mass_kg": None, "uncertainty_kg": None, "method": "none", "detail": "no force plates",
+           "plausible": False, "advice": None}
+    if estimate is not None:
+        out.update(mass_kg=None if estimate.mass_kg is None else round(float(estimate.mass_kg), 2),
+                   uncertainty_kg=None if estimate.uncertainty_kg is None else round(float(estimate.uncertainty_kg), 2),
+                   method=estimate.method, detail=estimate.detail)
+    if out["mass_kg"] is None:
+        out["advice"] = ("no usable estimate from the plates: weigh the subject and set mass_kg in subject.yaml "
+                         "(a quiet standing of 1 s with both feet on the plates, or walking on a treadmill, would give "
+                         "one)" + (f"; the file stores PROCESSING:Bodymass {file_mass_kg:g} kg, the mass its model "
+                                   "outputs were normalised by." if file_mass_kg else "."))
+    elif not low <= out["mass_kg"] <= high:
+        out["advice"] = (f"{out['mass_kg']:g} kg is implausible (config plausibility.mass_kg: {low:g}-{high:g} kg): "
+                         "weigh the subject and set mass_kg in subject.yaml.")
+    else:
+        out["plausible"] = True
+        out["advice"] = (f"without a weighed mass, mass_kg: {out['mass_kg']:g} in subject.yaml (+- "
+                         f"{out['uncertainty_kg']:g} kg); a weighed mass is better.")
+    return out
+
+
+def _plate_verdicts(trial, body_weight_N, body_weight_source, config):
+    """Which plate gets which foot, as the pipeline decides it (:mod:`gaitstats.workflow.ingest`); None without plates."""
+    import warnings
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from gaitstats.errors import GaitDataWarning
+    from gaitstats.io.treadmill import belts_from_c3d
+    from gaitstats.signals.events import belt_event_tables
+    from gaitstats.signals.file_events import file_gait_events
+    from gaitstats.signals.foot_placement import marker_gait_events
+    from gaitstats.workflow import ingest
+
+    if not trial.force_plates:
+        return None
+    out = {"body_weight_from": body_weight_source, "stances_from": None, "plates": None, "belt_sides": None,
+           "strikes": [], "note": None}
+    if body_weight_N is None:
+        out["note"] = "no body weight to detect the plate contacts with; pass --body-mass-kg."
+        return out
+    report = {"warnings": []}
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GaitDataWarning)   # the summary's events already name them
+            file_events = file_gait_events(trial.events)
+        grf = belts_from_c3d(trial, offset=config["treadmill"]["offset"])
+        spec, ev = config["filter"]["grf"], config["events"]
+        belt_events = belt_event_tables(grf, body_weight_N=body_weight_N, cutoff_hz=spec["cutoff_hz"],
+                                        order=spec["order"], **{k: ev[k] for k in (
+                                            "toe_off_fraction_of_body_weight", "heel_strike_threshold_N",
+                                            "min_contact_s", "min_swing_s")})
+        report["file_events"] = file_events[["side", "kind", "time_s"]].values.tolist()
+        if trial.markers:
+            report["marker_events"] = marker_gait_events(trial.point_time_s, trial.markers,
+                                                         vertical_axis=trial.vertical_axis or 2).values.tolist()
+        plates = ingest.plate_strikes(trial, belt_events, start_s=float(grf.time_s[0]), file_events=file_events,
+                                      config=config, report=report)
+        strikes = {b: t.loc[t["kind"] == "heel_strike", "time_s"].to_numpy() for b, t in belt_events.items()}
+        # the pipeline's rule, for a subject.yaml that declares no belt_sides and a trial with this file only
+        subject = SimpleNamespace(folder=trial.path.parent, device_side=None)
+        trial_entry = SimpleNamespace(id=trial.path.stem, belt_sides={}, files={"c3d": trial.path})
+        sides = ingest.sides_of_belts(subject, trial_entry, trial, grf, strikes, plates, config, report)
+    except GaitDataError as exc:
+        out["note"] = str(exc)
+        return out
+    roles = ingest.plate_roles(trial, grf, sides, plates, str(report.get("belt_sides_from")))
+    out.update(stances_from=report.get("stances_from"), belt_sides=dict(sides),
+               plates={name: role for name, role in roles.values()})
+    if plates is None:
+        out["note"] = " ".join(report["warnings"]) or None
+        return out
+    table = pd.DataFrame(plates).assign(plate=plates["plate"].map(lambda b: roles[b][0]))
+    out["strikes"] = [{"plate": r.plate, "start_s": round(float(r.start_s), 4), "end_s": round(float(r.end_s), 4),
+                       "side": r.side if isinstance(r.side, str) else None, "clean": bool(r.clean),
+                       "reason": r.reason} for r in table.itertuples()]
+    return out
+
+
+def _plate_summaries(trial, t0, *, threshold_N, body_mass_kg, config):
+    """(detection info, one dict per plate, mass estimate): offset, contacts and detected events of each plate."""
+    from gaitstats.metrics.body_mass import body_mass_from_plates
     from gaitstats.signals.contacts import detect_contacts
 
     corrected, offsets = [], {}
@@ -159,11 +294,20 @@ def _plate_summaries(trial, t0, *, threshold_N, body_mass_kg):
                 "to_s": None if o.stop_index is None else round(t0 + o.stop_index / plate.sampling_rate_hz, 4),
             }
         corrected.append(fixed)
-    detection, detected = _detected_events(trial, corrected, body_mass_kg=body_mass_kg)
+    contacts_of = {plate.number: detect_contacts(plate.vertical_force_N, sampling_rate_hz=plate.sampling_rate_hz,
+                                                 threshold_N=threshold_N) for plate in corrected}
+    loaded = [p for p in corrected if p.loaded]
+    estimate = None
+    if loaded:   # heel strikes: each plate's contact onsets, which need no body weight
+        estimate = body_mass_from_plates(trial.analog_time_s, [p.vertical_force_N for p in loaded],
+                                         heel_strikes_s=[trial.analog_time_s[[c.on_index for c in contacts_of[p.number]
+                                                                              if not c.starts_at_edge]]
+                                                         for p in loaded])
+    detection, detected = _detected_events(trial, corrected, body_mass_kg=body_mass_kg, estimate=estimate)
     plates = []
     for plate in corrected:
         rate = plate.sampling_rate_hz
-        contacts = detect_contacts(plate.vertical_force_N, sampling_rate_hz=rate, threshold_N=threshold_N)
+        contacts = contacts_of[plate.number]
         plates.append({
             "number": plate.number,
             "type": plate.type,
@@ -178,7 +322,7 @@ def _plate_summaries(trial, t0, *, threshold_N, body_mass_kg):
                           "cut_by_start": c.starts_at_edge, "cut_by_end": c.ends_at_edge} for c in contacts],
             "detected_events": detected[plate.number],
         })
-    return detection, plates
+    return detection, plates, estimate
 
 
 def _peak(values):
@@ -212,9 +356,59 @@ def _summary(trial, plate_summaries):
         "force_plates": plates,
         "walking_direction": {"vector": direction, "rule": trial.walking_direction_rule},
         "detected_events": detection,
-        "events": [{"context": c, "label": lab, "time_s": round(t, 4)} for c, lab, t in trial.events],
+        "events": _event_summaries(trial.events),
         "warnings": list(trial.warnings),
     }
+
+
+def _event_summaries(events):
+    """The file's events with the side and kind the pipeline reads from each, and whether it is used."""
+    from gaitstats.signals.file_events import classify_file_events
+
+    table = classify_file_events(events)
+    return [{"context": r.context, "label": r.label, "time_s": round(float(r.time_s), 4), "side": r.side,
+             "kind": r.kind, "convention": r.convention, "used": r.used} for r in table.itertuples()]
+
+
+def _print_events(events):
+    used = [e for e in events if not e["used"]]
+    counts = {}
+    for e in used:
+        counts[(e["side"], e["kind"])] = counts.get((e["side"], e["kind"]), 0) + 1
+    print(f"  events ({len(events)}; {len(used)} used as "
+          + (", ".join(f"{side} {kind.replace('_', ' ')} {n}" for (side, kind), n in sorted(counts.items())) or "none")
+          + "):")
+    groups = {}
+    for e in events:
+        groups.setdefault((e["context"], e["label"]), []).append(e)
+    for (context, label), group in groups.items():
+        e = group[0]
+        times = ", ".join(f"{g['time_s']:g}" for g in group)
+        name = f"{context}:{label}" if context else label
+        if e["used"]:
+            print(f"    {name} ({len(group)}): left out, {e['used']}: {times} s")
+        else:
+            print(f"    {name} ({len(group)}) -> {e['side']} {e['kind'].replace('_', ' ')} ({e['convention']}): "
+                  f"{times} s")
+
+
+def _print_verdicts(verdicts, estimate):
+    print("  body mass from the plates: "
+          + (f"{estimate['mass_kg']:g} +- {estimate['uncertainty_kg']:g} kg ({estimate['method']}: {estimate['detail']})"
+             if estimate["mass_kg"] is not None else f"none ({estimate['detail']})"))
+    print(f"    {estimate['advice']}")
+    if verdicts is None:
+        return
+    if verdicts["plates"]:
+        print(f"  plates, as the pipeline assigns them (stances from {verdicts['stances_from'] or 'no markers'}; "
+              f"contact thresholds from {verdicts['body_weight_from']}):")
+        for name, role in verdicts["plates"].items():
+            print(f"    {name}: {role}")
+    for s in verdicts["strikes"]:
+        print(f"    {s['plate']} {s['start_s']}-{s['end_s']} s: {s['side'] or 'no single foot'}, "
+              + ("clean strike" if s["clean"] else f"not clean ({s['reason']})"))
+    if verdicts["note"]:
+        print(f"    note: {verdicts['note']}")
 
 
 def _print_text(summary):
@@ -251,8 +445,8 @@ def _print_text(summary):
     if detection["note"]:
         print(f"  note: {detection['note']}")
     print(f"  walking direction: {summary['walking_direction']['vector']} ({summary['walking_direction']['rule']})")
-    print(f"  events ({len(summary['events'])}): "
-          + ", ".join(f"{e['context']}:{e['label']} {e['time_s']} s" for e in summary["events"]))
+    _print_events(summary["events"])
+    _print_verdicts(summary["plate_verdicts"], summary["body_mass_estimate"])
 
 
 def _table_events(path, kind, *, body_mass_kg=None, rate_hz=None):
@@ -291,12 +485,24 @@ def _table_events(path, kind, *, body_mass_kg=None, rate_hz=None):
     return None
 
 
+def _config(path):
+    """``--config``, else config/config.yaml of the working folder, else the schema's defaults."""
+    from gaitstats.config import apply_defaults, load_config
+
+    if path is not None:
+        return load_config(Path(path))
+    if Path("config/config.yaml").is_file():
+        return load_config(Path("config/config.yaml"))
+    return apply_defaults({})
+
+
 def run(args):
     """Print the summary of ``args.file``; return the exit code."""
     path = Path(args.file)
     if path.suffix.lower() == ".c3d":
         try:
-            summary = c3d_summary(path, threshold_N=args.threshold_n, body_mass_kg=args.body_mass_kg)
+            summary = c3d_summary(path, threshold_N=args.threshold_n, body_mass_kg=args.body_mass_kg,
+                                  config=_config(getattr(args, "config", None)))
         except (GaitDataError, OSError):
             raise
         except Exception as exc:  # noqa: BLE001 - a real file must never end in a traceback (issue 16)
