@@ -285,7 +285,8 @@ def _name_c3d_plates(c3d, grf, sides: Mapping[str, str], plates: pd.DataFrame | 
     from gaitstats.workflow import checks, ingest
 
     roles = ingest.plate_roles(c3d, grf, sides, plates, str(report.get("belt_sides_from")))
-    report["plates"] = {name: role for name, role in roles.values()}
+    if set(roles) - set(sides):   # overground or unused plates: each plate's name and role (belt_sides names belts)
+        report["plates"] = {name: role for name, role in roles.values()}
     report["warnings"].extend(f"{c3d.path}: {name} is {role}; it gives no events or GRF."
                               for name, role in roles.values() if role.startswith("unused"))
     if plates is not None:
