@@ -228,3 +228,26 @@ def test_header_events_of_a_file_with_an_event_group_are_left_out_naming_them():
                                              r"\(1\), 'Header:RTO' \(1\): a header event"):
         table = file_gait_events(trial.events, source="sample_11")
     assert len(table) == 8 and (table["label"].isin(["Foot Strike", "Foot Off"])).all()
+
+
+@pytest.mark.parametrize(("events", "expected"), [
+    ([("LHS", "", 0.5), ("RTO", "", 0.7), ("RHS", "", 1.0), ("LTO", "", 1.2)], "cortex"),
+    ([("General", "Left Foot Strike", 0.5), ("General", "Right Foot Off", 0.7), ("General", "Right Foot Strike", 1.0),
+      ("General", "Left Foot Off", 1.2)], "spelled"),
+    ([("Left", "Foot Strike", 0.5), ("Right", "Foot Off", 0.7), ("Right", "Foot Strike", 1.0),
+      ("Left", "Foot Off", 1.2)], "nexus")])
+def test_events_written_to_a_c3d_in_each_convention_are_read_back_alike(tmp_path, events, expected):
+    """A C3D file written with ezc3d (EVENT group, empty LABELS for Cortex) read by read_c3d: the same four events."""
+    from gaitstats.io.c3d import read_c3d
+    from gaitstats.simulate.c3d_writer import write_c3d
+
+    markers = {"LHEE": np.zeros((100, 3)) + [0.0, 0.0, 50.0]}
+    path = tmp_path / f"{expected}.c3d"
+    write_c3d(path, point_rate_hz=100.0, analog_rate_hz=1000.0, first_frame=1, n_frames=100, markers_mm=markers,
+              model_outputs=None, plate_channels=[], extra_analogs={"EMG1": (np.zeros(1000), "V")}, events=events,
+              subject="S1")
+    trial = read_c3d(path)
+    got = _read(trial.events)
+    assert [(side, kind) for side, kind, _ in got] == [("left", "heel_strike"), ("left", "toe_off"),
+                                                       ("right", "heel_strike"), ("right", "toe_off")]
+    np.testing.assert_allclose([t for *_, t in got], [0.5, 1.2, 1.0, 0.7], atol=1e-6)   # EVENT:TIMES is float32
