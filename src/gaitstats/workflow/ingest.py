@@ -29,8 +29,8 @@ import pandas as pd
 from gaitstats.errors import GaitDataError
 from gaitstats.manifest import Subject, Trial
 
-__all__ = ["GRF_COLUMNS", "SIDES", "empty_grf", "gait_sources", "grf_table", "joint_signals", "plate_strikes",
-           "sides_of_belts"]
+__all__ = ["GRF_COLUMNS", "SIDES", "empty_grf", "foot_carrying_spans", "gait_sources", "grf_table", "joint_signals",
+           "plate_roles", "plate_strikes", "sides_of_belts"]
 
 SIDES = ("left", "right")
 #: Columns of the ingested / filtered GRF table (capture clock).
@@ -209,14 +209,19 @@ def plate_strikes(c3d, belt_events: Mapping[str, pd.DataFrame], *, start_s: floa
                                cop_max_distance_m=p["cop_max_distance_m"])
 
 
-def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str) -> dict:
-    """Belt -> side from the file's Foot Strike events of each side matching a belt's load onsets."""
+def _belts_from_file_events(c3d, strikes: Mapping[str, np.ndarray], config: Mapping, source: str,
+                            file_events) -> dict:
+    """Belt -> side from the file's heel strikes of each side (any convention) matching a belt's load onsets.
+
+    ``file_events`` is ``report["file_events"]``: ``[side, kind, time_s]`` rows of
+    :func:`gaitstats.signals.file_events.file_gait_events`.
+    """
     from gaitstats.signals.file_events import belt_matching_file_events
 
     out = {}
     for side in SIDES:
         context = side.capitalize()
-        file_strikes = [t for ctx, label, t in c3d.events if ctx == context and label == "Foot Strike"]
+        file_strikes = [t for s, kind, t in file_events if s == side and kind == "heel_strike"]
         belt = belt_matching_file_events(file_strikes, strikes, **config["alignment"]["file_events"])
         for factor in (2.0, 0.5) if belt is None and file_strikes else ():   # a time base off by 2 is a rate
             if belt_matching_file_events([t * factor for t in file_strikes], strikes,
@@ -250,7 +255,8 @@ def sides_of_belts(subject: Subject, trial: Trial, c3d, grf, strikes_by_belt: Ma
                                 f"{unknown}; the trial's force data have belts {names}.")
         report["belt_sides_from"] = "subject.yaml"
         return dict(trial.belt_sides)
-    from_events = _belts_from_file_events(c3d, strikes_by_belt, config, str(c3d.path)) if c3d and c3d.events else {}
+    from_events = (_belts_from_file_events(c3d, strikes_by_belt, config, str(c3d.path), report.get("file_events") or [])
+                   if c3d and c3d.events else {})
     from_markers = (belt_sides_from_strikes(plate_table, min_contacts=config["plates"]["min_belt_contacts"])
                     if plate_table is not None else {})
     conflicts = {b: s for b, s in from_events.items() if b in from_markers and from_markers[b] != s}
@@ -288,6 +294,63 @@ def _refuse_swapped_events(c3d, conflicts: Mapping[str, str], from_markers: Mapp
         f"markers put the {from_markers[belt]} foot on {belt}; expected the events' Left/Right contexts to name the "
         "foot on the plate. Likely cause: the Left/Right contexts of the C3D events are swapped."
     )
+
+
+def plate_roles(c3d, grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None,
+                belt_sides_from: str) -> dict[str, tuple[str, str]]:
+    """Name and role of each C3D force plate once the feet are assigned: treadmill belt, overground or unused.
+
+    A plate is a treadmill belt when one foot walks on it throughout the trial: ``belt_sides``
+    (from subject.yaml, a controller log, the foot markers of ``plates.min_belt_contacts``
+    contacts all of one foot, or the file's heel strikes matching its load onsets) names it;
+    it keeps the name ``belt<k>``.  Every other plate is an overground plate, ``plate<k>``;
+    one whose vertical force never changes by 50 N (:attr:`gaitstats.io.c3d.ForcePlate.loaded`,
+    e.g. exactly 0 N as BTS writes unused plates) is unused.
+
+    Returns
+    -------
+    dict of str to (str, str)
+        Internal belt name (``belt<k>``, as :func:`gaitstats.io.treadmill.belts_from_c3d`) ->
+        (name in reports and messages, role).
+    """
+    roles = {}
+    for k, belt in enumerate(grf.belts, start=1):
+        plate = c3d.force_plates[k - 1] if c3d is not None and k <= len(c3d.force_plates) else None
+        if belt.name in belt_sides:
+            roles[belt.name] = (belt.name, f"treadmill belt of the {belt_sides[belt.name]} foot (from {belt_sides_from})")
+        elif plate is not None and not plate.loaded:
+            roles[belt.name] = (f"plate{k}", "unused: never loaded (its vertical force stays within 50 N of one "
+                                             "level the whole trial)")
+        else:
+            mine = plate_table[plate_table["plate"] == belt.name] if plate_table is not None else None
+            if mine is None:
+                roles[belt.name] = (f"plate{k}", "overground (no foot markers to tell which foot)")
+            else:
+                feet = mine["side"].dropna()
+                roles[belt.name] = (f"plate{k}", f"overground: {len(mine)} contact(s), {int(mine['clean'].sum())} "
+                                                 f"clean; feet {sorted(set(feet)) or 'none'}")
+    return roles
+
+
+def foot_carrying_spans(grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None,
+                        contacts: Mapping[str, list], roles: Mapping[str, tuple[str, str]]) -> dict[str, list]:
+    """Per plate, the interval over which it carries a foot, s: a belt's whole recording; an overground plate's
+    first to last contact assigned to a foot (any contact, without foot markers); none for an unused plate."""
+    spans = {}
+    for belt in grf.belts:
+        if belt.name in belt_sides:
+            spans[belt.name] = [(-np.inf, np.inf)]
+            continue
+        if roles[belt.name][1].startswith("unused"):
+            continue
+        if plate_table is not None:
+            mine = plate_table[(plate_table["plate"] == belt.name) & plate_table["side"].notna()]
+            intervals = list(zip(mine["start_s"], mine["end_s"]))
+        else:
+            intervals = list(contacts.get(belt.name, []))
+        if intervals:
+            spans[belt.name] = [(min(a for a, _ in intervals), max(b for _, b in intervals))]
+    return spans
 
 
 def grf_table(grf, belt_sides: Mapping[str, str], plate_table: pd.DataFrame | None) -> pd.DataFrame:

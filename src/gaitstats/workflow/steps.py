@@ -240,7 +240,7 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping,
         c3d = ingest.mapped_markers(c3d, report, config)
     signals = ingest.joint_signals(subject, trial, log, c3d, report, config)
     report["device_side"] = subject.device_side
-    file_events = _file_event_table(c3d)
+    file_events = _file_event_table(c3d, report)
     report["file_events"] = file_events[["side", "kind", "time_s"]].values.tolist()
     if c3d is not None and c3d.markers:
         from gaitstats.signals.foot_placement import marker_gait_events
@@ -286,6 +286,8 @@ def ingest_trial(subject: Subject, trial: Trial, config: Mapping,
         _check_device_belt(subject, trial, c3d, sides, strikes)
         report.update(time_offset_s=0.0, offset_method="same clock (C3D)" if c3d is not None else "one file")
     report["belt_sides"] = sides
+    if "treadmill" not in trial.files:   # C3D force plates: belts or overground plates, by the verdicts
+        _name_c3d_plates(c3d, grf, sides, plates, belt_events, report, config)
     report["clock"] = "capture"
     report["grf_rate_hz"] = float(grf.rate_hz_measured)
     report["body_weight_N"] = weight_N
@@ -297,12 +299,36 @@ def ingest_markers_none() -> pd.DataFrame:
     return pd.DataFrame({"time_s": pd.Series(dtype=float)})
 
 
-def _file_event_table(c3d) -> pd.DataFrame:
+def _name_c3d_plates(c3d, grf, sides: Mapping[str, str], plates: pd.DataFrame | None,
+                     belt_events: Mapping[str, pd.DataFrame], report: dict, config: Mapping) -> None:
+    """Name each C3D plate (``belt<k>`` or ``plate<k>``), note the unused ones, refuse a stuck one that carries a foot."""
+    from gaitstats.signals.events import belt_contacts_s
+    from gaitstats.workflow import checks, ingest
+
+    roles = ingest.plate_roles(c3d, grf, sides, plates, str(report.get("belt_sides_from")))
+    if set(roles) - set(sides):   # overground or unused plates: each plate's name and role (belt_sides names belts)
+        report["plates"] = {name: role for name, role in roles.values()}
+    report["warnings"].extend(f"{c3d.path}: {name} is {role}; it gives no events or GRF."
+                              for name, role in roles.values() if role.startswith("unused"))
+    if plates is not None:
+        report["plate_strikes"] = plates.assign(plate=plates["plate"].map(lambda b: roles[b][0])).values.tolist()
+    contacts = {b: belt_contacts_s(t, start_s=float(grf.time_s[0])) for b, t in belt_events.items()}
+    spans = ingest.foot_carrying_spans(grf, sides, plates, contacts, roles)
+    checks._raise_first(checks.force_flat_run_problems(grf, spans=spans, config=config,
+                                                       names={b: name for b, (name, _) in roles.items()}))
+
+
+def _file_event_table(c3d, report: dict) -> pd.DataFrame:
+    """The file's heel strikes and toe-offs; the warning naming the events left out goes to the report."""
     from gaitstats.signals.file_events import file_gait_events
 
     if c3d is None:
         return pd.DataFrame({"side": [], "kind": [], "time_s": []})
-    return file_gait_events(c3d.events)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", GaitDataWarning)
+        table = file_gait_events(c3d.events, source=str(c3d.path))
+    report["warnings"].extend(str(w.message) for w in caught)
+    return table
 
 
 def _check_device_belt(subject: Subject, trial: Trial, c3d, sides: Mapping[str, str], strikes) -> None:
