@@ -30,7 +30,7 @@ def test_qualisys_cast_labels_are_detected_and_every_role_is_found():
     assert m.preset == "qualisys" and m.detected
     assert m.labels["left_heel"] == "L_FCC" and m.labels["right_toe"] == "R_FM2"
     assert m.labels["right_lateral_malleolus"] == "R_FAL" and m.labels["left_asis"] == "L_IAS"
-    assert m.missing == ("sacrum",)
+    assert set(m.missing) == {"sacrum", "left_greater_trochanter", "right_greater_trochanter"}
 
 
 def test_the_motion_analysis_evart_file_is_read_as_cortex_with_its_vsac_sacrum():
