@@ -125,7 +125,18 @@ OTHER_LABS = {
 }
 #: Walking files with plates that the pipeline refuses, each with the cause its one-line refusal must name.
 OTHER_LABS_REFUSED = {
+    # Motion Analysis EVaRT: 28 analog channels, 24 scale factors, type-3 plates listed with 6 channels each
     "EVA01": ("c3d-corpus", "sample_11_evart.c3d", "ANALOG:SCALE has 24 values for ANALOG:USED = 28"),
+    # unzeroed plates whose unloaded level cannot be told (-212 N resting level; a noisy third plate)
+    "TY301": ("c3d-corpus", "sample_10_TYPE-3.c3d", "plate 3: the plate is never unloaded"),
+    "PIG03": ("c3d-corpus", "sample_03_gait-pig-nz.c3d", "plate 3: the plate is never unloaded"),
+    # one plate, no events, markers H, R, B, RF ... that no preset or role names
+    "TY201": ("c3d", "TYPE-2.C3D", "no gait events"),
+    "TY401": ("c3d", "TYPE-4.C3D", "no gait events"),
+    # header events RIC 2.72 s, RHS 5.40 s, RTO 7.32 s: one right stride of 2.7 s with its toe-off after it
+    "EB01": ("c3d", "Eb015pi.c3d", "has a toe-off between its heel strikes"),
+    "EB02": ("c3d", "Eb015vr.c3d", "has a toe-off between its heel strikes"),
+    "EB03": ("c3d", "Eb015si.c3d", "MIPS"),
 }
 
 

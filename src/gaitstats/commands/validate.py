@@ -116,7 +116,7 @@ def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], l
     events and cycles (``n_cycles_expected``).  The study's cycle selection is left to the
     run: it depends on how many cycles the study asks for, not on the folder.
     """
-    from gaitstats.workflow.jobs import for_trial
+    from gaitstats.workflow.jobs import for_trial, trial_message
 
     try:
         with warnings.catch_warnings(record=True) as caught:
@@ -128,5 +128,5 @@ def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], l
                 events = steps.detect_trial_events(filtered, filtered_grf, report, config)
                 steps.normalize_trial_cycles(filtered, filtered_grf, events, report, config)
     except GaitDataError as exc:
-        return str(exc).splitlines(), []
+        return trial_message(trial, str(exc)).splitlines(), []
     return [], list(report["warnings"]) + [str(w.message) for w in caught if issubclass(w.category, GaitDataWarning)]

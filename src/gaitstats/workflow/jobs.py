@@ -55,6 +55,7 @@ __all__ = [
     "study_inputs",
     "study_outputs",
     "subject_outputs",
+    "trial_message",
     "trial_outputs",
 ]
 
@@ -138,6 +139,20 @@ def process_trial(subject: Subject, trial: Trial, config: Mapping) -> dict[str, 
     return out
 
 
+def trial_message(trial: Trial, message: str) -> str:
+    """A step's message about a trial (``AB01/walk: ...``) as one naming the trial's file.
+
+    The steps name a trial by subject and id; a lab fixes a file, so the line starts with
+    the trial's C3D (else treadmill, controller or brace file) instead.  Other lines are kept.
+    """
+    tag = f"{trial.subject}/{trial.id}"
+    main = next((trial.files[k] for k in ("c3d", "treadmill", "controller_log", "brace_force") if k in trial.files),
+                None)
+    lines = [f"{main} (trial {trial.id}){line[len(tag):]}" if main is not None and line.startswith(tag) else line
+             for line in message.splitlines()]
+    return "\n".join(lines)
+
+
 def process_subject(subject: Subject, config: Mapping) -> Iterator[tuple[Trial, dict[str, Any]]]:
     """Process the trials of a subject one at a time; report every bad trial, not just the first.
 
@@ -151,7 +166,7 @@ def process_subject(subject: Subject, config: Mapping) -> Iterator[tuple[Trial, 
         try:
             products = process_trial(subject, trial, config)
         except GaitDataError as exc:
-            problems.extend(str(exc).splitlines())
+            problems.extend(trial_message(trial, str(exc)).splitlines())
             continue
         yield trial, products
     if problems:

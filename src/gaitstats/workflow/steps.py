@@ -567,15 +567,26 @@ def normalize_trial_cycles(signals: pd.DataFrame, grf: pd.DataFrame, events: pd.
     for side in report["sides"]:
         if strikes[side] < 2 and any(n >= 2 for n in strikes.values()):   # the file allows the other side only
             note = (f"{source} {side}: no cycles: {strikes[side]} heel strike(s) of the {side} foot (events from "
-                    f"{', '.join(sorted(set(events['source']))) or 'nowhere'}); the other side is analysed alone.")
-            report["warnings"].append(note)
+                    f"{', '.join(sorted(set(events['source']))) or 'nowhere'})")
+            report["warnings"].append(note + "; the other side is analysed alone.")
             report.setdefault("sides_without_cycles", {})[side] = note
             continue
         block = signals[signals["side"] == side].drop(columns="side").reset_index(drop=True)
         long, table = _side_cycles(block, grf, events[events["side"] == side], side, report, config,
                                    f"{source} {side}")
+        if len(table) and not table["stance_pct"].notna().any():   # no toe-off inside any cycle
+            offs = events.loc[(events["side"] == side) & (events["kind"] == "toe_off"), "time_s"].round(3).tolist()
+            why = (f"{source} {side}: no gait cycle of the {side} foot has a toe-off between its heel strikes "
+                   f"(cycles {[(round(a, 3), round(b, 3)) for a, b in zip(table['start_s'], table['end_s'])]} s, "
+                   f"toe-offs at {offs} s, events from {', '.join(sorted(set(events['source'])))})")
+            report["warnings"].append(why + "; the side is left out.")
+            report.setdefault("sides_without_cycles", {})[side] = why
+            continue
         longs.append(long)
         tables.append(table)
+    if not tables:
+        raise GaitDataError("; ".join(report["sides_without_cycles"].values()) + ". Expected a toe-off in each "
+                            "stance: check the file's events (or events.source).")
     long = pd.concat(longs, ignore_index=True)
     table = _mark_excluded_cycles(pd.concat(tables, ignore_index=True), report, source)
     expected = report.get("n_cycles_expected")

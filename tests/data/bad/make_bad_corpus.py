@@ -445,7 +445,7 @@ _ctl("ctl_nan_run", "ankle_angle_rad empty on lines 500-519 (a 20-sample run of 
      lambda lines: [(_set_field(lines, n, "ankle_angle_rad", "nan")[n - 1] if 500 <= n <= 519 else line)
                     for n, line in enumerate(lines, start=1)],
      # the reader accepts it with a warning, but the subject's job stops at the filter, and validate says so
-     file="", expect=[r"AMP01/walk_01 right ankle_angle_rad: 20 sample\(s\) are NaN or infinite",
+     file="", expect=[r"AMP01/controller/walk_01.csv \(trial walk_01\) right ankle_angle_rad: 20 sample\(s\) are NaN or infinite",
                       r"The filter needs a complete signal"])
 _ctl("ctl_time_gap", "lines 600-619 missing (a 105 ms gap in the clock)",
      lambda lines: lines[:599] + lines[619:],
