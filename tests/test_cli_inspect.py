@@ -241,3 +241,15 @@ def test_inspect_of_a_controller_log_lists_heel_strikes_and_toe_offs(capsys):
     assert main(["inspect", str(log), "--json"]) == 0
     events = json.loads(capsys.readouterr().out)["detected_events"]
     assert len(events["heel_strike_s"]) >= 20 and len(events["toe_off_s"]) >= 20
+
+
+def test_inspect_shows_the_marker_preset_and_each_roles_label():
+    from gaitstats.commands.inspect import c3d_summary
+
+    path = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "c3d-corpus" / "sample_28_standing.C3D"
+    if not path.exists():
+        pytest.skip(f"{path} is absent (../shared not checked out)")
+    with pytest.warns(Warning):   # the file's ANALOG:RATE is missing (docs/c3d-reader.md)
+        found = c3d_summary(path)["marker_map"]
+    assert found["preset"] == "bts" and found["detected"]
+    assert found["roles"]["right_heel"] == "r heel" and found["roles"]["left_lateral_malleolus"] == "l mall"

@@ -159,6 +159,8 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None, config=None):
         ``side`` and ``kind`` the pipeline reads from it, the ``convention`` and ``used``
         (``""``, or why it is left out).  ``body_mass_estimate``: ``mass_kg``,
         ``uncertainty_kg``, ``method``, ``detail``, ``plausible`` and ``advice``.
+        ``marker_map``: the marker preset and each role's label
+        (:meth:`gaitstats.io.c3d.marker_names.MarkerMap.summary`).
         ``plate_verdicts``: None without force plates, else ``body_weight_from`` (the mass
         whose 10 % sets the toe-off threshold: ``--body-mass-kg``, the estimate, the file's
         PROCESSING:Bodymass), ``stances_from``, ``plates``
@@ -167,16 +169,34 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None, config=None):
     """
     from gaitstats.config import apply_defaults
 
+    from dataclasses import replace
+
+    from gaitstats.io.c3d.marker_names import canonical_markers, find_marker_map
+
     config = apply_defaults({}) if config is None else config
     trial = read_c3d(path, strict=False)
+    spec = config["markers"]
+    marker_map = find_marker_map(trial.markers, preset=spec["preset"], explicit=spec["map"], source=str(path))
+    labels = list(trial.markers)
+    trial = replace(trial, markers=canonical_markers(trial.markers, marker_map))   # as the pipeline reads them
     t0 = float(trial.analog_time_s[0]) if trial.analog_time_s.size else 0.0
     detection, plates, estimate = _plate_summaries(trial, t0, threshold_N=threshold_N, body_mass_kg=body_mass_kg,
                                                    config=config)
     summary = _summary(trial, (detection, plates))
+    summary["markers"] = labels   # the file's own labels, not the canonical names the roles are also under
+    summary["marker_map"] = marker_map.summary()
     summary["body_mass_estimate"] = _estimate_summary(estimate, config, file_mass_kg=trial.body_mass_kg)
     summary["plate_verdicts"] = _plate_verdicts(trial, *_verdict_body_weight(trial, body_mass_kg, estimate),
                                                 config)
     return summary
+
+
+def _print_marker_map(found: dict) -> None:
+    roles = ", ".join(f"{role} {label}" for role, label in found["roles"].items())
+    how = "detected" if found["detected"] else "as configured"
+    print(f"  marker roles ({found['preset']}, {how}): {roles or 'none found'}")
+    if found["missing"]:
+        print(f"    not found: {', '.join(found['missing'])} (map them with markers.map, docs/other-labs.md)")
 
 
 def _verdict_body_weight(trial, body_mass_kg, estimate):
@@ -416,6 +436,7 @@ def _print_text(summary):
           f"{summary['first_frame']} ({summary['start_time_s']} s), points {summary['point_rate_hz']} Hz, "
           f"analogs {summary['analog_rate_hz']} Hz")
     print(f"  markers ({len(summary['markers'])}): {', '.join(summary['markers'])}")
+    _print_marker_map(summary["marker_map"])
     for kind, labels in summary["model_outputs"].items():
         if labels:
             print(f"  {kind} ({len(labels)}): {', '.join(labels)}")
