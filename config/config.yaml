@@ -3,14 +3,16 @@
 raw_dir: raw                      # folder of subject folders (docs/raw-data.md); never written
 
 # Readers: declared sampling rates, and the rename map / scale factors for another lab's columns.
-controller_log: {rate_hz: 200.0, rate_tolerance_pct: 1.0, rename: {}, scale: {}}
+controller_log: {rate_hz: 200.0, rate_tolerance_pct: 1.0, rename: {}, scale: {},
+                 states: [0, 1, 2, 3]}   # AMPRO II: stance states 1-3, swing 0 (thesis table 3.1, section 4.2)
 treadmill:
   rate_hz: 1000.0
   rate_tolerance_pct: 1.0
   rename: {}
   scale: {}
   offset: {window_s: 0.05, band_N: 20.0, max_offset_N: 100.0, min_quiet_s: 0.2}   # unloaded offset from quiet swing
-brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}, saturation_min_s: 0.5}
+brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}, saturation_min_s: 0.5,
+              clip_min_flat_tops: 3}   # peaks held flat at the maximum: a clipped sensor
 
 alignment:                        # controller log -> capture clock
   heel_strikes: {match_tolerance_s: 0.06, min_matched: 3, max_residual_rms_s: 0.03}
@@ -95,11 +97,14 @@ plausibility:                                # bands [low, high]: unit, sign and
   joint_velocity_rad_s: [-20.0, 20.0]                                 # 2 x the steepest Schwartz slope at a 0.7-s stride
   joint_moment_Nm_per_kg: {ankle: [-2.65, 4.25], knee: [-3.0, 3.45]}
   joint_power_W_per_kg: {ankle: [-7.7, 12.25], knee: [-9.4, 7.9]}
+  ankle_stance: {min_rise_rad: 0.05, min_push_off_W_per_kg: 0.05}   # flipped angle sign: mid-stance AND push-off wrong
   grf_peak_BW: [0.3, 3.55]                                            # largest force of each loaded belt / plate
   plate_body_weight_ratio: [0.85, 1.15]                               # treadmill: mean total force / (mass_kg g)
   strap_force_N: [-10.0, 500.0]
   strap_fit_force_ratio: [0.5, 2.0]                                   # first 2 s of the strap log / brace_f0_*_N
-  migration_mm: [1.0, 60.0]                                           # or exactly 0
+  migration_mm: [1.0, 40.0]                                           # or exactly 0
+  migration_baseline_ratio: [0.15, 6.0]                               # constrained brace / Control (eq. 5.1)
+  strap_fit_match_tolerance: 0.05                                     # strap columns swapped: each at the other's fit force
   mass_kg: [20.0, 250.0]
   height_m: [1.0, 2.3]
   bmi_kg_per_m2: [16.0, 40.0]

@@ -193,6 +193,49 @@ def _with_causes(problems: list[str], data: Mapping, where: Path) -> list[str]:
     return out
 
 
+def _non_latin(text: str) -> str:
+    """Name the first character of ``text`` outside ``[A-Za-z0-9_]`` (1-based position), e.g. a look-alike letter.
+
+    Examples
+    --------
+    >>> _non_latin("\u0410MP01")
+    'U+0410 CYRILLIC CAPITAL LETTER A at position 1'
+    >>> _non_latin("AMP01")
+    ''
+    """
+    import unicodedata
+
+    for position, char in enumerate(text, start=1):
+        if not (char.isascii() and (char.isalnum() or char == "_")):
+            name = unicodedata.name(char, "unnamed character")
+            return f"U+{ord(char):04X} {name} at position {position}"
+    return ""
+
+
+def _id_problems(problems: list[str], data: Mapping, where: Path, folder: Path) -> list[str]:
+    """Name the offending character of an id that breaks its pattern (a look-alike Cyrillic or Greek letter).
+
+    A subject id typed with a non-Latin letter that looks Latin (U+0410 CYRILLIC CAPITAL LETTER A for
+    A) breaks the id pattern and also differs from the folder name; both lines have one cause, so
+    the folder-name line is dropped and the pattern line names the character and its position.
+    """
+    value = data.get("id")
+    if not isinstance(value, str):
+        return problems
+    odd = _non_latin(value)
+    if not odd:
+        return problems
+    out = []
+    for line in problems:
+        if line.startswith(f"{where}: field id: expected text matching"):
+            line = (f"{line} Found {odd}; expected Latin letters and digits only. Likely cause: a look-alike "
+                    "letter from another alphabet (a keyboard layout or a copied id); retype the id.")
+        elif line.startswith(f"{where}: field id: expected the folder name"):
+            continue
+        out.append(line)
+    return out
+
+
 def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) -> list[str]:
     """Return every problem of a subject folder's metadata, one message per problem.
 
@@ -222,6 +265,7 @@ def subject_problems(folder: Path, *, studies: Mapping[str, Any] | None = None) 
                                                             data, where)
     if data.get("id") is not None and data.get("id") != folder.name:
         problems.append(f"{where}: field id: expected the folder name {folder.name!r}; found {data.get('id')!r}.")
+    problems = _id_problems(problems, data, where, folder)
     if data.get("group") in _AMPUTEE_GROUPS and not data.get("device_side"):
         problems.append(f"{where}: field device_side: expected left or right for group {data['group']!r}; found none.")
     trials = data.get("trials") if isinstance(data.get("trials"), list) else []

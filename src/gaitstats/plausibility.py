@@ -24,6 +24,7 @@ import numpy as np
 from gaitstats.conventions import STANDARD_GRAVITY_M_S2
 
 __all__ = [
+    "ankle_stance_sign_problem",
     "body_problems",
     "cycle_count_warning",
     "dominant_sign_problem",
@@ -357,6 +358,82 @@ def dominant_sign_problem(values, *, column: str, unit: str, source: str, positi
     return (f"{source}: column {column}: the largest {negative} value ({_fmt(low)} {unit}) exceeds the "
             f"largest {positive} value ({_fmt(high)} {unit}); expected the {positive} extreme to dominate "
             f"({reference}). Likely cause: the sign is flipped (the sign conventions are in docs/raw-data.md).")
+
+
+def _stance_windows(phase, state):
+    """Stance fraction of each sample (phase / the phase of toe-off), or None when it cannot be told.
+
+    Toe-off is the controller's entry into swing (state 0, docs/raw-data.md §3.3), its phase the
+    median over the strides; the phase is the controller's gait phase, 0 at heel strike.
+    """
+    phase = np.asarray(phase, dtype=float)
+    state = np.asarray(state)
+    swing_starts = np.flatnonzero((state[1:] == 0) & (state[:-1] != 0)) + 1
+    if swing_starts.size < 2:
+        return None
+    toe_off = float(np.median(phase[swing_starts]))
+    if not 0.2 < toe_off < 0.95:
+        return None
+    return np.where(state != 0, phase / toe_off, np.nan)
+
+
+def ankle_stance_sign_problem(time_s, phase, state, angle_rad, velocity_rad_s, moment_Nm, *, mass_kg: float,
+                              min_rise_rad: float, min_push_off_W_per_kg: float, source: str,
+                              moment_column: str = "ankle_torque_Nm") -> str | None:
+    """Refuse an ankle angle whose sign is flipped, judged from the gait phase alone (no second angle needed).
+
+    In walking, dorsiflexion grows through mid-stance (the tibia rolls over the foot) and the
+    ankle plantarflexes under its plantarflexor moment at push-off, generating power
+    (Perry & Burnfield 2010, ch. 4; Winter 1991).  With the controller's phase and state:
+
+    * rise: mean angle at 60-80 % of stance minus that at 10-25 % of stance (the loading response
+      is over): positive, 13 to 16 deg in Schwartz et al. 2008 at every speed group;
+    * push-off power: mean of ``-moment x velocity`` per kg (:func:`gaitstats.conventions.joint_power_W`)
+      over the last 25 % of stance: positive (generation).
+
+    An angle logged with its sign flipped, and its velocity with it (an encoder mounted the other
+    way), turns both negative; only when both are wrong, each by more than its floor, is the
+    trial refused, so neither an unusual angle curve nor a small push-off alone raises an alarm.
+    (An angle flipped without its velocity is caught by the velocity / d(angle)/dt check; a flipped
+    torque by :func:`dominant_sign_problem`.)
+
+    Parameters
+    ----------
+    time_s, phase, state, angle_rad, velocity_rad_s, moment_Nm : array_like, shape (n,)
+        Controller clock (s), gait phase (0-1), finite-state-machine state (0 = swing), ankle angle
+        (rad, dorsiflexion +), its velocity (rad/s) and the internal ankle moment (N*m, plantarflexor +).
+    mass_kg : float
+        Body mass, kg.
+    min_rise_rad, min_push_off_W_per_kg : float
+        Floors of the two pieces of evidence (config ``plausibility.ankle_stance``).
+    source, moment_column : str
+        For the message.
+
+    Returns
+    -------
+    str or None
+        None when the sign is right or cannot be judged (fewer than two toe-offs, no phase).
+    """
+    stance = _stance_windows(phase, state)
+    if stance is None:
+        return None
+    angle = np.asarray(angle_rad, dtype=float)
+    power = -np.asarray(moment_Nm, dtype=float) * np.asarray(velocity_rad_s, dtype=float) / float(mass_kg)
+    early, late, push = ((stance >= 0.10) & (stance <= 0.25), (stance >= 0.60) & (stance <= 0.80),
+                         (stance >= 0.75) & (stance <= 1.0))
+    if not (early.any() and late.any() and push.any()):
+        return None
+    rise = float(np.nanmean(angle[late]) - np.nanmean(angle[early]))
+    push_off = float(np.nanmean(power[push]))
+    if not (rise < -min_rise_rad and push_off < -min_push_off_W_per_kg):
+        return None
+    return (f"{source}: columns ankle_angle_rad and ankle_velocity_rad_s: through mid-stance (10-25 % to 60-80 % of "
+            f"stance, by the controller's phase) the angle changes by {np.degrees(rise):+.1f} deg, and in push-off "
+            f"(the last 25 % of stance) the ankle power (-{moment_column} x ankle_velocity_rad_s / mass_kg) averages "
+            f"{push_off:+.2f} W/kg; expected dorsiflexion (+) to grow through mid-stance and push-off to generate power "
+            "(plantarflexion under the plantarflexor moment). Likely cause: the sign of ankle_angle_rad and "
+            "ankle_velocity_rad_s is flipped (the encoder is mounted the other way); negate both, e.g. controller_log."
+            "scale: {ankle_angle_rad: -1, ankle_velocity_rad_s: -1, ankle_ref_angle_rad: -1}.")
 
 
 def body_problems(mass_kg: float, height_m: float, *, mass_band, height_band, bmi_band, source: str) -> list[str]:

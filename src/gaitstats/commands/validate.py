@@ -19,7 +19,7 @@ from gaitstats.config import load_config
 from gaitstats.errors import GaitDataError, GaitDataWarning
 from gaitstats.manifest import load_subject, subject_folders, subject_problems, trial_kind
 from gaitstats.workflow import steps
-from gaitstats.workflow.checks import read_trial_file
+from gaitstats.workflow.checks import one_line_per_cause, read_trial_file
 
 __all__ = ["HELP", "NAME", "add_arguments", "run", "validate_raw", "validate_subject"]
 
@@ -106,7 +106,7 @@ def validate_subject(folder: Path, *, config: Mapping[str, Any]) -> tuple[list[s
             p, n = _job_checks(subject, trial, config)
             problems.extend(p)
             notes.extend(m for m in n if m not in notes)
-    return problems, notes
+    return one_line_per_cause(problems), notes
 
 
 def _job_checks(subject, trial, config: Mapping[str, Any]) -> tuple[list[str], list[str]]:

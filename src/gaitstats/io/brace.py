@@ -12,7 +12,8 @@ with a :class:`~gaitstats.errors.GaitDataWarning`, text, time and rate errors,
 the rate measured over the time span).  Both strap forces must be complete (a
 ``nan`` is an error, as is an empty field).  On top of that,
 :func:`read_brace_force` refuses a dead sensor (0 N throughout, or constant) and
-a saturated one (at its maximum for ``saturation_min_s`` or longer).
+a saturated one (at its maximum for ``saturation_min_s`` or longer) and a clipped
+one (its maximum held flat in ``clip_min_flat_tops`` or more separate peaks).
 """
 
 from __future__ import annotations
@@ -90,8 +91,8 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _check_sensor(path: Path, name: str, values: np.ndarray, line_numbers: np.ndarray, *,
-                  rate_hz: float, saturation_min_s: float) -> None:
-    """Stop on a dead (all zero or constant) or saturated force sensor."""
+                  rate_hz: float, saturation_min_s: float, clip_min_flat_tops: int | None = None) -> None:
+    """Stop on a dead (all zero or constant), saturated or clipped force sensor."""
     where = f"lines {line_numbers[0]}-{line_numbers[-1]}"
     if np.all(values == 0.0):
         raise GaitDataError(
@@ -114,13 +115,45 @@ def _check_sensor(path: Path, name: str, values: np.ndarray, line_numbers: np.nd
             f"(at most {min_samples - 1} samples at the maximum). The peak force of this trial is unknown; "
             "re-record it with the strap refitted or a sensor of larger range."
         )
+    if clip_min_flat_tops is not None:
+        _check_clipping(path, name, values, line_numbers, top=top, min_flat_tops=int(clip_min_flat_tops))
+
+
+def _check_clipping(path: Path, name: str, values: np.ndarray, line_numbers: np.ndarray, *, top: float,
+                    min_flat_tops: int) -> None:
+    """Stop on peaks cut flat at one value: the sensor's (or the amplifier's) limit.
+
+    A strap force peaks at a different height in every leg raise and stride (thesis §5.4.2: 20 leg
+    raises, then walking), so the trial's maximum is reached once: in the bundled data exactly one
+    sample holds it.  A flat top -- two or more consecutive samples at exactly the maximum -- in
+    ``min_flat_tops`` or more separate peaks means the peaks were cut at a limit, and the peak force,
+    the study's metric, is underestimated.  A sensor at its maximum in most samples is stuck, not
+    clipped, and is left to the plausibility band (which names an ADC maximum).
+    """
+    at_top = values == top
+    if np.count_nonzero(at_top) > values.size / 2:   # stuck at its limit, not peaks cut: the plausibility band says so
+        return
+    flat = [(a, b) for a, b in _runs(at_top) if b - a >= 2]
+    if len(flat) < min_flat_tops:
+        return
+    longest = max(b - a for a, b in flat)
+    start, stop = flat[0]
+    share = 100.0 * np.count_nonzero(at_top) / values.size
+    raise GaitDataError(
+        f"{path}: column {name} is clipped: its maximum {top!r} N is held flat in {len(flat)} separate peaks "
+        f"(2 to {longest} consecutive samples each, {share:.1f} % of the samples; the first at lines "
+        f"{line_numbers[start]}-{line_numbers[stop - 1]}); expected peaks whose height varies from one leg raise "
+        f"or stride to the next (fewer than {min_flat_tops} flat tops at the maximum, config "
+        "brace_force.clip_min_flat_tops). Likely cause: the force exceeded the sensor's range or the logger's input "
+        "limit, so the peak forces are cut; re-record with a sensor of larger range or a lower amplifier gain."
+    )
 
 
 # --------------------------------------------------------------------------- public reader
 
 
 def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None, scale=None,
-                     saturation_min_s=SATURATION_MIN_S) -> BraceForceLog:
+                     saturation_min_s=SATURATION_MIN_S, clip_min_flat_tops=None) -> BraceForceLog:
     """Read and check a brace strap-force log (``brace/<trial>.csv[.gz]``).
 
     Parameters
@@ -139,6 +172,9 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
         applied after renaming, e.g. ``{"time_s": 0.001}`` for a clock in ms.
     saturation_min_s : float, optional
         A sensor at its maximum reading for at least this long is saturated, s.
+    clip_min_flat_tops : int, optional
+        A sensor whose maximum is held flat (two or more consecutive samples) in this many separate
+        peaks or more is clipped (config ``brace_force.clip_min_flat_tops``); None: not checked.
 
     Returns
     -------
@@ -153,7 +189,8 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
         line, column and text; time not strictly increasing; a rate outside the tolerance;
         more than 5 damaged lines and more than 0.1 % of them); a missing value (``nan``)
         in a strap force; a sensor that reads 0 N throughout, is constant, or stays at its
-        maximum for ``saturation_min_s`` or more (saturated).
+        maximum for ``saturation_min_s`` or more (saturated), or holds its maximum flat in
+        ``clip_min_flat_tops`` or more peaks (clipped).
     TypeError
         If ``rename`` or ``scale`` is not a mapping, or a rate is not a number.
 
@@ -182,7 +219,8 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
     columns = {name: table.data[name].to_numpy(dtype=float, copy=True) for name in BRACE_FORCE_COLUMNS}
     for name in ("strap_top_N", "strap_bottom_N"):
         _check_sensor(table.path, name, columns[name], table.line_numbers,
-                      rate_hz=table.rate_hz_measured, saturation_min_s=float(saturation_min_s))
+                      rate_hz=table.rate_hz_measured, saturation_min_s=float(saturation_min_s),
+                      clip_min_flat_tops=clip_min_flat_tops)
     for x in columns.values():
         x.flags.writeable = False
     emit_warnings(table.warnings)

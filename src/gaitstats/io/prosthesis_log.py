@@ -106,6 +106,56 @@ def _bad_rows(path: Path, column: str, mask: np.ndarray, values: np.ndarray,
         )
 
 
+def _state_problem(path: Path, state: np.ndarray, line_numbers: np.ndarray, states) -> None:
+    """Refuse states outside the declared finite-state machine, naming them and the likely cause."""
+    declared = sorted(int(k) for k in states)
+    outside = ~np.isin(state, declared)
+    if not outside.any():
+        return
+    found = sorted(int(k) for k in np.unique(state))
+    odd = sorted(int(k) for k in np.unique(state[outside]))
+    first = int(np.flatnonzero(outside)[0])
+    shifts = [k for k in (1, -1) if set(v - k for v in found) <= set(declared)]
+    if shifts:
+        cause = (f"the states are numbered from {min(declared) + shifts[0]}, not {min(declared)} "
+                 f"(every state shifted by {shifts[0]:+d}); subtract {shifts[0]} from the column")
+    elif len(found) > 2 * len(declared):
+        cause = ("the column holds another quantity (a counter, a sensor or a mode code), not the "
+                 "finite-state-machine state; check the column mapping (controller_log.rename)")
+    else:
+        cause = ("the controller ran another state machine than the one declared; declare its states "
+                 "under controller_log.states in config/config.yaml, or check the column mapping")
+    raise GaitDataError(
+        f"{path}: column 'state' expected the controller's declared finite-state-machine states {declared} "
+        f"(config {_KIND}.states); found {int(outside.sum())} sample(s) in state(s) {odd} (all states found: "
+        f"{found}), the first at line {line_numbers[first]}. Likely cause: {cause}."
+    )
+
+
+def _phase_reset_problem(path: Path, phase: np.ndarray, contact: np.ndarray, line_numbers: np.ndarray) -> None:
+    """Refuse a gait phase that never resets while the heel sensor shows heel strikes.
+
+    The phase variable is initialised at each heel-strike detection (thesis §4.2), so it drops
+    from near 1 to near 0 once per stride (:func:`gaitstats.signals.events.phase_reset_times_s`);
+    two or more heel strikes of the sensor (rising edges of ``heel_contact``) with no drop mean
+    that the column does not hold the controller's phase.
+    """
+    strikes = int(np.count_nonzero(np.diff(contact) > 0.5))
+    resets = int(np.count_nonzero(np.diff(phase) < -0.5))
+    if strikes < 2 or resets:
+        return
+    rising = bool(np.all(np.diff(phase) >= -_SLACK))
+    shape = (f"it rises from {phase[0]:.3g} to {phase[-1]:.3g} over the whole log" if rising
+             else f"it stays between {np.min(phase):.3g} and {np.max(phase):.3g}")
+    raise GaitDataError(
+        f"{path}: column 'phase' never resets (no drop by more than half a stride in lines "
+        f"{line_numbers[0]}-{line_numbers[-1]}), but column heel_contact shows {strikes} heel strikes; expected the "
+        f"gait phase to restart at 0 at each heel strike (thesis §4.2). Found: {shape}. Likely cause: the column "
+        "holds a time or a progress that is not reset at heel strike (a normalised time, or a phase estimator that "
+        "was not re-initialised); export the controller's phase variable."
+    )
+
+
 def read_controller_log(
     path,
     *,
@@ -113,6 +163,7 @@ def read_controller_log(
     rate_tolerance_pct: float = 1.0,
     rename: Mapping[str, str] | None = None,
     scale: Mapping[str, float] | None = None,
+    states=None,
 ) -> ControllerLog:
     """Read and check a controller log (``controller_log`` kind).
 
@@ -127,6 +178,9 @@ def read_controller_log(
     rename, scale : mapping, optional
         Config ``controller_log.rename`` (lab name -> gaitstats name) and
         ``controller_log.scale`` (gaitstats name -> factor to SI), applied in that order.
+    states : sequence of int, optional
+        The controller's declared finite-state-machine states (config ``controller_log.states``);
+        None: not declared, any integer state is accepted.
 
     Returns
     -------
@@ -137,8 +191,9 @@ def read_controller_log(
     ------
     GaitDataError
         Everything :func:`gaitstats.io._table.read_log_table` refuses; a knee group with
-        some columns missing; a non-integer or missing ``state``; a ``heel_contact`` other
-        than 0 or 1; a ``phase`` outside [0, 1].
+        some columns missing; a non-integer or missing ``state``, or one outside ``states``; a
+        ``heel_contact`` other than 0 or 1; a ``phase`` outside [0, 1]; a ``phase`` that never
+        resets although the heel sensor shows two or more heel strikes.
 
     Warns
     -----
@@ -177,6 +232,10 @@ def read_controller_log(
     _bad_rows(path, "phase", ~((phase >= -_SLACK) & (phase <= 1.0 + _SLACK)), phase, lines,
               "a gait-phase estimate in [0, 1]",
               f"A phase in % needs {_KIND}.scale: {{phase: 0.01}}.")
+
+    if states is not None:
+        _state_problem(path, np.round(state).astype(np.int64), lines, states)
+    _phase_reset_problem(path, phase, contact, lines)
 
     data = data.copy()
     data["state"] = np.round(state).astype(np.int64)

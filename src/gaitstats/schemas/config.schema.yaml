@@ -71,7 +71,28 @@ $defs:
             levels: {type: array, minItems: 1}
 properties:
   raw_dir: {type: string, default: raw, description: "Folder holding one folder per subject; read-only."}
-  controller_log: {$ref: "#/$defs/reader", default: {rate_hz: 200.0}, description: "Prosthesis controller logs (200 Hz)."}
+  controller_log:
+    description: "Prosthesis controller logs (200 Hz)."
+    type: object
+    default: {rate_hz: 200.0}
+    additionalProperties: false
+    required: [rate_hz]
+    properties:
+      rate_hz: {$ref: "#/$defs/rate_hz"}
+      rate_tolerance_pct: {$ref: "#/$defs/rate_tolerance_pct", default: 1.0}
+      rename: {$ref: "#/$defs/rename", default: {}}
+      scale: {$ref: "#/$defs/scale", default: {}}
+      states:
+        type: [array, "null"]
+        items: {type: integer}
+        minItems: 1
+        uniqueItems: true
+        default: null
+        description: >-
+          The states of the controller's finite-state machine, as logged in the state column: AMPRO II
+          numbers its stance states 1, 2, 3 and swing 0 (thesis section 3.2, table 3.1: up to three stance
+          sections before the stance end at phase 0.63; section 4.2: flat foot, heel off, toe off and swing).
+          A state outside this list stops the trial. null: not declared (any integer is accepted).
   treadmill:
     description: "Treadmill GRF CSV exports (and the unloaded-offset search used for C3D plates too)."
     type: object
@@ -107,6 +128,15 @@ properties:
       scale: {$ref: "#/$defs/scale", default: {}}
       saturation_min_s: {type: number, exclusiveMinimum: 0, default: 0.5,
                          description: "Time at the sensor maximum that counts as saturation, s."}
+      clip_min_flat_tops:
+        type: [integer, "null"]
+        minimum: 2
+        default: 3
+        description: >-
+          Separate peaks held flat (two or more consecutive samples) at the log's maximum that mark a clipped
+          sensor. A strap force peaks at a new height in each of the 40 leg raises and every stride (thesis
+          section 5.4.2), so its maximum is reached once (one sample in every bundled log); 3 leaves room for a
+          coarse ADC step hit twice by chance. null: not checked.
   c3d:
     description: "C3D files (the reader's settings)."
     type: object
@@ -311,6 +341,29 @@ properties:
                   description: "Ankle band, W/kg (Schwartz -1.05 to 5.59 +- 6.64)."}
           knee: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [-9.4, 7.9],
                  description: "Knee band, W/kg (Schwartz -3.64 to 2.11 +- 5.75)."}
+      ankle_stance:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: >-
+          Sign of a controller log's ankle angle judged from the gait phase, on trials where it is the only
+          ankle angle (gaitstats.plausibility.ankle_stance_sign_problem): refused only when dorsiflexion falls
+          through mid-stance AND push-off absorbs power, each by more than its floor.
+        properties:
+          min_rise_rad:
+            type: number
+            minimum: 0
+            default: 0.05
+            description: >-
+              Floor of the mid-stance change (mean angle at 60-80 % minus 10-25 % of stance), rad: 2.9 deg, a fifth
+              of the smallest rise of Schwartz et al. 2008 (13.3 deg, free speed) and of the bundled logs (14.8 deg).
+          min_push_off_W_per_kg:
+            type: number
+            minimum: 0
+            default: 0.05
+            description: >-
+              Floor of the mean ankle power over the last 25 % of stance, W/kg: a fifth of the smallest of the
+              bundled AMPRO II logs (0.26 W/kg, reference set D); healthy push-off peaks at 1-5 W/kg (Schwartz 2008).
       grf_peak_BW:
         type: array
         items: {type: number}
@@ -353,10 +406,35 @@ properties:
         items: {type: number}
         minItems: 2
         maxItems: 2
-        default: [1.0, 60.0]
+        default: [1.0, 40.0]
         description: >-
           Brace migration after the trial, mm (0 is also accepted: no migration). Below 1 mm is below the
-          resolution of the measurement (a value in cm); above 60 mm the brace has left the knee.
+          resolution of the measurement (a value in cm). Above 40 mm: four times the 1-cm migration at which
+          the thesis refitted the brace (section 5.4.2) and beyond the 29.6 mm a rigid pin-joint brace slides
+          over a full knee flexion (figure 5.1); the bundled study's largest is 19.9 mm, so a value in mm
+          written ten times too large (tenths of a mm, or cm taken for mm the other way) falls out.
+      migration_baseline_ratio:
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+        default: [0.15, 6.0]
+        description: >-
+          A constrained brace's migration / the subject's baseline (Control) brace's (thesis eq. 5.1: M + 1).
+          Figure 5.8 has every constrained brace's mean M above 0 (ratio > 1); the bundled study spans 0.83 to
+          3.7 and the simulator draws M >= -0.8 (ratio >= 0.2). A value in cm (or tenths of a mm) moves the
+          ratio by a factor of 10.
+      strap_fit_match_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.5
+        default: 0.05
+        description: >-
+          Relative difference accepted between a strap column's first 2 s and its own fit force when
+          judging whether the top and bottom columns are swapped (checks.strap_order_problem): the braces
+          were fitted to within 1 N (thesis section 5.4.1), 3-5 % of the 20-38 N fit forces; every bundled
+          log is within 0.5 %. Swapped: each column more than twice this off its own fit force and within it
+          of the other's.
       mass_kg:
         type: array
         items: {type: number}

@@ -18,14 +18,14 @@ import numpy as np
 
 from gaitstats.conventions import STANDARD_GRAVITY_M_S2, body_weight_N, joint_power_W
 from gaitstats.errors import GaitDataError
-from gaitstats.plausibility import (body_problems, dominant_sign_problem, fit_scale, flat_run_problem, range_problem,
-                                    ratio_problem, value_problem)
+from gaitstats.plausibility import (ankle_stance_sign_problem, body_problems, dominant_sign_problem, fit_scale,
+                                    flat_run_problem, range_problem, ratio_problem, value_problem)
 from gaitstats.signals.kinematics import ankle_angle_from_c3d
 from gaitstats.workflow.provenance import file_sha256
 
 __all__ = ["angle_agreement_problems", "brace_problems", "check_brace_sources", "check_gait_sources",
            "duplicate_file_problems", "event_side_problems", "grf_problems", "joint_signal_problems",
-           "read_trial_file", "subject_plausibility_problems", "write_validation_report"]
+           "migration_problem", "one_line_per_cause", "read_trial_file", "strap_order_problem", "subject_plausibility_problems", "write_validation_report"]
 
 # kind -> (module, function, config section with the reader's settings)
 _READERS = {
@@ -88,6 +88,41 @@ def _raise_first(problems: list[str]) -> None:
         raise GaitDataError(problems[0])
 
 
+#: Fields of subject.yaml that every trial of a subject shares: a mistake in one of them is one cause,
+#: however many trials it breaks.
+_SUBJECT_FIELDS = ("mass_kg", "height_m", "device_side")
+
+
+def _cause_key(line: str):
+    """What makes two problem lines one cause: the same line, or the same subject-level likely cause."""
+    cause = line.split("Likely cause: ", 1)[1] if "Likely cause: " in line else ""
+    if cause and any(name in cause for name in _SUBJECT_FIELDS):
+        return ("cause", cause)
+    return ("line", line)
+
+
+def one_line_per_cause(problems: list[str]) -> list[str]:
+    """Keep the first line of each cause, in order: one mistake in subject.yaml is reported once.
+
+    A body mass in pounds or a wrong ``device_side`` breaks every trial of the subject, each trial
+    saying so in the same words; the first of those lines is kept (it names the file, the field
+    and the fix) and the repeats are dropped.  Lines of independent problems are all kept.
+
+    Examples
+    --------
+    >>> one_line_per_cause(["a: x. Likely cause: mass_kg is in pounds.", "b: y. Likely cause: mass_kg is in pounds.",
+    ...                     "c: z.", "c: z."])
+    ['a: x. Likely cause: mass_kg is in pounds.', 'c: z.']
+    """
+    seen, out = set(), []
+    for line in problems:
+        key = _cause_key(line)
+        if key not in seen:
+            seen.add(key)
+            out.append(line)
+    return out
+
+
 def subject_plausibility_problems(subject, config: Mapping[str, Any]) -> list[str]:
     """Body mass, height and BMI of a subject against config ``plausibility`` (a mass in pounds, a height in cm)."""
     p = config["plausibility"]
@@ -122,7 +157,7 @@ def _signal_source(log, c3d) -> str:
 
 
 def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mapping[str, Any],
-                          from_log: bool) -> list[str]:
+                          from_log: bool, only_ankle_angle: bool = False) -> list[str]:
     """Joint angles, velocities, moments and powers per kg against their bands; stuck signals; signs.
 
     Parameters
@@ -132,6 +167,10 @@ def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mappi
     from_log : bool
         True for a controller log: its columns are named ``<joint>_torque_Nm``, and its velocity
         is checked against the derivative of its angle (the C3D's velocity is that derivative).
+    only_ankle_angle : bool
+        True when the log's ankle angle is the trial's only one (no C3D markers to compare it with):
+        its sign is then judged against the gait phase
+        (:func:`gaitstats.plausibility.ankle_stance_sign_problem`, config ``plausibility.ankle_stance``).
     """
     p = config["plausibility"]
     time = signals["time_s"].to_numpy(dtype=float)
@@ -190,6 +229,13 @@ def joint_signal_problems(signals, *, source: str, mass_kg: float, config: Mappi
                                             min_peak=_MIN_STANCE_MOMENT_N_M_PER_KG)
             if problem:
                 problems.append(problem)
+        if (joint == "ankle" and from_log and only_ankle_angle and not problems and velocity is not None
+                and moment is not None and {"phase", "state"} <= set(signals.columns)):
+            problem = ankle_stance_sign_problem(time, signals["phase"], signals["state"], angle, velocity, moment,
+                                                mass_kg=mass_kg, source=source, moment_column=file_moment,
+                                                **p["ankle_stance"])
+            if problem:
+                problems.append(problem)
     return problems
 
 
@@ -240,11 +286,80 @@ def grf_problems(grf, *, mass_kg: float, config: Mapping[str, Any], continuous: 
     return problems
 
 
-def brace_problems(log, trial, config: Mapping[str, Any]) -> list[str]:
-    """Strap forces against their band, stuck sensors, the fit forces and the migration of a brace trial."""
+def _fit_start_N(log, column: str) -> float:
+    """Median strap force of the first 2 s of the log (the brace at rest, as fitted), N."""
+    values = np.asarray(getattr(log, column), dtype=float)
+    return float(np.median(values[log.time_s - log.time_s[0] <= 2.0]))
+
+
+def strap_order_problem(log, trial, *, match_tolerance: float) -> str | None:
+    """The two strap columns hold each other's sensor: each starts at the other strap's fit force.
+
+    After the fit, the top and bottom strap forces were recorded as ``brace_f0_top_N`` and
+    ``brace_f0_bottom_N`` (thesis §5.4.1), and each log starts at rest with the brace as fitted, so
+    its first 2 s read its own strap's fit force (within 0.5 % in every bundled log).  When each
+    column is more than twice ``match_tolerance`` (relative) off its own strap's fit force and
+    within ``match_tolerance`` of the other's, the columns are swapped.  Fit forces closer than
+    that to each other cannot tell the straps apart, and nothing is said.
+    """
+    f0 = {name: trial.measurements.get(f"brace_f0_{name}_N") for name in ("top", "bottom")}
+    if not all(f0.values()):
+        return None
+    start = {name: _fit_start_N(log, f"strap_{name}_N") for name in ("top", "bottom")}
+    own = [abs(start[n] / float(f0[n]) - 1.0) for n in ("top", "bottom")]
+    crossed = [abs(start["top"] / float(f0["bottom"]) - 1.0), abs(start["bottom"] / float(f0["top"]) - 1.0)]
+    if not (min(own) > 2 * match_tolerance and max(crossed) <= match_tolerance):
+        return None
+    return (f"{log.path}: columns strap_top_N and strap_bottom_N are swapped: over the first 2 s strap_top_N reads "
+            f"{start['top']:.4g} N, the bottom strap's fit force (measurements.brace_f0_bottom_N {float(f0['bottom']):g} N), "
+            f"and strap_bottom_N {start['bottom']:.4g} N, the top strap's (brace_f0_top_N {float(f0['top']):g} N); "
+            f"expected each column within {100 * match_tolerance:g} % of its own strap's fit force (config "
+            "plausibility.strap_fit_match_tolerance). Likely cause: the two sensors' cables or columns are swapped; "
+            "swap the columns with brace_force.rename in config/config.yaml (or fix the export).")
+
+
+def migration_problem(subject, trial, config: Mapping[str, Any], *, source: str) -> str | None:
+    """A constrained brace's migration against the subject's baseline (Control) migration, mm.
+
+    Thesis eq. 5.1 normalises each constrained brace's migration to the Control brace's; a value
+    whose ratio to it lies outside ``plausibility.migration_baseline_ratio`` while ten times it (or a
+    tenth) lies inside was written in cm (or in tenths of a mm).
+    """
+    baseline = config["studies"].get(trial.study, {}).get("baseline")
+    within = config["studies"].get(trial.study, {}).get("within")
+    value = trial.measurements.get("migration_mm")
+    if baseline is None or within is None or not value or trial.conditions.get(within) == baseline:
+        return None
+    base = [t for t in subject.trials if t.study == trial.study and t.conditions.get(within) == baseline
+            and t.measurements.get("migration_mm")]
+    if not base:
+        return None
+    m_c = float(base[0].measurements["migration_mm"])
+    low, high = config["plausibility"]["migration_baseline_ratio"]
+    ratio = float(value) / m_c
+    if low <= ratio <= high:
+        return None
+    causes = [(10.0, "migration_mm of this trial is in cm, not mm (x10)"),
+              (0.1, "migration_mm of this trial is in tenths of a mm (/10)")]
+    cause = next((why for k, why in causes if low <= ratio * k <= high), "")
+    why = f"Likely cause: {cause}." if cause else "Check both measurements."
+    return (f"{source}: field trials[{trial.id}].measurements.migration_mm: {float(value):g} mm is {ratio:.3g} times "
+            f"the {baseline} brace's migration ({m_c:g} mm, trial {base[0].id}); expected a ratio in [{low:g}, {high:g}] "
+            f"(config plausibility.migration_baseline_ratio; thesis eq. 5.1, figure 5.8). {why}")
+
+
+def brace_problems(log, trial, config: Mapping[str, Any], subject=None) -> list[str]:
+    """Strap forces against their band, stuck sensors, the strap order, the fit forces and the migration of a brace trial.
+
+    ``subject`` (optional) gives the other trials, so that the migration is also checked against the
+    subject's baseline brace (:func:`migration_problem`).
+    """
     p = config["plausibility"]
     source = str(log.path)
     problems = []
+    swapped = strap_order_problem(log, trial, match_tolerance=p["strap_fit_match_tolerance"])
+    if swapped:
+        return [swapped]
     for column, key in (("strap_top_N", "brace_f0_top_N"), ("strap_bottom_N", "brace_f0_bottom_N")):
         values = np.asarray(getattr(log, column), dtype=float)
         for problem in (
@@ -275,13 +390,17 @@ def brace_problems(log, trial, config: Mapping[str, Any]) -> list[str]:
                                 setting="migration_mm")
         if problem:
             problems.append(problem)
+    if subject is not None and not problems:
+        problem = migration_problem(subject, trial, config, source=str(subject.folder / "subject.yaml"))
+        if problem:
+            problems.append(problem)
     return problems
 
 
 def check_brace_sources(subject, trial, log, config: Mapping[str, Any]) -> None:
     """Refuse a brace trial whose subject, files or strap forces are implausible (the first problem)."""
     _raise_first(subject_plausibility_problems(subject, config) + duplicate_file_problems(subject, trial)
-                 + brace_problems(log, trial, config))
+                 + brace_problems(log, trial, config, subject))
 
 
 def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, grf, signals) -> None:
@@ -308,7 +427,8 @@ def check_gait_sources(subject, trial, config: Mapping[str, Any], *, log, c3d, g
             )
     if signals is not None:   # a treadmill-only trial has no joint signals
         problems += joint_signal_problems(signals, source=_signal_source(log, c3d), mass_kg=subject.mass_kg,
-                                          config=config, from_log=log is not None)
+                                          config=config, from_log=log is not None,
+                                          only_ankle_angle=log is not None and (c3d is None or not c3d.markers))
     if grf is not None:
         problems += grf_problems(grf, mass_kg=subject.mass_kg, config=config,
                                  continuous=True if "treadmill" in trial.files else None)
@@ -333,6 +453,10 @@ def angle_agreement_problems(log, c3d, side: str, offset_s: float, config: Mappi
         return []
     p = config["plausibility"]
     problems = []
+    if not p["angle_scale"][0] <= scale <= p["angle_scale"][1]:
+        wrong_side = _other_side_fit(log, c3d, side, offset_s, band=p["angle_scale"])
+        if wrong_side:
+            return [wrong_side]
     problem = ratio_problem(scale, band=p["angle_scale"], source=str(log.path), setting="angle_scale",
                             what=f"column ankle_angle_rad against the {side} marker ankle angle of {c3d.path} "
                                  f"(least-squares scale, R^2 {r2:.2f})",
@@ -348,6 +472,33 @@ def angle_agreement_problems(log, c3d, side: str, offset_s: float, config: Mappi
             "neutral angle) is off; re-zero the encoder or correct the offset."
         )
     return problems
+
+
+def _other_side_fit(log, c3d, side: str, offset_s: float, *, band) -> str:
+    """The controller angle matches the other leg's marker ankle angle: device_side names the wrong leg."""
+    other = "left" if side == "right" else "right"
+    try:
+        time, marker_angle = ankle_angle_from_c3d(c3d, other)
+    except GaitDataError:
+        return ""
+    logged = np.interp(time + offset_s, log.time_s, log.data["ankle_angle_rad"].to_numpy(dtype=float),
+                       left=np.nan, right=np.nan)
+    scale, _, r2 = fit_scale(logged, marker_angle)
+    if not (np.isfinite(scale) and band[0] <= scale <= band[1] and r2 > 0.5):
+        return ""
+    return (f"{device_side_source(log.path)}: field device_side: {side}, but the ankle angle of {log.path} matches "
+            f"the {other} marker ankle angle of {c3d.path} (scale {scale:.2f}, R^2 {r2:.2f}), not the {side}; "
+            f"expected the device's log to follow the device leg. {wrong_device_side_cause(other)}")
+
+
+def device_side_source(path) -> str:
+    """The subject.yaml of a trial file (``<subject>/<kind>/<file>``)."""
+    return str(Path(path).parent.parent / "subject.yaml")
+
+
+def wrong_device_side_cause(other: str) -> str:
+    """The one likely-cause sentence of a wrong ``device_side`` (the same for every trial it breaks)."""
+    return f"Likely cause: device_side is wrong (the device is on the {other}); set device_side: {other} in subject.yaml."
 
 
 def _heel_marker(c3d, side: str):

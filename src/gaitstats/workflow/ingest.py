@@ -79,8 +79,13 @@ def model_output_signals(subject: Subject, trial: Trial, c3d, side: str, report:
     """
     from gaitstats.signals.kinematics import model_output_body_mass_kg, sagittal_model_outputs
 
-    table = sagittal_model_outputs(c3d, side, body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
-                                   label_suffix=config["model_outputs"]["label_suffix"])
+    suffix = config["model_outputs"]["label_suffix"]
+    try:
+        table = sagittal_model_outputs(c3d, side, body_mass_kg=model_output_body_mass_kg(c3d, subject.mass_kg),
+                                       label_suffix=suffix)
+    except GaitDataError:
+        _refuse_wrong_device_side(subject, c3d, side, suffix)
+        raise
     empty = [c for c in table.columns if c != "time_s" and not np.isfinite(table[c].to_numpy(dtype=float)).any()]
     if empty:
         report["warnings"].append(f"{c3d.path}: {side} model output(s) {empty} have no value in any frame; "
@@ -101,6 +106,23 @@ def model_output_signals(subject: Subject, trial: Trial, c3d, side: str, report:
         raise GaitDataError(f"{c3d.path}: the {side} joint angles (model outputs) are missing in every frame; "
                             "expected a processed trial (run the model in Nexus).")
     return trimmed
+
+
+def _refuse_wrong_device_side(subject: Subject, c3d, side: str, suffix: str) -> None:
+    """The C3D has the other leg's ankle model output only, and ``side`` is the device's: device_side is wrong."""
+    from gaitstats.workflow.checks import wrong_device_side_cause
+
+    if side != subject.device_side:
+        return
+    other = other_side(side)
+    angles = set((getattr(c3d, "model_outputs", {}) or {}).get("angles", {}))
+    own, theirs = f"{side[0].upper()}AnkleAngles{suffix}", f"{other[0].upper()}AnkleAngles{suffix}"
+    if theirs in angles and own not in angles:
+        raise GaitDataError(
+            f"{subject.folder / 'subject.yaml'}: field device_side: {side}, but {c3d.path} has the ankle model "
+            f"output of the {other} leg only ({theirs}, no {own}); expected the device leg's. "
+            f"{wrong_device_side_cause(other)}"
+        )
 
 
 def joint_signals(subject: Subject, trial: Trial, log, c3d, report: dict, config: Mapping) -> pd.DataFrame:

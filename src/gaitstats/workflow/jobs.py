@@ -140,7 +140,9 @@ def process_subject(subject: Subject, config: Mapping) -> Iterator[tuple[Trial, 
             continue
         yield trial, products
     if problems:
-        raise GaitDataError("\n".join(problems))
+        from gaitstats.workflow.checks import one_line_per_cause
+
+        raise GaitDataError("\n".join(one_line_per_cause(problems)))
 
 
 #: The products of a trial that its study's job reads.

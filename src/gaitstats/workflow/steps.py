@@ -173,6 +173,38 @@ def _sync_offset_s(trial: Trial, c3d, controller_strikes: np.ndarray, source: st
     return fit.offset_s
 
 
+def _refuse_manifest_offset(subject: Subject, trial: Trial, controller_strikes, strikes, source: str,
+                            config: Mapping) -> None:
+    """The manifest's clock offset matches no belt: name the field, and the unit when ms explain it.
+
+    Called when the heel strikes do not line up at ``measurements.time_offset_s``; the offset
+    the heel strikes give on their own (:func:`gaitstats.signals.events.identify_prosthetic_belt`
+    without a known offset) says what the field should hold.  Returns (and the caller raises the
+    alignment error) when the heel strikes do not line up at any offset either.
+    """
+    from gaitstats.signals.events import identify_prosthetic_belt
+
+    known = float(trial.measurements["time_offset_s"])
+    options = config["alignment"]["heel_strikes"]
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", GaitDataWarning)
+            found = identify_prosthetic_belt(controller_strikes, strikes, source=source, **options).alignment.offset_s
+    except GaitDataError:
+        return
+    tolerance = options["match_tolerance_s"]
+    causes = [(known * 1e-3, "the offset is in ms, not s (/1000)"),
+              (-known, "the offset has the opposite sign (expected controller time minus capture time)")]
+    cause = next((why for value, why in causes if abs(value - found) <= tolerance),
+                 "the offset belongs to another trial or was measured on another clock")
+    raise GaitDataError(
+        f"{subject.folder / 'subject.yaml'}: field trials[{trial.id}].measurements.time_offset_s: {known:g} s; at "
+        f"this offset no belt's heel strikes line up with the heel sensor of {trial.files['controller_log']}, but "
+        f"they do at {found:.4g} s (within {tolerance:g} s). Likely cause: {cause}; write {found:.4g} or remove the "
+        "field (the offset is then found from the heel strikes)."
+    )
+
+
 def _align_controller_log(subject: Subject, trial: Trial, log, c3d, strikes, report: dict,
                           config: Mapping) -> float:
     """Offset of the controller clock from the capture clock, and the prosthetic belt (into the report).
@@ -189,8 +221,13 @@ def _align_controller_log(subject: Subject, trial: Trial, log, c3d, strikes, rep
     if known is None and trial.measurements.get("sync_channel") is not None:
         known = _sync_offset_s(trial, c3d, controller_strikes, source, config)
         report["offset_method"] = "sync"
-    ident = identify_prosthetic_belt(controller_strikes, strikes, time_offset_s=known, source=source,
-                                     **config["alignment"]["heel_strikes"])
+    try:
+        ident = identify_prosthetic_belt(controller_strikes, strikes, time_offset_s=known, source=source,
+                                         **config["alignment"]["heel_strikes"])
+    except GaitDataError:
+        if trial.measurements.get("time_offset_s") is not None:
+            _refuse_manifest_offset(subject, trial, controller_strikes, strikes, source, config)
+        raise
     offset = known if known is not None else ident.alignment.offset_s
     report.setdefault("offset_method", "manifest" if trial.measurements.get("time_offset_s") is not None
                       else "heel strikes")

@@ -418,8 +418,9 @@ case("c3d_events_swapped", "c3d", "C3D events with Left and Right swapped", file
      expect=[r"the file's Foot Strike events chose belt1 for the right \(device\) foot",
              r"under the left heel marker LHEE", r"contexts of the C3D events are swapped"])(
     _mpk(_c3d_swap_event_sides))
-case("c3d_device_side_wrong", "c3d", "device_side left in subject.yaml for a right-side device", file=C3D_FILE,
-     expect=[r"no LAnkleAngles model output \(POINT:ANGLES\) for the left side", r"found angles \['RAnkleAngles'"])(
+case("c3d_device_side_wrong", "metadata", "device_side left in subject.yaml for a right-side device", file=YAML,
+     expect=[r"field device_side: left, but .*c3d/walk_01\.c3d has the ankle model output of the right leg only "
+             r"\(RAnkleAngles, no LAnkleAngles\)", r"Likely cause: device_side is wrong"])(
     _mpk(device_side="left"))
 case("c3d_rates_halved", "c3d", "POINT:RATE and ANALOG:RATE half the capture's rates", file=C3D_FILE,
      expect=[r"Foot Strike events match a plate's load onsets only when their times are multiplied by 0\.5|"
