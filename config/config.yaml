@@ -12,7 +12,7 @@ treadmill:
   scale: {}
   offset: {window_s: 0.05, band_N: 20.0, max_offset_N: 100.0, min_quiet_s: 0.2}   # unloaded offset from quiet swing
 brace_force: {rate_hz: 90.0, rate_tolerance_pct: 2.0, rename: {}, scale: {}, saturation_min_s: 0.5,
-              clip_min_flat_tops: 3}   # peaks held flat at the maximum: a clipped sensor
+              clip_min_flat_tops: 3, clip_top_excess: 3.0}   # peaks held flat at a pile-up: a clipped sensor
 
 alignment:                        # controller log -> capture clock
   heel_strikes: {match_tolerance_s: 0.06, min_matched: 3, max_residual_rms_s: 0.03}

@@ -35,7 +35,8 @@ def test_a_minimal_config_gets_every_setting_the_steps_read():
     assert cfg["cycles"] == {"n_points": 101, "outlier_max_robust_z": 3.5, "stance_pct_band": [45.0, 75.0]}
     assert cfg["alignment"]["joint_angle"]["search_s"] == 0.02
     assert cfg["brace_force"] == {"rate_hz": 90.0, "rate_tolerance_pct": 2.0, "rename": {}, "scale": {},
-                                  "saturation_min_s": 0.5, "clip_min_flat_tops": 3}
+                                  "saturation_min_s": 0.5, "clip_min_flat_tops": 3,
+                                  "clip_top_excess": 3.0}
     assert cfg["controller_log"]["states"] is None   # declared in the bundled config, not by default
     assert cfg["studies"]["walk"]["cycles"] == {"first": 0, "count": None}
     assert cfg["stats"] == {"alpha": 0.05, "lsd": "paired", "correction": "none"}

@@ -91,7 +91,8 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 
 
 def _check_sensor(path: Path, name: str, values: np.ndarray, line_numbers: np.ndarray, *,
-                  rate_hz: float, saturation_min_s: float, clip_min_flat_tops: int | None = None) -> None:
+                  rate_hz: float, saturation_min_s: float, clip_min_flat_tops: int | None = None,
+                  clip_top_excess: float = 0.0) -> None:
     """Stop on a dead (all zero or constant), saturated or clipped force sensor."""
     where = f"lines {line_numbers[0]}-{line_numbers[-1]}"
     if np.all(values == 0.0):
@@ -116,18 +117,22 @@ def _check_sensor(path: Path, name: str, values: np.ndarray, line_numbers: np.nd
             "re-record it with the strap refitted or a sensor of larger range."
         )
     if clip_min_flat_tops is not None:
-        _check_clipping(path, name, values, line_numbers, top=top, min_flat_tops=int(clip_min_flat_tops))
+        _check_clipping(path, name, values, line_numbers, top=top, min_flat_tops=int(clip_min_flat_tops),
+                        top_excess=float(clip_top_excess))
 
 
 def _check_clipping(path: Path, name: str, values: np.ndarray, line_numbers: np.ndarray, *, top: float,
-                    min_flat_tops: int) -> None:
+                    min_flat_tops: int, top_excess: float) -> None:
     """Stop on peaks cut flat at one value: the sensor's (or the amplifier's) limit.
 
     A strap force peaks at a different height in every leg raise and stride (thesis §5.4.2: 20 leg
     raises, then walking), so the trial's maximum is reached once: in the bundled data exactly one
     sample holds it.  A flat top -- two or more consecutive samples at exactly the maximum -- in
     ``min_flat_tops`` or more separate peaks means the peaks were cut at a limit, and the peak force,
-    the study's metric, is underestimated.  A sensor at its maximum in most samples is stuck, not
+    the study's metric, is underestimated.  A coarse converter also repeats its top level, so the
+    top level must also hold ``top_excess`` times as many samples as the next level below: a cut
+    piles every sample above the limit onto it, a quantised peak thins out towards its top.  A sensor
+    at its maximum in most samples is stuck, not
     clipped, and is left to the plausibility band (which names an ADC maximum).
     """
     at_top = values == top
@@ -136,15 +141,20 @@ def _check_clipping(path: Path, name: str, values: np.ndarray, line_numbers: np.
     flat = [(a, b) for a, b in _runs(at_top) if b - a >= 2]
     if len(flat) < min_flat_tops:
         return
+    below = values[values < top]
+    at_next = np.count_nonzero(values == below.max()) if below.size else 0
+    if np.count_nonzero(at_top) < top_excess * max(at_next, 1):   # a quantised peak: the top level is no pile-up
+        return
     longest = max(b - a for a, b in flat)
     start, stop = flat[0]
     share = 100.0 * np.count_nonzero(at_top) / values.size
     raise GaitDataError(
         f"{path}: column {name} is clipped: its maximum {top!r} N is held flat in {len(flat)} separate peaks "
-        f"(2 to {longest} consecutive samples each, {share:.1f} % of the samples; the first at lines "
+        f"(2 to {longest} consecutive samples each, {np.count_nonzero(at_top)} samples at it against {at_next} at the "
+        f"next lower value, {share:.1f} % of the samples; the first at lines "
         f"{line_numbers[start]}-{line_numbers[stop - 1]}); expected peaks whose height varies from one leg raise "
-        f"or stride to the next (fewer than {min_flat_tops} flat tops at the maximum, config "
-        "brace_force.clip_min_flat_tops). Likely cause: the force exceeded the sensor's range or the logger's input "
+        f"or stride to the next (fewer than {min_flat_tops} flat tops at the maximum or no pile-up there, config "
+        "brace_force.clip_min_flat_tops and clip_top_excess). Likely cause: the force exceeded the sensor's range or the logger's input "
         "limit, so the peak forces are cut; re-record with a sensor of larger range or a lower amplifier gain."
     )
 
@@ -153,7 +163,7 @@ def _check_clipping(path: Path, name: str, values: np.ndarray, line_numbers: np.
 
 
 def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None, scale=None,
-                     saturation_min_s=SATURATION_MIN_S, clip_min_flat_tops=None) -> BraceForceLog:
+                     saturation_min_s=SATURATION_MIN_S, clip_min_flat_tops=None, clip_top_excess=None) -> BraceForceLog:
     """Read and check a brace strap-force log (``brace/<trial>.csv[.gz]``).
 
     Parameters
@@ -175,6 +185,9 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
     clip_min_flat_tops : int, optional
         A sensor whose maximum is held flat (two or more consecutive samples) in this many separate
         peaks or more is clipped (config ``brace_force.clip_min_flat_tops``); None: not checked.
+    clip_top_excess : float, optional
+        ... provided its top level holds at least this many times the samples of the next level below
+        (config ``brace_force.clip_top_excess``; needed with ``clip_min_flat_tops``).
 
     Returns
     -------
@@ -209,6 +222,8 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
     >>> log = read_brace_force("raw/BR01/brace/brace_sa.csv.gz")  # doctest: +SKIP
     >>> log.rate_hz, log.strap_top_N.max()  # doctest: +SKIP
     """
+    if clip_min_flat_tops is not None and clip_top_excess is None:
+        raise TypeError("clip_min_flat_tops needs clip_top_excess (config brace_force.clip_top_excess)")
     if isinstance(saturation_min_s, bool) or not isinstance(saturation_min_s, (int, float)):
         raise TypeError(f"saturation_min_s must be a number, not {type(saturation_min_s).__name__}")
     table = read_log_table(
@@ -220,7 +235,7 @@ def read_brace_force(path, *, rate_hz=90.0, rate_tolerance_pct=2.0, rename=None,
     for name in ("strap_top_N", "strap_bottom_N"):
         _check_sensor(table.path, name, columns[name], table.line_numbers,
                       rate_hz=table.rate_hz_measured, saturation_min_s=float(saturation_min_s),
-                      clip_min_flat_tops=clip_min_flat_tops)
+                      clip_min_flat_tops=clip_min_flat_tops, clip_top_excess=clip_top_excess)
     for x in columns.values():
         x.flags.writeable = False
     emit_warnings(table.warnings)

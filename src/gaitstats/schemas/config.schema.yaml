@@ -137,6 +137,14 @@ properties:
           sensor. A strap force peaks at a new height in each of the 40 leg raises and every stride (thesis
           section 5.4.2), so its maximum is reached once (one sample in every bundled log); 3 leaves room for a
           coarse ADC step hit twice by chance. null: not checked.
+      clip_top_excess:
+        type: number
+        minimum: 1
+        default: 3.0
+        description: >-
+          With clip_min_flat_tops: samples at the maximum / samples at the next lower value that mark a cut
+          (a pile-up at the limit). A quantised peak thins out towards its top: at most 2.0 in the 80 bundled
+          strap logs rounded to 0.01, 0.5, 1 or 2 N steps; a cut at the 99.9th percentile gives 5 or more.
   c3d:
     description: "C3D files (the reader's settings)."
     type: object

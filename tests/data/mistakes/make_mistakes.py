@@ -496,6 +496,150 @@ case("br_copied_file", "cross-check", "one strap log listed under two braces (a 
      expect=[r"the same bytes \(SHA-256", r"walk_01\.csv\.gz of trial walk_01"])(_brace(trials=2))
 
 
+# ---- issue #34: device sign and state, brace sensor faults and units, one line per cause ---
+_ANKLE_ENCODER = ["ankle_angle_rad", "ankle_velocity_rad_s", "ankle_ref_angle_rad"]
+STANCE_SIGN = [r"columns ankle_angle_rad and ankle_velocity_rad_s: through mid-stance", r"changes by -\d+\.\d deg",
+               r"averages -\d\.\d+ W/kg", r"sign of ankle_angle_rad and ankle_velocity_rad_s is flipped"]
+case("ctl_encoder_flipped", "controller_log", "ankle encoder mounted the other way (angle, velocity and reference "
+     "negated) on a treadmill trial: the controller's angle is the only ankle angle", file=CTL_FILE,
+     expect=STANCE_SIGN)(_slopes(lambda t: _cols(t, _ANKLE_ENCODER, lambda x: -x)))
+case("ctl_only_encoder_flipped", "controller_log", "controller-only trial (AB01, set A), ankle angle and velocity "
+     "negated, reference kept", file=f"AB01/{CTL}", expect=STANCE_SIGN)(
+    _ab(lambda t: _cols(t, ["ankle_angle_rad", "ankle_velocity_rad_s"], lambda x: -x)))
+
+
+def _states_from_one(t):
+    return t.assign(state=t["state"] + 1)   # 1-3 stance -> 2-4, swing 0 -> 1
+
+
+def _mode_code(t):
+    t = t.copy()
+    t.loc[t["state"] == 3, "state"] = 7   # push-off logged as the controller's mode code
+    return t
+
+
+case("ctl_states_from_one", "controller_log", "finite-state-machine states numbered from 1 (swing 1, stance 2-4)",
+     file=CTL_FILE, expect=[r"column 'state' expected the controller's declared finite-state-machine states "
+                            r"\[0, 1, 2, 3\]", r"state\(s\) \[4\]", r"numbered from 1, not 0"])(
+    _slopes(_states_from_one))
+case("ctl_state_outside", "controller_log", "controller-only trial whose push-off state is logged as 7",
+     file=f"AB01/{CTL}", expect=[r"column 'state'", r"state\(s\) \[7\]", r"first at line \d+",
+                                 r"another state machine"])(_ab(_mode_code))
+
+
+def _phase_normalised_time(t):
+    time = t["time_s"].to_numpy()
+    return t.assign(phase=(time - time[0]) / (time[-1] - time[0]))
+
+
+case("ctl_phase_never_resets", "controller_log", "phase column holds the normalised time (never resets)",
+     file=CTL_FILE, expect=[r"column 'phase' never resets", r"heel_contact shows \d+ heel strikes",
+                            r"rises from 0 to 1 over the whole log", r"not reset at heel strike"])(
+    _slopes(_phase_normalised_time))
+case("ctl_only_phase_held", "controller_log", "controller-only trial, phase estimator not re-initialised (held "
+     "at its first maximum)", file=f"AB01/{CTL}",
+     expect=[r"column 'phase' never resets", r"heel_contact shows \d+ heel strikes"])(
+    _ab(lambda t: t.assign(phase=np.maximum.accumulate(t["phase"].to_numpy()))))
+case("md_offset_ms", "metadata", "measurements.time_offset_s written in ms (4165 for 4.165 s)", file=YAML,
+     expect=[r"field trials\[walk_01\]\.measurements\.time_offset_s: 4165 s", r"they do at 4\.1\d* s",
+             r"in ms, not s"])(_slopes(measurements={"time_offset_s": 4165.0}))
+case("md_offset_negated", "metadata", "measurements.time_offset_s with the opposite sign (capture minus controller)",
+     file=YAML, expect=[r"measurements\.time_offset_s: -4\.165 s", r"opposite sign"])(
+    _slopes(measurements={"time_offset_s": -4.165}))
+
+
+def _whole_subject(**changes):
+    """Every trial of the tiny AMP01 (controller + C3D) and the demo's C3D-only mpk_p00, with edits."""
+
+    def build(out: Path, src: Sources) -> None:
+        folder = out / "AMP01"
+        trials = []
+        for tid in ("disc_01", "cont_01"):
+            _write(folder, f"controller/{tid}.csv.gz", gzip.decompress((TINY_AMP / f"controller/{tid}.csv.gz").read_bytes()))
+            _write(folder, f"c3d/{tid}.c3d", (TINY_AMP / f"c3d/{tid}.c3d").read_bytes())
+            trials.append(_trial(src.tiny_amp, tid, files={"controller_log": f"controller/{tid}.csv.gz",
+                                                           "c3d": f"c3d/{tid}.c3d"}))
+        _write(folder, "c3d/mpk_p00.c3d", src.mpk_c3d)
+        trials.append(_trial(src.amp, "mpk_p00", files={"c3d": "c3d/mpk_p00.c3d"}))
+        _dump(folder, _subject(src.tiny_amp, trials, **changes))
+
+    return build
+
+
+case("md_mass_pounds_three_trials", "metadata", "mass_kg in pounds (145.5) on a subject of three trials: one line",
+     file=YAML, expect=[r"field mass_kg / height_m\^2 \(BMI\)", r"pounds"])(_whole_subject(mass_kg=145.5))
+case("md_device_side_three_trials", "metadata", "device_side left for a right-side device, three trials (two "
+     "controller + C3D, one C3D-only): one line", file=YAML,
+     expect=[r"field device_side: left, but the ankle angle of .*controller/disc_01\.csv\.gz matches the right "
+             r"marker ankle angle", r"Likely cause: device_side is wrong \(the device is on the right\)"])(
+    _whole_subject(device_side="left"))
+case("md_id_cyrillic_a", "metadata", "subject id typed with a Cyrillic A (U+0410) for the Latin A", file=YAML,
+     expect=[r"field id: expected text matching", r"U\+0410 CYRILLIC CAPITAL LETTER A at position 1",
+             r"look-alike"])(_slopes(subject={"id": "\u0410MP01"}))
+
+
+def _brace_subject(subject: str, trial_id: str, edit=None, *, source=ROOT / "raw", extra=(), subject_changes=None,
+                   **changes):
+    """One trial (``walk_01``) of another brace subject of the demo, with edits; ``extra``: more trials unchanged."""
+
+    def build(out: Path, src: Sources) -> None:
+        base = yaml.safe_load((source / subject / "subject.yaml").read_text(encoding="utf-8"))
+        folder = out / subject
+        trials = []
+        for tid, new_id, fn, meas in [(trial_id, "walk_01", edit, changes)] + [(t, t, None, {}) for t in extra]:
+            rel = f"brace/{new_id}.csv.gz"
+            table = _head(source / subject / f"brace/{tid}.csv.gz", KEEP_S["brace"])
+            _write(folder, rel, fn(table.copy()) if fn else table)
+            trial = _trial(base, tid, files={"brace_force": rel}, **meas)
+            trial["id"] = new_id
+            trials.append(trial)
+        _dump(folder, _subject(base, trials, **(subject_changes or {})))
+
+    return build
+
+
+case("md_id_greek_omicron", "metadata", "brace subject id with a Greek capital omicron (U+039F) for the digit 0",
+     file="BR02/subject.yaml", expect=[r"U\+039F GREEK CAPITAL LETTER OMICRON at position 3", r"look-alike"])(
+    _brace_subject("BR02", "brace_sa", subject_changes={"id": "BR\u039f2"}))
+
+
+def _clip(column, quantile):
+    def edit(t):
+        level = float(np.quantile(t[column], quantile))
+        t[column] = np.minimum(t[column].to_numpy(), level)
+        return t
+
+    return edit
+
+
+CLIPPED = [r"is clipped: its maximum \d+\.?\d* N is held flat in \d+ separate peaks", r"clip_min_flat_tops",
+           r"sensor's range"]
+case("br_clipped_top", "brace_force", "strap_top_N cut at its 99th percentile (sensor range too small)",
+     file=BR_FILE, expect=[r"column strap_top_N"] + CLIPPED)(_brace(_clip("strap_top_N", 0.99)))
+case("br_clipped_bottom_br03", "brace_force", "BR03 PPC: strap_bottom_N cut at its 95th percentile",
+     file="BR03/brace/walk_01.csv.gz", expect=[r"column strap_bottom_N"] + CLIPPED)(
+    _brace_subject("BR03", "brace_ppc", _clip("strap_bottom_N", 0.95)))
+
+
+def _swap_straps(t):
+    return t.rename(columns={"strap_top_N": "strap_bottom_N", "strap_bottom_N": "strap_top_N"})[list(t.columns)]
+
+
+SWAPPED = [r"columns strap_top_N and strap_bottom_N are swapped", r"the bottom strap's fit force", r"cables or columns"]
+case("br_straps_swapped", "brace_force", "strap_top_N and strap_bottom_N swapped (BR01 SA)", file=BR_FILE,
+     expect=[r"strap_top_N reads 26\.\d+ N"] + SWAPPED)(_brace(_swap_straps))
+case("br_straps_swapped_br06", "brace_force", "BR06 Control: straps swapped, the bottom strap fitted tighter",
+     file="BR06/brace/walk_01.csv.gz", expect=SWAPPED)(_brace_subject("BR06", "brace_control", _swap_straps))
+case("br_migration_tenfold", "metadata", "BR01 SA migration_mm 95 (9.5 mm written in tenths of a mm)",
+     file="BR01/subject.yaml", expect=[r"migration_mm: 95 mm", BAND, r"tenths of a mm"])(_brace(migration_mm=95.0))
+case("br_migration_cm_vs_control", "metadata", "BR03 SA migration_mm 1.0 (10.0 mm in cm; inside the band), beside "
+     "its Control trial", file="BR03/subject.yaml",
+     expect=[r"field trials\[walk_01\]\.measurements\.migration_mm: 1 mm is 0\.12\d* times the Control brace's",
+             r"in cm, not mm"])(_brace_subject("BR03", "brace_sa", extra=("brace_control",), migration_mm=1.0))
+case("br_migration_x10_br07", "metadata", "BR07 Control migration_mm 50 (5.0 mm x10)", file="BR07/subject.yaml",
+     expect=[r"migration_mm: 50 mm", BAND])(_brace_subject("BR07", "brace_control", migration_mm=50.0))
+
+
 # ---- legitimate variants: accepted, numbers unchanged -------------------------------------
 def _swap_belts(t):
     names = {c: c.replace("belt1", "beltX").replace("belt2", "belt1").replace("beltX", "belt2") for c in t.columns}
@@ -513,6 +657,20 @@ case("ok_unix_clock", "variant", "controller clock in Unix time (s since 1970)",
     _slopes(lambda t: t.assign(time_s=t["time_s"] + 1_700_000_000.0)))
 case("ok_upper_case_c3d", "variant", "C3D-only trial stored as .C3D", exit_code=0)(_mpk(rel="c3d/walk_01.C3D"))
 case("ok_c3d_lower", "variant", "the same C3D-only trial as .c3d (reference numbers)", exit_code=0)(_mpk())
+case("ok_offset_in_manifest", "variant", "the clock offset written in subject.yaml, in s (4.165)", exit_code=0)(
+    _slopes(measurements={"time_offset_s": 4.165}))
+
+
+def _coarse(step_N):
+    return lambda t: _cols(t, ["strap_top_N", "strap_bottom_N"], lambda x: np.round(x / step_N) * step_N)
+
+
+case("ok_brace_coarse_adc", "variant", "strap forces from a coarse ADC (0.5 N steps): peaks repeat values, not clipped",
+     exit_code=0)(_brace(_coarse(0.5)))
+case("ok_brace_coarse_adc_br03", "variant", "BR03 PPC strap forces in 2 N steps (its top level repeated in "
+     "several peaks)", exit_code=0)(_brace_subject("BR03", "brace_ppc", _coarse(2.0)))
+case("ok_brace_with_control", "variant", "BR03 SA beside its Control trial, migrations in mm (10.0 and 8.3)",
+     exit_code=0)(_brace_subject("BR03", "brace_sa", extra=("brace_control",)))
 
 
 # --------------------------------------------------------------------------- driver
