@@ -244,3 +244,33 @@ def test_saturation_duration_is_a_keyword(tmp_path):
     assert read_brace_force(path).n_samples == 900
     with pytest.raises(GaitDataError, match=r"saturated: .* for 30 consecutive samples"):
         read_brace_force(path, saturation_min_s=0.25)
+
+
+# --------------------------------------------------------------------------- clipped peaks (#34)
+def _peaks(n=90 * 40, *, clip=None, step=0.01):
+    """A strap force with one peak per second whose height varies (20-40 N), optionally cut at ``clip``."""
+    t = np.arange(n) / RATE_HZ
+    heights = 20.0 + 20.0 * np.random.default_rng(3).uniform(size=int(t[-1]) + 1)
+    top = 15.0 + heights[t.astype(int)] * np.sin(np.pi * (t % 1.0)) ** 8
+    if clip is not None:
+        top = np.minimum(top, clip)
+    top = np.round(top / step) * step
+    return [f"{a:.4f},{b:.2f},{15.0 + np.sin(a):.2f}" for a, b in zip(t, top)]
+
+
+def test_peaks_cut_at_one_level_are_refused_as_clipped(tmp_path):
+    path = _write(tmp_path / "b.csv", _peaks(clip=45.0))
+    with pytest.raises(GaitDataError, match=r"column strap_top_N is clipped: its maximum 45\.0 N is held flat in "
+                                            r"\d+ separate peaks .*sensor's range"):
+        read_brace_force(path, clip_min_flat_tops=3, clip_top_excess=3.0)
+
+
+def test_peaks_of_varying_height_are_not_clipped_even_when_coarsely_quantised(tmp_path):
+    for step in (0.01, 0.5, 1.0):   # a coarse converter repeats its top level, without a pile-up
+        log = read_brace_force(_write(tmp_path / f"b{step}.csv", _peaks(step=step)), clip_min_flat_tops=3,
+                               clip_top_excess=3.0)
+        assert log.strap_top_N.max() > 45.0
+
+
+def test_clipping_is_not_judged_without_its_settings(tmp_path):
+    assert read_brace_force(_write(tmp_path / "b.csv", _peaks(clip=45.0))).strap_top_N.max() == 45.0

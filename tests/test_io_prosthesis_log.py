@@ -273,3 +273,46 @@ def test_signals_name_the_commanded_torque_as_the_internal_moment(tmp_path):
     assert list(table.columns[:3]) == ["time_s", "ankle_angle_rad", "ankle_velocity_rad_s"]
     np.testing.assert_array_equal(table["ankle_moment_Nm"], log.data["ankle_torque_Nm"])
     assert "ankle_torque_Nm" not in table and list(table.columns[-3:]) == ["phase", "state", "heel_contact"]
+
+
+# --------------------------------------------------------------------------- declared states, phase resets (#34)
+def test_state_outside_the_declared_machine_is_refused_with_its_line(tmp_path):
+    rows = _rows()
+    rows[7] = rows[7].split(",", 3)[0] + "," + rows[7].split(",")[1] + ",9," + rows[7].split(",", 3)[3]
+    path = _write(tmp_path / "log.csv", rows)
+    with pytest.raises(GaitDataError, match=r"column 'state' .* \[0, 1, 2, 3, 4\] .* 1 sample\(s\) in state\(s\) "
+                                            r"\[9\].*first at line 9"):
+        read_controller_log(path, states=[0, 1, 2, 3, 4])   # the test log's machine: stance 1-4, swing 0
+    assert read_controller_log(path).data["state"].max() == 9   # not declared: any integer
+
+
+def test_states_numbered_from_one_are_named_as_shifted(tmp_path):
+    rows = []
+    for row in _rows():
+        fields = row.split(",")
+        fields[2] = str(int(fields[2]) + 1)
+        rows.append(",".join(fields))
+    with pytest.raises(GaitDataError, match=r"numbered from 1, not 0 \(every state shifted by \+1\); subtract 1"):
+        read_controller_log(_write(tmp_path / "log.csv", rows), states=[0, 1, 2, 3, 4])
+
+
+def test_declared_states_accept_a_log_that_uses_some_of_them(tmp_path):
+    log = read_controller_log(_write(tmp_path / "log.csv", _rows()), states=[0, 1, 2, 3, 4, 5])
+    assert set(log.data["state"]) == {0, 1, 2, 3, 4}
+
+
+def test_phase_that_never_resets_while_the_heel_sensor_strikes_is_refused(tmp_path):
+    rows = []
+    for i, row in enumerate(_rows(4 * 200)):   # 4 s: the heel sensor strikes at 1, 2 and 3 s
+        fields = row.split(",")
+        fields[1] = f"{i / (4 * 200 - 1):.4f}"   # a normalised time in the phase column
+        rows.append(",".join(fields))
+    with pytest.raises(GaitDataError, match=r"column 'phase' never resets \(no drop by more than half a stride in "
+                                            r"lines 2-801\), but column heel_contact shows 3 heel strikes.*"
+                                            r"rises from 0 to 1 over the whole log"):
+        read_controller_log(_write(tmp_path / "log.csv", rows))
+
+
+def test_phase_of_a_log_shorter_than_two_strides_is_not_judged(tmp_path):
+    rows = [",".join(r.split(",")[:1] + ["0.5000"] + r.split(",")[2:]) for r in _rows()]   # 2 s: one strike
+    assert read_controller_log(_write(tmp_path / "log.csv", rows)).data["phase"].eq(0.5).all()

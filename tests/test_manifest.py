@@ -243,3 +243,16 @@ def test_validate_reads_each_file_at_its_trial_rate(tmp_path):
     assert any("declared 1000 Hz" in p for p in problems)
     problems, _ = validate_subject(_treadmill_subject(tmp_path / "own", rate_hz={"treadmill": 300.0}), config=CONFIG)
     assert not any("sampling rate" in p for p in problems)
+
+
+def test_an_id_with_a_look_alike_letter_names_the_character_in_one_line(tmp_path):
+    from gaitstats.manifest import subject_problems
+
+    folder = tmp_path / "AMP01"
+    folder.mkdir()
+    (folder / "subject.yaml").write_text(
+        "format: gaitstats-raw/1\nid: AMP\u041e1\nsex: F\nheight_m: 1.6\nmass_kg: 60\ngroup: able-bodied\n"
+        "trials: [{id: t, study: s, conditions: {}, files: {c3d: x.c3d}}]\n", encoding="utf-8")
+    id_lines = [p for p in subject_problems(folder) if "field id" in p]
+    assert len(id_lines) == 1   # not also "expected the folder name"
+    assert "U+041E CYRILLIC CAPITAL LETTER O at position 4" in id_lines[0]

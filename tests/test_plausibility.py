@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
 from gaitstats.config import apply_defaults
-from gaitstats.plausibility import (body_problems, cycle_count_warning, dominant_sign_problem, fit_scale,
+from gaitstats.plausibility import (ankle_stance_sign_problem, body_problems, cycle_count_warning, dominant_sign_problem, fit_scale,
                                     flat_run_problem, likely_cause, longest_flat_run, range_problem, ratio_problem,
                                     value_problem)
 
@@ -132,3 +134,43 @@ def test_duplicate_keys_in_subject_yaml_are_refused(tmp_path):
     assert "field trials[0].study appears twice" in problems[1]
     path.write_text("id: S1\nmass_kg: 66.0\n", encoding="utf-8")
     assert duplicate_key_problems(path) == []
+
+
+# --------------------------------------------------------------------------- ankle sign from the gait phase (#34)
+def _stance_ankle(n_strides=6, rate_hz=200.0, stride_s=1.0):
+    """Analytic strides: phase 0-1, stance to 0.6; dorsiflexion rises to 0.2 rad at 80 % of stance, then falls fast
+    under a plantarflexor moment (push-off generates), swing returns to 0."""
+    t = np.arange(0.0, n_strides * stride_s, 1.0 / rate_hz)
+    phase = (t % stride_s) / stride_s
+    s = phase / 0.6
+    angle = np.where(s < 0.8, -0.05 + 0.25 * s / 0.8, np.where(s <= 1.0, 0.2 - 1.5 * (s - 0.8), -0.1 + 0.1 * (s - 1)))
+    velocity = np.gradient(angle, t)
+    moment = np.where(s <= 1.0, 80.0 * np.clip(s, 0, 1), 0.0)   # plantarflexor through stance
+    state = np.where(s < 1.0, 1, 0)
+    return t, phase, state, angle, velocity, moment
+
+
+_SIGN = {"mass_kg": 70.0, "min_rise_rad": 0.05, "min_push_off_W_per_kg": 0.05, "source": "log.csv"}
+
+
+def test_ankle_sign_from_the_phase_accepts_dorsiflexion_rising_and_push_off_generating():
+    t, phase, state, angle, velocity, moment = _stance_ankle()
+    assert ankle_stance_sign_problem(t, phase, state, angle, velocity, moment, **_SIGN) is None
+
+
+def test_ankle_angle_and_velocity_negated_are_named_as_a_flipped_encoder():
+    t, phase, state, angle, velocity, moment = _stance_ankle()
+    message = ankle_stance_sign_problem(t, phase, state, -angle, -velocity, moment, **_SIGN)
+    # rise: mean over 60-80 % of stance (0.169 rad) minus 10-25 % (0.005 rad) = 0.164 rad = 9.4 deg, negated
+    assert re.search(r"changes by -9\.\d deg", message) and "encoder is mounted the other way" in message
+
+
+def test_ankle_sign_needs_both_pieces_of_evidence():
+    t, phase, state, angle, velocity, moment = _stance_ankle()
+    assert ankle_stance_sign_problem(t, phase, state, -angle, velocity, moment, **_SIGN) is None   # push-off right
+    assert ankle_stance_sign_problem(t, phase, state, angle, -velocity, moment, **_SIGN) is None   # rise right
+
+
+def test_ankle_sign_is_not_judged_without_toe_offs():
+    t, phase, state, angle, velocity, moment = _stance_ankle()
+    assert ankle_stance_sign_problem(t, phase, np.ones_like(state), -angle, -velocity, moment, **_SIGN) is None
