@@ -588,12 +588,13 @@ _br("br_saturated_adc", "strap_top_N at the ADC maximum 1023 for 100 samples (1.
     _br_map("strap_top_N", _saturate),
     expect=[r"column strap_top_N is saturated", r"maximum 1023\.0 N for 100 consecutive samples",
             r"lines 1002-1101"])
+# the file alone cannot tell swapped straps; each column's first 2 s against the other strap's fit force in
+# subject.yaml does (gaitstats.workflow.checks.strap_order_problem, #34)
+_SWAPPED = [r"columns strap_top_N and strap_bottom_N are swapped", r"the bottom strap's fit force"]
 _br("br_swapped_strap_columns", "top and bottom sensor data swapped under an unchanged header",
-    _swap_strap_data, exit_code=0, expect=[],
-    gap="")  # known gap, see README: the file alone cannot tell; the test asserts it is accepted
+    _swap_strap_data, expect=_SWAPPED)
 _br("br_swapped_header", "header names swapped (time_s,strap_bottom_N,strap_top_N) over unchanged data",
-    lambda lines: ["time_s,strap_bottom_N,strap_top_N"] + lines[1:], exit_code=0, expect=[],
-    gap="")  # the same known gap: column order is free, so a swapped header is a swapped signal
+    lambda lines: ["time_s,strap_bottom_N,strap_top_N"] + lines[1:], expect=_SWAPPED)
 _br("br_text_in_numeric", "'ovf' in strap_top_N at line 1500",
     lambda lines: _set_field(lines, 1500, "strap_top_N", "ovf"),
     expect=[r"text in a numeric column at line 1500 column 'strap_top_N' \(N\): 'ovf'"])
@@ -831,13 +832,11 @@ def readme() -> str:
     ]
     out += [f"* `{c.name}`: {c.gap}" for c in CASES if c.gap]
     out += [
-        "* `br_swapped_strap_columns`, `br_swapped_header`: **not detectable from the file.** Both",
-        "  columns are strap forces in N with the same kind of signal; column order is free (the reader",
-        "  maps by name), so a swapped header and swapped data are the same file. The only independent",
-        "  information is in `subject.yaml` (`brace_f0_top_N` / `brace_f0_bottom_N`, the fit forces after",
-        "  donning): a check could compare the first seconds of each column with them and warn when the",
-        "  swapped assignment fits better. Until then the test asserts these files are *accepted*, to",
-        "  document the limitation (the assert flips if such a check is added).",
+        "* `br_swapped_strap_columns`, `br_swapped_header`: not detectable from the file alone (column",
+        "  order is free, so a swapped header and swapped data are the same file); refused since #34 by",
+        "  comparing each column's first 2 s with the fit forces in `subject.yaml` (`brace_f0_top_N` /",
+        "  `brace_f0_bottom_N`), which needs the two fit forces to differ by more than 10 %",
+        "  (`gaitstats.workflow.checks.strap_order_problem`).",
         "",
     ]
     return "\n".join(out)
