@@ -48,6 +48,13 @@ impedance:                                   # K(t), D(t), theta_ref derived fro
   weight_form: linear                        # weights as functions of the condition value (table 4.2 forms)
   discrete_condition: null                   # null: middle condition by value (Free); sets of table 3.1 fitted to it
   discrete_sets: [A, B, C, D]
+  fit:                                       # continuous fits (eq. 3.11-3.20); the defaults are the thesis's method
+    K_bounds_Nm_per_rad: [20.0, 250.0]       # table 3.4 (both joints), for a body of mass_kg
+    D_bounds_Nms_per_rad: [0.1, 3.0]         # table 3.4
+    end_constraints: true                    # eq. 3.16-3.18: theta_ref pinned to the data at 0 % and toe off
+    slope_c_rad: 0.0035                      # c of eq. 3.18, rad per 1 % of the cycle
+    smoothness: none                         # none (thesis), or a penalty weight >= 0 (gaitstats impedance fit --smoothness gcv picks one)
+  uncertainty: {resamples: 20, level: 0.95, undetermined_fraction: 0.5, seed: 0}   # bootstrap bands (docs/impedance.md)
 stats:
   alpha: 0.05
   lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)

@@ -43,6 +43,7 @@ def copy_workflow(dest: Path, raw: Path = TINY) -> Path:
     shutil.copytree(raw, dest / "raw", ignore=ignore)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"]["continuous_vs_discrete"]["cycles"] = {"first": 0, "count": None}
+    config["impedance"]["uncertainty"]["resamples"] = 4   # the bands' files and figure, not their statistics (#35)
     (dest / "config").mkdir()
     (dest / "config" / "config.yaml").write_text(yaml.safe_dump(config, sort_keys=False))
     return dest

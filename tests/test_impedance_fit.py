@@ -220,7 +220,7 @@ def test_cli_discrete_fit_prints_json(tmp_path, capsys):
     t, theta, omega, tau, *_ = _set_a_case()
     _write_curves(tmp_path / "curves.csv", t, theta, omega, tau)
     assert main(["impedance", "fit", str(tmp_path / "curves.csv"), "--scheme", "discrete", "--sets", "A",
-                 "--json"]) == 0
+                 "--resamples", "0", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["scheme"] == "discrete" and doc["torque_rms_error_pct_of_peak"] < 1.0
     assert len(doc["ref_angles_rad"]) == 4

@@ -3,7 +3,11 @@
 Solid black: the stance quartics of table A.2 (section 3.3).  Coloured, dashed: the
 continuous fit (eq. 3.11-3.20) of every condition of the configured reference (by default the
 five Schwartz 2008 speed groups, typically developing **children**), K and D per kg times
-``mass_kg``, each over its own stance.  Made from ``results/impedance/continuous_fits.csv``.
+``mass_kg``, each over its own stance.  Shaded: the bootstrap band of each fit; hatched where
+the band spans more than the configured share of the bound range ("not determined by the
+data").  The figure's note names the band method, the resamples and the regularisation.  Made
+from ``results/impedance/continuous_fits.csv``, ``continuous_bands.csv`` and
+``continuous_identifiability.csv``.
 """
 
 from __future__ import annotations
@@ -34,7 +38,8 @@ def figure_data(inputs, *, mass_kg: float = 70.0, n_points: int = 101) -> pd.Dat
     Parameters
     ----------
     inputs : mapping
-        ``{'continuous_fits': DataFrame}`` (``results/impedance/continuous_fits.csv``).
+        ``{'continuous_fits': DataFrame}`` (``results/impedance/continuous_fits.csv``) and, for the
+        bands, ``continuous_bands`` and ``continuous_identifiability``.
     mass_kg : float
         Body mass, kg, the per-kg K and D are multiplied by.
     n_points : int
@@ -43,8 +48,9 @@ def figure_data(inputs, *, mass_kg: float = 70.0, n_points: int = 101) -> pd.Dat
     Returns
     -------
     pandas.DataFrame
-        Columns ``parameter``, ``joint``, ``source`` ('published' or 're-derived'), ``condition``
-        ('' for published), ``condition_value``, ``cycle_pct``, ``value``, ``unit``.
+        Columns ``parameter``, ``joint``, ``source`` ('published', 're-derived' or 'band'), ``condition``
+        ('' for published), ``condition_value``, ``cycle_pct``, ``value``, ``unit``; band rows also
+        ``lower``, ``upper``, ``undetermined`` and ``note`` (method, resamples, regularisation).
     """
     fits = inputs["continuous_fits"]
     stance_end = published.coefficients()["stance_end"]
@@ -68,7 +74,35 @@ def figure_data(inputs, *, mass_kg: float = 70.0, n_points: int = 101) -> pd.Dat
             values = published.stance_polynomial(coeffs(row, prefix, unit), t, stance_end=phi)
             values = mass_kg * values if factor == "mass" else np.rad2deg(values)
             add(parameter, row["joint"], "re-derived", str(row["condition"]), float(row["condition_value"]), t, values)
+    bands = inputs.get("continuous_bands")
+    ident = inputs.get("continuous_identifiability")
+    if bands is not None and ident is not None and "K_lower_Nm_per_rad" in bands.columns:
+        note = _note(ident)
+        for parameter, (name, column) in _BAND_COLUMNS.items():
+            factor = mass_kg if _PANELS[parameter][4] == "mass" else 1.0
+            frames.append(pd.DataFrame({
+                "parameter": parameter, "joint": bands["joint"], "source": "band",
+                "condition": bands["condition"].astype(str), "condition_value": bands["condition_value"],
+                "cycle_pct": bands["cycle_pct"], "value": factor * bands[f"{name}_{column}"],
+                "unit": _PANELS[parameter][1], "lower": factor * bands[f"{name}_lower_{column}"],
+                "upper": factor * bands[f"{name}_upper_{column}"],
+                "undetermined": bands[f"{name}_undetermined"].astype(bool), "note": note}))
     return pd.concat(frames, ignore_index=True)
+
+
+_BAND_COLUMNS = {"stiffness": ("K", "Nm_per_rad"), "damping": ("D", "Nms_per_rad"), "ref_angle": ("theta_ref", "deg")}
+
+
+def _note(ident: pd.DataFrame) -> str:
+    """One line: band method, level, resamples, undetermined rule, regularisation, end constraints."""
+    first = ident.iloc[0]
+    smooth = str(first["smoothness"])
+    reg = "no regularisation (thesis)" if smooth == "none" else f"smoothness penalty, weight {smooth}"
+    ends = "eq. 3.16-3.18 on" if bool(first["end_constraints"]) else "eq. 3.16-3.18 off"
+    if "band_method" not in ident.columns:
+        return f"no bands; {reg}; {ends}"
+    return (f"shaded: {100 * float(first['level']):g} % {first['band_method']} ({int(first['resamples'])} "
+            f"resamples); hatched: band > half the bound range, not determined by the data; {reg}; {ends}")
 
 
 def build(data: pd.DataFrame):
@@ -90,6 +124,14 @@ def build(data: pd.DataFrame):
                 ax = axes[r, c]
                 rows = data[(data["parameter"] == parameter) & (data["joint"] == joint)]
                 for i, condition in enumerate(conditions):
+                    band = rows[(rows["source"] == "band") & (rows["condition"] == condition)]
+                    if not band.empty:
+                        color = COLORS[i % len(COLORS)]
+                        ax.fill_between(band["cycle_pct"], band["lower"], band["upper"], color=color, alpha=0.12,
+                                        linewidth=0)
+                        ax.fill_between(band["cycle_pct"], band["lower"], band["upper"],
+                                        where=band["undetermined"].to_numpy(dtype=bool), facecolor="none",
+                                        edgecolor=color, hatch="////", linewidth=0, alpha=0.5)
                     curve = rows[(rows["source"] == "re-derived") & (rows["condition"] == condition)]
                     ax.plot(curve["cycle_pct"], curve["value"], color=COLORS[i % len(COLORS)],
                             linestyle=REDERIVED_STYLE, linewidth=0.9)
@@ -107,4 +149,6 @@ def build(data: pd.DataFrame):
         handles += [Line2D([], [], color=COLORS[i % len(COLORS)], linestyle=REDERIVED_STYLE, label=condition)
                     for i, condition in enumerate(conditions)]
         fig.legend(handles=handles, loc="outside upper center", ncols=min(6, len(handles)), frameon=False)
+        if "note" in data.columns and data["note"].notna().any():
+            fig.text(0.5, 0.0, str(data["note"].dropna().iloc[0]), ha="center", va="bottom", fontsize=5.5)
     return fig

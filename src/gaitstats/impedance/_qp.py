@@ -68,6 +68,9 @@ def equal(label: str, rows: np.ndarray, values) -> Constraint:
     return Constraint(label, "==", lambda A, f: (M, v))
 
 
+#: An inequality row within this (relative) distance of its limit counts as active.
+_ACTIVE_TOL = 1e-8
+
 #: A row outside the working set is added when the solution violates it by more than this (relative).
 _ADD_TOL = 1e-10
 
@@ -245,6 +248,7 @@ class QuadraticProgram:
                                 f"iterations (limit {SOLVER_SETTINGS['max_iter']}); the constraints "
                                 f"{[g.label for g in self.constraints]} could not be met to the solver tolerance.")
         self._last = self._violations(x, A, f)
+        self._last_active = self._activity(x, A, f)
         for label, worst in self._last.items():
             if worst > CONSTRAINT_TOL:
                 raise GaitDataError(f"{self.name}: the solution violates {label} by {worst:.3g} "
@@ -258,6 +262,21 @@ class QuadraticProgram:
             r = M @ x - v
             out[g.label] = float(np.max(np.abs(r) if g.kind == "==" else np.maximum(r, 0.0), initial=0.0))
         return out
+
+    def _activity(self, x, A, f) -> dict:
+        out = {}
+        for g in self.constraints:
+            M, v = g.build(A, f)
+            if g.kind == "==":
+                out[g.label] = True
+                continue
+            r = M @ x - v
+            out[g.label] = bool(np.any(r >= -_ACTIVE_TOL * (1.0 + np.abs(v))))
+        return out
+
+    def active(self) -> dict:
+        """Per constraint group: does any row hold with equality at the last solution (equalities: always)."""
+        return dict(getattr(self, "_last_active", {}))
 
     def violations(self) -> dict:
         """Largest violation of each constraint group at the last solution (0 when met)."""
@@ -275,7 +294,8 @@ class QuadraticProgram:
 
 
 def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change: Callable, cost: Callable,
-              tol: float, window: int, max_iter: int, what: str, propose: Callable | None = None):
+              tol: float, window: int, max_iter: int, what: str, propose: Callable | None = None,
+              cost_tol: float | None = None):
     """Alternate the two sub-problems of section 3.3 until eq. 3.20 holds.
 
     Parameters
@@ -304,6 +324,11 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
         sub-problem 2 given some K, D, so all constraints hold; only the path is shorter.
         None: the plain alternation of the thesis (slow along the shallow valley of the
         K - theta_ref trade-off, docs/impedance.md).
+    cost_tol : float or None
+        Also stop when the cost fell by at most ``cost_tol`` times its value over the last
+        ``window`` iterations: the iterates then crawl along a valley in which the torque no
+        longer changes (noisy data), and eq. 3.20 may take thousands of iterations to hold
+        there.  None (the thesis): eq. 3.20 only.
 
     Returns
     -------
@@ -315,6 +340,7 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
     ref = np.asarray(ref0, dtype=float)
     kd = step_kd(ref)
     changes: list[float] = []
+    costs = [cost(kd, ref)] if cost_tol is not None else []
     mu = 1e-6
     for _ in range(max_iter):
         ref_new = step_ref(kd)
@@ -333,6 +359,10 @@ def alternate(step_kd: Callable, step_ref: Callable, ref0: np.ndarray, *, change
         kd, ref = kd_new, ref_new
         if len(changes) >= window and sum(changes[-window:]) <= tol:
             return kd, ref, changes
+        if cost_tol is not None:
+            costs.append(cost(kd, ref))
+            if len(changes) >= window and costs[-window - 1] - costs[-1] <= cost_tol * costs[-1]:
+                return kd, ref, changes
     raise GaitDataError(
         f"{what}: the alternating sub-problems did not converge in {max_iter} iterations (eq. 3.20: the last "
         f"{window} changes e sum to {sum(changes[-window:]):.3g} > {tol:g}). Raise max_iter or the tolerance."

@@ -25,9 +25,9 @@ import numpy as np
 
 from gaitstats.errors import GaitDataError
 from gaitstats.impedance._qp import QuadraticProgram, alternate, bounds, equal, gauss_newton_step, joint_program
-from gaitstats.impedance.model import FitResult, check_curve, stance_basis, to_monomial
+from gaitstats.impedance.model import FitResult, check_curve, from_monomial, stance_basis, to_monomial
 
-__all__ = ["TABLE_3_4_BOUNDS", "fit_continuous", "scaled_bounds"]
+__all__ = ["TABLE_3_4_BOUNDS", "fit_continuous", "roughness_rows", "scaled_bounds"]
 
 #: Table 3.4: bounds of the continuous fit per joint: K [N*m/rad], D [N*m*s/rad], theta_ref [deg].
 TABLE_3_4_BOUNDS = {
@@ -82,8 +82,39 @@ def _end_conditions(t_all, theta_all, *, stance_end, slope_step, what):
     return float(theta_all[-1]), float(np.interp(stance_end, t_all, theta_all)), float(slope)
 
 
-def _sub_problems(*, grid, stance_end, order, b, ends, slope_c_rad, slope_step):
-    """The two QPs of eq. 3.12-3.13 and eq. 3.14-3.18 with their named constraints."""
+#: Points of normalised stance on which the smoothness penalty's second derivatives are taken.
+_ROUGHNESS_POINTS = 51
+
+
+def roughness_rows(*, stance_end: float, order: int, b: dict):
+    """Rows whose squared sum is the roughness of K, D (first) and theta_ref (second), per bound range.
+
+    For a stance polynomial ``p`` with Legendre coefficients ``a`` (:func:`stance_basis`), the
+    rows give ``sqrt(mean_u (p''(u) / range_p)^2)`` over ``u = t / phi_TO`` on
+    :data:`_ROUGHNESS_POINTS` points, ``range_p`` the parameter's bound range (theta_ref in rad):
+    a dimensionless roughness, so one weight fits all three functions and any unit.
+
+    Returns
+    -------
+    R_kd : ndarray, shape (2 m, 2 (order + 1))
+    R_ref : ndarray, shape (m, order + 1)
+    """
+    u = np.linspace(-1.0, 1.0, _ROUGHNESS_POINTS)
+    # d^2/du^2 with u = t / phi in [0, 1]: the Legendre variable x = 2u - 1 gives a factor 4
+    second = np.column_stack([4.0 * np.polynomial.Legendre.basis(j).deriv(2)(u) for j in range(int(order) + 1)])
+    second /= np.sqrt(_ROUGHNESS_POINTS)
+    ranges = [float(np.diff(b[key])[0]) for key in ("K_Nm_per_rad", "D_Nms_per_rad")]
+    ranges.append(float(np.deg2rad(np.diff(b["theta_ref_deg"])[0])))
+    zero = np.zeros_like(second)
+    R_kd = np.block([[second / ranges[0], zero], [zero, second / ranges[1]]])
+    return R_kd, second / ranges[2]
+
+
+def _sub_problems(*, grid, stance_end, order, b, ends, slope_c_rad, slope_step, end_constraints=True):
+    """The two QPs of eq. 3.12-3.13 and eq. 3.14-3.18 with their named constraints.
+
+    ``end_constraints=False`` leaves out eq. 3.16-3.18 (theta_ref then meets only its bounds).
+    """
     p, phi = order, stance_end
     G = stance_basis(grid, stance_end=phi, order=p, swing_constant=False)
     zero = np.zeros((G.shape[0], p + 1))
@@ -96,20 +127,25 @@ def _sub_problems(*, grid, stance_end, order, b, ends, slope_c_rad, slope_step):
         bounds(f"{k_lo:g} <= K <= {k_hi:g} (eq. 3.13, table 3.4)", np.hstack([G, zero]), k_lo, k_hi),
         bounds(f"{d_lo:g} <= D <= {d_hi:g} (eq. 3.13, table 3.4)", np.hstack([zero, G]), d_lo, d_hi),
     ])
-    sp2 = QuadraticProgram("sub-problem 2 (theta_ref given K, D, eq. 3.14)", [
-        bounds(f"{r_lo:g} <= theta_ref <= {r_hi:g} deg (eq. 3.15, table 3.4)", G, np.deg2rad(r_lo), np.deg2rad(r_hi)),
-        equal("theta_ref(0) = theta_data(1) (eq. 3.16)", at[0], theta_end),
-        equal("theta_ref(phi_TO) = theta_data(phi_TO) (eq. 3.17)", at[1], theta_to),
-        bounds(f"|slope of theta_ref - slope of theta_data| <= {slope_c_rad:g} rad per {100 * slope_step:g} % "
-               "at phi_TO (eq. 3.18)", slope_row[None, :], slope_data - c, slope_data + c),
-    ])
+    groups = [bounds(f"{r_lo:g} <= theta_ref <= {r_hi:g} deg (eq. 3.15, table 3.4)", G, np.deg2rad(r_lo),
+                     np.deg2rad(r_hi))]
+    if end_constraints:
+        groups += [
+            equal("theta_ref(0) = theta_data(1) (eq. 3.16)", at[0], theta_end),
+            equal("theta_ref(phi_TO) = theta_data(phi_TO) (eq. 3.17)", at[1], theta_to),
+            bounds(f"|slope of theta_ref - slope of theta_data| <= {slope_c_rad:g} rad per {100 * slope_step:g} % "
+                   "at phi_TO (eq. 3.18)", slope_row[None, :], slope_data - c, slope_data + c),
+        ]
+    sp2 = QuadraticProgram("sub-problem 2 (theta_ref given K, D, eq. 3.14)", groups)
     return sp1, sp2
 
 
 def fit_continuous(phase, angle_rad, velocity_rad_s, torque_Nm, *, joint: str = "ankle", stance_end: float = 0.63,
                    bounds: dict | None = None, slope_c_rad: float = 0.0035, slope_step: float = 0.01,
                    order: int = 4, grid_points: int = 201, tol: float = 0.01, window: int = 5,
-                   max_iter: int = 5000, accelerate: bool = True, what: str = "continuous fit") -> FitResult:
+                   max_iter: int = 5000, accelerate: bool = True, end_constraints: bool = True,
+                   smoothness: float = 0.0, initial_ref_rad=None, cost_tol: float | None = None,
+                   what: str = "continuous fit") -> FitResult:
     """Fit stance polynomials K(t), D(t), theta_ref(t) by the alternating scheme of section 3.3.
 
     Parameters
@@ -140,6 +176,20 @@ def fit_continuous(phase, angle_rad, velocity_rad_s, torque_Nm, *, joint: str = 
         After each iteration, also restart the sub-problems from a damped Gauss-Newton step
         and keep it if the cost drops (:func:`gaitstats.impedance._qp.alternate`); False:
         the plain alternation of the thesis.
+    end_constraints : bool
+        True (the thesis): theta_ref meets eq. 3.16-3.18 at heel strike and toe off; False: only
+        its bounds (for curves that break them, e.g. a lab's pathological gait).
+    smoothness : float
+        Weight lambda >= 0 of the smoothness penalty (:func:`roughness_rows`), dimensionless; 0
+        (default, the thesis) adds none.  The cost becomes
+        ``||tau_data - tau||^2 + lambda n tau_rms^2 R`` with ``R`` the mean squared second derivative
+        over normalised stance of K, D and theta_ref, each divided by its bound range; choose lambda
+        with :func:`gaitstats.impedance.uncertainty.choose_smoothness`.
+    initial_ref_rad : array_like or None
+        theta_0..theta_4 [rad] to start the alternation from; None: zero (the thesis).
+    cost_tol : float or None
+        Also converged when the cost fell by at most this share over the last ``window``
+        iterations (:func:`gaitstats.impedance._qp.alternate`); None: eq. 3.20 only (the thesis).
 
     Returns
     -------
@@ -161,28 +211,54 @@ def fit_continuous(phase, angle_rad, velocity_rad_s, torque_Nm, *, joint: str = 
     if stance.sum() < 3 * (p + 1):
         raise GaitDataError(f"{what}: {int(stance.sum())} stance samples for {3 * (p + 1)} coefficients.")
     t, theta, omega, tau = t_all[stance], theta_all[stance], omega_all[stance], tau_all[stance]
-    ends = _end_conditions(t_all, theta_all, stance_end=phi, slope_step=slope_step, what=what)
+    if end_constraints:
+        ends = _end_conditions(t_all, theta_all, stance_end=phi, slope_step=slope_step, what=what)
+    else:
+        ends = (0.0, 0.0, 0.0)
     sp1, sp2 = _sub_problems(grid=np.linspace(0.0, phi, int(grid_points)), stance_end=phi, order=p, b=b, ends=ends,
-                             slope_c_rad=slope_c_rad, slope_step=slope_step)
+                             slope_c_rad=slope_c_rad, slope_step=slope_step, end_constraints=end_constraints)
     B = stance_basis(t, stance_end=phi, order=p, swing_constant=False)
-    zeros = np.zeros(t.size)
+    lam = float(smoothness)
+    if not lam >= 0.0:
+        raise GaitDataError(f"{what}: the smoothness weight must be >= 0; got {smoothness!r}.")
+    # penalty rows on kd (K then D) and on ref, scaled so that lambda is dimensionless (see smoothness above)
+    R_kd, R_ref = (np.sqrt(lam * t.size) * float(np.sqrt(np.mean(tau**2))) * r
+                   for r in roughness_rows(stance_end=phi, order=p, b=b))
+    n_pen_kd, n_pen_ref = (R_kd.shape[0], R_ref.shape[0]) if lam > 0 else (0, 0)
+    zeros = np.zeros(t.size + n_pen_kd)
+
+    def aug(A, rows):  # data rows, then the sub-problem's penalty rows (target 0)
+        return np.vstack([A, rows]) if rows.shape[0] else A
+
+    tau_kd, tau_ref = np.concatenate([tau, np.zeros(n_pen_kd)]), np.concatenate([tau, np.zeros(n_pen_ref)])
 
     def torque(kd, ref):
         return (B @ kd[: p + 1]) * (theta - B @ ref) + (B @ kd[p + 1:]) * omega
 
+    def penalty(kd, ref):
+        return float(np.sum((R_kd @ kd) ** 2) + np.sum((R_ref @ ref) ** 2)) if lam > 0 else 0.0
+
     def step_kd(ref):
-        return sp1.solve(np.hstack([B * (theta - B @ ref)[:, None], B * omega[:, None]]), zeros, tau)
+        A = np.hstack([B * (theta - B @ ref)[:, None], B * omega[:, None]])
+        return sp1.solve(aug(A, R_kd[:n_pen_kd]), zeros, tau_kd)
 
     def step_ref(kd):
         K, D = B @ kd[: p + 1], B @ kd[p + 1:]
-        return sp2.solve(-K[:, None] * B, K * theta + D * omega, tau)
+        return sp2.solve(aug(-K[:, None] * B, R_ref[:n_pen_ref]), np.concatenate([K * theta + D * omega,
+                                                                                np.zeros(n_pen_ref)]), tau_ref)
 
     linearised = joint_program(sp1, sp2, 2 * (p + 1))
 
     def propose(kd, ref, mu):  # linearised torque: J_kd kd' - K B ref' + K B ref
         K = B @ kd[: p + 1]
         J_kd = np.hstack([B * (theta - B @ ref)[:, None], B * omega[:, None]])
-        return gauss_newton_step(linearised, J_kd, -K[:, None] * B, K * (B @ ref), tau, kd, ref, mu)
+        J_ref = -K[:, None] * B
+        if lam > 0:
+            J_kd = np.vstack([J_kd, R_kd, np.zeros((n_pen_ref, 2 * (p + 1)))])
+            J_ref = np.vstack([J_ref, np.zeros((n_pen_kd, p + 1)), R_ref])
+        f = np.concatenate([K * (B @ ref), np.zeros(n_pen_kd + n_pen_ref)])
+        return gauss_newton_step(linearised, J_kd, J_ref, f, np.concatenate([tau, np.zeros(n_pen_kd + n_pen_ref)]),
+                                 kd, ref, mu)
 
     def mono(a):
         return to_monomial(a, stance_end=phi)
@@ -191,16 +267,23 @@ def fit_continuous(phase, angle_rad, velocity_rad_s, torque_Nm, *, joint: str = 
         return sum(np.linalg.norm(mono(a) - mono(b_)) for a, b_ in
                    ((kd0[: p + 1], kd1[: p + 1]), (kd0[p + 1:], kd1[p + 1:]), (r0, r1)))
 
-    kd, ref, changes = alternate(step_kd, step_ref, np.zeros(p + 1), change=change,
-                                 cost=lambda kd, ref: float(np.sum((torque(kd, ref) - tau) ** 2)), tol=tol,
-                                 window=window, max_iter=max_iter, what=what, propose=propose if accelerate else None)
+    ref0 = np.zeros(p + 1) if initial_ref_rad is None else from_monomial(initial_ref_rad, stance_end=phi)
+    try:
+        kd, ref, changes = alternate(step_kd, step_ref, ref0, change=change,
+                                     cost=lambda kd, ref: float(np.sum((torque(kd, ref) - tau) ** 2)) + penalty(kd, ref),
+                                     tol=tol, window=window, max_iter=max_iter, what=what,
+                                     propose=propose if accelerate else None, cost_tol=cost_tol)
+    except GaitDataError as exc:  # a sub-problem's message names the constraint; say which data it was
+        raise GaitDataError(str(exc) if str(exc).startswith(what) else f"{what}: {exc}") from None
     return FitResult(
         scheme="continuous", stance_end=phi, stiffness_coeffs=mono(kd[: p + 1]), damping_coeffs=mono(kd[p + 1:]),
         ref_angles_rad=mono(ref), section_starts=np.array([0.0]), iterations=len(changes),
         step_changes=np.asarray(changes), phase=t, torque_data_Nm=tau, torque_fit_Nm=torque(kd, ref),
-        violations=sp1.violations() | sp2.violations(),
+        violations=sp1.violations() | sp2.violations(), active=sp1.active() | sp2.active(),
         settings={"joint": joint, "order": p, "bounds": {k: list(v) for k, v in b.items()},
                   "slope_c_rad": float(slope_c_rad), "slope_step": float(slope_step), "grid_points": int(grid_points),
-                  "tol": tol, "window": window, "solver": "Clarabel", "initial_guess": "zero",
-                  "accelerate": accelerate},
+                  "tol": tol, "window": window, "solver": "Clarabel",
+                  "initial_guess": "zero" if initial_ref_rad is None else "given",
+                  "accelerate": accelerate, "end_constraints": bool(end_constraints),
+                  "smoothness": lam, "cost_tol": cost_tol},
     )

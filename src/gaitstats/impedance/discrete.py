@@ -73,7 +73,7 @@ def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=
                  stance_end: float = DEFAULT_STANCE_END, order_stiffness: int = 4, order_damping: int = 4,
                  lipschitz_Nm_per_pct: float | None = None, ref_bound_rad: float = np.pi / 4,
                  grid_points: int = 201, tol: float = 0.01, window: int = 5, max_iter: int = 2000,
-                 accelerate: bool = True, what: str = "discrete fit") -> FitResult:
+                 accelerate: bool = True, cost_tol: float | None = None, what: str = "discrete fit") -> FitResult:
     """Fit K(t), D(t) and one theta_ref per section to one joint's torque (eq. 3.2-3.8).
 
     Parameters
@@ -106,6 +106,9 @@ def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=
     accelerate : bool
         Restart the sub-problems from a damped Gauss-Newton step when that lowers the cost
         (:func:`gaitstats.impedance._qp.alternate`); False: the plain alternation.
+    cost_tol : float or None
+        Also converged when the cost fell by at most this share over the last ``window``
+        iterations (:func:`gaitstats.impedance._qp.alternate`); None: eq. 3.20 only (the thesis).
     what : str
         Name of the data in error messages.
 
@@ -158,18 +161,24 @@ def fit_discrete(phase, angle_rad, velocity_rad_s, torque_Nm, *, section_starts=
         mono = [to_monomial(a, stance_end=phi) for a in (kd0[: m + 1], kd1[: m + 1], kd0[m + 1:], kd1[m + 1:])]
         return np.linalg.norm(mono[0] - mono[1]) + np.linalg.norm(mono[2] - mono[3]) + np.linalg.norm(r0 - r1)
 
-    kd, ref, changes = alternate(lambda ref: sp1.solve(design_kd(ref), zeros, tau), step_ref, np.zeros(starts.size),
-                                 change=change, cost=lambda kd, ref: float(np.sum((torque(kd, ref) - tau) ** 2)),
-                                 tol=tol, window=window, max_iter=max_iter, what=what,
-                                 propose=propose if accelerate else None)
+    try:
+        kd, ref, changes = alternate(lambda ref: sp1.solve(design_kd(ref), zeros, tau), step_ref,
+                                     np.zeros(starts.size), change=change,
+                                     cost=lambda kd, ref: float(np.sum((torque(kd, ref) - tau) ** 2)),
+                                     tol=tol, window=window, max_iter=max_iter, what=what,
+                                     propose=propose if accelerate else None, cost_tol=cost_tol)
+    except GaitDataError as exc:  # a sub-problem's message names the constraint; say which data it was
+        raise GaitDataError(str(exc) if str(exc).startswith(what) else f"{what}: {exc}") from None
     return FitResult(
         scheme="discrete", stance_end=phi, stiffness_coeffs=to_monomial(kd[: m + 1], stance_end=phi),
         damping_coeffs=to_monomial(kd[m + 1:], stance_end=phi), ref_angles_rad=np.asarray(ref, dtype=float),
         section_starts=starts, iterations=len(changes), step_changes=np.asarray(changes), phase=t,
         torque_data_Nm=tau, torque_fit_Nm=torque(kd, ref), violations=sp1.violations() | sp2.violations(),
+        active=sp1.active() | sp2.active(),
         settings={"order_stiffness": m, "order_damping": n, "lipschitz_Nm_per_pct": c,
                   "ref_bound_rad": float(ref_bound_rad), "grid_points": int(grid_points), "tol": tol,
-                  "window": window, "solver": "Clarabel", "initial_guess": "zero", "accelerate": accelerate},
+                  "window": window, "solver": "Clarabel", "initial_guess": "zero", "accelerate": accelerate,
+                  "cost_tol": cost_tol},
     )
 
 

@@ -139,6 +139,11 @@ class FitResult:
         The samples the cost was evaluated on, the data and the fitted torque.
     violations : dict
         Largest violation of each constraint group at the solution (same unit as the constraint).
+    settings : dict
+        The fit's options (bounds, end constraints, smoothness, ...), echoed in the output.
+    active : dict
+        Per constraint group: True when it holds with equality somewhere at the solution
+        (equalities always); which phases, :func:`gaitstats.impedance.uncertainty.active_constraints`.
     """
 
     scheme: str
@@ -154,6 +159,7 @@ class FitResult:
     torque_fit_Nm: np.ndarray
     violations: dict = field(default_factory=dict)
     settings: dict = field(default_factory=dict)
+    active: dict = field(default_factory=dict)
 
     @property
     def torque_rms_error_Nm(self) -> float:
@@ -202,5 +208,6 @@ class FitResult:
             "peak_torque_Nm": self.peak_torque_Nm,
             "torque_rms_error_pct_of_peak": self.torque_rms_error_pct_of_peak,
             "constraint_violations": self.violations,
+            "constraint_active": self.active,
             "settings": self.settings,
         }

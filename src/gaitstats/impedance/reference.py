@@ -25,11 +25,12 @@ import pandas as pd
 
 from gaitstats.errors import GaitDataError
 from gaitstats.impedance.continuous import fit_continuous, scaled_bounds
-from gaitstats.impedance.curves import joint_curves, read_curves
+from gaitstats.impedance.curves import check_order, joint_curves, read_curves
 from gaitstats.impedance.discrete import DEFAULT_STANCE_END, fit_discrete, sections_of_set
 from gaitstats.impedance.family import fit_family
 
-__all__ = ["BUNDLED", "GROUPS", "conditions", "condition_curves", "discrete_set_fits", "family_map",
+__all__ = ["BUNDLED", "GROUPS", "conditions", "condition_curves", "condition_uncertainty", "continuous_bounds",
+           "discrete_set_fits", "family_map",
            "read_reference", "schwartz_curves_table"]
 
 GROUPS = ("VerySlow", "Slow", "Free", "Fast", "VeryFast")
@@ -140,18 +141,20 @@ def condition_curves(table: pd.DataFrame, condition: str, joint: str):
     GaitDataError
         When ``condition`` is not in the table.
     """
-    rows = table[table["condition"] == condition].sort_values("cycle_pct")
+    rows = table[table["condition"] == condition]
     if rows.empty:
         raise GaitDataError(f"{table.attrs.get('source', 'reference')}: no condition {condition!r}; "
                             f"it has {conditions(table)}.")
     rows.attrs = dict(table.attrs)
+    check_order(rows, within=f" of condition {condition!r}")
     t, theta, omega, tau, _ = joint_curves(rows, joint)
     return (t, theta, omega, tau, float(rows["stance_end_pct"].iloc[0]) / 100.0,
             float(rows["condition_value"].iloc[0]))
 
 
 def family_map(table: pd.DataFrame, joint: str, *, mass_kg: float = 70.0, theta_ref_deg=None,
-               n_components: int = 2, weight_form: str = "linear", label: str = "reference"):
+               n_components: int = 2, weight_form: str = "linear", label: str = "reference", bounds_Nm=None,
+               fit_options=None):
     """Continuous fits of every condition and their family over the condition value (chapter 4).
 
     Parameters
@@ -169,6 +172,12 @@ def family_map(table: pd.DataFrame, joint: str, *, mass_kg: float = 70.0, theta_
         Form of every weight function (:data:`gaitstats.impedance.family.WEIGHT_FORMS`).
     label : str
         Name of the reference in the table and in error messages.
+    bounds_Nm : dict or None
+        ``{'K_Nm_per_rad': (lo, hi), 'D_Nms_per_rad': (lo, hi)}`` for a body of ``mass_kg``
+        (divided by it); None: table 3.4.
+    fit_options : dict or None
+        More keyword arguments of :func:`fit_continuous` (``end_constraints``, ``slope_c_rad``,
+        ``smoothness``).
 
     Returns
     -------
@@ -179,11 +188,11 @@ def family_map(table: pd.DataFrame, joint: str, *, mass_kg: float = 70.0, theta_
     results : list of FitResult
     """
     rows, results, values = [], [], []
-    bounds = scaled_bounds(joint, mass_kg=mass_kg, theta_ref_deg=theta_ref_deg)
+    bounds = continuous_bounds(joint, mass_kg=mass_kg, theta_ref_deg=theta_ref_deg, bounds_Nm=bounds_Nm)
     for condition in conditions(table):
         t, theta, omega, tau, phi, value = condition_curves(table, condition, joint)
         fit = fit_continuous(t, theta, omega, tau, joint=joint, stance_end=phi, slope_step=float(np.min(np.diff(t))),
-                             bounds=bounds, what=f"{label} {condition} {joint}")
+                             bounds=bounds, what=f"{label} {condition} {joint}", **dict(fit_options or {}))
         results.append(fit)
         values.append(value)
         rows.append({"reference": label, "joint": joint, "condition": condition, "condition_value": value,
@@ -196,6 +205,87 @@ def family_map(table: pd.DataFrame, joint: str, *, mass_kg: float = 70.0, theta_
     family = fit_family(np.array(values), results, n_components=n_components,
                         weight_forms=(weight_form,) * n_components)
     return pd.DataFrame(rows), family, results
+
+
+def continuous_bounds(joint: str, *, mass_kg: float, theta_ref_deg=None, bounds_Nm=None) -> dict:
+    """Bounds of the continuous fits of a per-kg reference: table 3.4 (or ``bounds_Nm``) K, D over ``mass_kg``."""
+    bounds = scaled_bounds(joint, mass_kg=mass_kg, theta_ref_deg=theta_ref_deg)
+    for key, value in dict(bounds_Nm or {}).items():
+        bounds[key] = tuple(float(v) / mass_kg for v in value)
+    return bounds
+
+
+def condition_uncertainty(table: pd.DataFrame, joint: str, results, *, rng, resamples: int, level: float,
+                          fraction: float, mass_kg: float = 70.0, theta_ref_deg=None, bounds_Nm=None,
+                          fit_options=None, label: str = "reference"):
+    """Bands, sensitivity and active bounds of the continuous fits of every condition (:func:`family_map`).
+
+    A reference holds one mean curve per condition, so the bands come from the residual block
+    bootstrap of :func:`gaitstats.impedance.uncertainty.bootstrap_bands`; each refit starts from
+    the condition's fit and also stops by
+    :data:`~gaitstats.impedance.uncertainty.BOOTSTRAP_COST_TOL`.
+
+    Parameters
+    ----------
+    table, joint, mass_kg, theta_ref_deg, bounds_Nm, fit_options, label :
+        As for :func:`family_map` (the same fits).
+    results : list of FitResult
+        The fits of :func:`family_map`, one per condition in :func:`conditions` order.
+    rng : numpy.random.Generator
+    resamples, level, fraction :
+        Bootstrap resamples (0: no bands), confidence level, undetermined share of the bound range.
+
+    Returns
+    -------
+    bands : DataFrame
+        Per condition and stance sample: estimate, band, width and undetermined flag of K, D
+        (per kg), theta_ref (deg), and the bound each sits on.
+    summary : DataFrame
+        Per condition: condition number, least-resolved direction, active constraint groups,
+        median band widths and undetermined shares.
+    """
+    from gaitstats.impedance import uncertainty
+
+    bounds = continuous_bounds(joint, mass_kg=mass_kg, theta_ref_deg=theta_ref_deg, bounds_Nm=bounds_Nm)
+    options = dict(fit_options or {})
+    band_frames, rows = [], []
+    for condition, fit in zip(conditions(table), results):
+        t, theta, omega, tau, phi, value = condition_curves(table, condition, joint)
+        what = f"{label} {condition} {joint}"
+
+        def refit(t_, a, v, m, fit=fit, phi=phi, what=what):
+            return fit_continuous(t_, a, v, m, joint=joint, stance_end=phi, slope_step=float(np.min(np.diff(t_))),
+                                  bounds=bounds, what=what, initial_ref_rad=fit.ref_angles_rad,
+                                  cost_tol=uncertainty.BOOTSTRAP_COST_TOL, **options)
+        sel = np.isin(t, fit.phase)
+        sens = uncertainty.sensitivity(fit, theta[sel], omega[sel])
+        active = uncertainty.active_constraints(fit)
+        groups = uncertainty.constraint_summary(fit, active)
+        row = {"reference": label, "joint": joint, "condition": condition, "condition_value": value,
+               "condition_number": sens["condition_number"]}
+        for u in sens["unresolved"][:1]:
+            row |= {f"least_resolved_{g}_share": v for g, v in u["share"].items()}
+            row["least_resolved_torque_change_pct_of_peak_per_10pct_range"] = u[
+                "torque_change_pct_of_peak_per_10pct_range"]
+        row["active_constraints"] = "; ".join(k for k, v in groups.items() if v["active"])
+        frame = active
+        if resamples > 0:
+            _, bands = uncertainty.bootstrap_bands(refit, t, theta, omega, tau, rng=rng, resamples=resamples,
+                                                   level=level, fraction=fraction, fit=fit, what=what)
+            summary = bands.summary()
+            row |= {"band_method": summary["method"], "level": level, "resamples": resamples,
+                    "failed_resamples": summary["failed"], "block_samples": summary["block_samples"]}
+            for name, p in summary["parameters"].items():
+                row |= {f"{name}_median_width_pct_of_range": 100 * p["median_width"] / p["bound_range"],
+                        f"{name}_undetermined_share_of_stance": p["undetermined_share_of_stance"]}
+            frame = bands.table().merge(active, on="cycle_pct")
+        rows.append(row)
+        frame.insert(0, "condition_value", value)
+        frame.insert(0, "condition", condition)
+        frame.insert(0, "joint", joint)
+        frame.insert(0, "reference", label)
+        band_frames.append(frame)
+    return pd.concat(band_frames, ignore_index=True), pd.DataFrame(rows)
 
 
 def discrete_set_fits(table: pd.DataFrame, condition: str, joint: str, *, sets=("A", "B", "C", "D"),

@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 
-__all__ = ["deflection", "meet_discrete_constraints", "trajectory"]
+__all__ = ["deflection", "meet_discrete_constraints", "noisy_cycles", "trajectory"]
 
 _SHAPES = {  # joint -> (late, early and third-harmonic stance deflections [rad], swing bump [rad])
     "ankle": (0.85, -0.9, 0.0, 0.20),
@@ -126,3 +126,54 @@ def meet_discrete_constraints(coeffs, *, stance_end: float = 0.63) -> np.ndarray
     low = float(np.min(poly.polyval(np.concatenate([[0.0, stance_end], real]), c)))
     c[0] -= min(low, 0.0)
     return c
+
+
+def noisy_cycles(joint: str, *, n_cycles: int, rng: np.random.Generator, torque_noise_pct: float = 1.0,
+                 angle_noise_deg: float = 0.5, stance_end: float = 0.63, stride_s: float = 1.2,
+                 n_points: int = 101, harmonics: int = 4):
+    """Cycles of the table A.2 impedance law on :func:`trajectory` with measurement noise, and the truth.
+
+    Each cycle's torque is eq. 3.1 with the table A.2 K, D, theta_ref of ``joint`` on the noise-free
+    trajectory, plus independent Gaussian noise of ``torque_noise_pct`` % of the peak torque per
+    sample.  Each cycle's angle is measured with a smooth error (the sum of sines and cosines of
+    1..``harmonics`` per cycle with random Gaussian amplitudes, RMS ``angle_noise_deg``: marker and
+    soft-tissue error is slow), and its velocity carries that error's derivative.
+
+    Parameters
+    ----------
+    joint : {'ankle', 'knee'}
+    n_cycles : int
+    rng : numpy.random.Generator
+    torque_noise_pct, angle_noise_deg : float
+        Noise levels: SD of the torque noise, % of peak torque; RMS of the angle error, deg.
+    stance_end, stride_s, n_points :
+        As :func:`trajectory`.
+    harmonics : int
+        Highest harmonic of the angle error, per cycle.
+
+    Returns
+    -------
+    phase : ndarray, shape (n_points,)
+    angle_rad, velocity_rad_s, torque_Nm : ndarray, shape (n_cycles, n_points)
+    truth : dict
+        ``K`` [N*m/rad], ``D`` [N*m*s/rad], ``theta_ref`` [rad] of table A.2 at ``phase``.
+    """
+    from gaitstats.impedance import published
+
+    c = published.coefficients()["continuous"][joint]
+    t, theta, omega = trajectory(lambda x: np.polynomial.polynomial.polyval(x, c["theta_ref_coeffs_rad"]),
+                                 joint=joint, stance_end=stance_end, stride_s=stride_s, n_points=n_points)
+    K, D, ref = published.continuous_parameters(joint, t)
+    tau = published.impedance_torque_Nm(theta, omega, stiffness_Nm_per_rad=K, damping_Nms_per_rad=D,
+                                        ref_angle_rad=ref)
+    n = int(n_cycles)
+    h = np.arange(1, int(harmonics) + 1)
+    # E[mean square] of sum_h a_h sin + b_h cos with var(a) = var(b) = s^2 is harmonics * s^2
+    s = np.deg2rad(angle_noise_deg) / np.sqrt(h.size)
+    a, b = rng.normal(0.0, s, size=(n, h.size)), rng.normal(0.0, s, size=(n, h.size))
+    arg = 2.0 * np.pi * h[None, :] * t[:, None]                      # (n_points, harmonics)
+    error = a @ np.sin(arg).T + b @ np.cos(arg).T
+    d_error = (a * 2.0 * np.pi * h) @ np.cos(arg).T - (b * 2.0 * np.pi * h) @ np.sin(arg).T
+    noise = rng.normal(0.0, torque_noise_pct / 100.0 * np.max(np.abs(tau)), size=(n, t.size))
+    return (t, theta[None, :] + error, omega[None, :] + d_error / float(stride_s), tau[None, :] + noise,
+            {"K": K, "D": D, "theta_ref": ref})

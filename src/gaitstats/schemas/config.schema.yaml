@@ -463,6 +463,35 @@ properties:
         uniqueItems: true
         default: [A, B, C, D]
         description: "Table 3.1 reference-angle sets fitted to the discrete condition (section starts scaled to its toe off)."
+      fit:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Options of the continuous fits (eq. 3.11-3.20); the defaults are the thesis's method (issue #35)."
+        properties:
+          K_bounds_Nm_per_rad: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [20.0, 250.0],
+                                description: "Lower and upper stiffness bound, N·m/rad, for a body of mass_kg (table 3.4, both joints); divided by mass_kg for per-kg moments."}
+          D_bounds_Nms_per_rad: {type: array, items: {type: number}, minItems: 2, maxItems: 2, default: [0.1, 3.0],
+                                 description: "Lower and upper damping bound, N·m·s/rad, for a body of mass_kg (table 3.4)."}
+          end_constraints: {type: boolean, default: true,
+                            description: "Impose eq. 3.16-3.18 (theta_ref equals the data angle at 100 % and at toe off, slope within slope_c_rad); false leaves theta_ref only its bounds."}
+          slope_c_rad: {type: number, exclusiveMinimum: 0, default: 0.0035,
+                        description: "c of eq. 3.18, rad per 1 % of the gait cycle (thesis: 0.0035)."}
+          smoothness:
+            oneOf: [{const: none}, {type: number, minimum: 0}]
+            default: none
+            description: "Smoothness penalty of the continuous fits: none (the thesis) or its dimensionless weight (docs/impedance.md; gaitstats impedance fit --smoothness gcv chooses one by generalised cross-validation)."
+      uncertainty:
+        type: object
+        default: {}
+        additionalProperties: false
+        description: "Bootstrap bands of the continuous fits (residual block bootstrap of each condition's mean curve; docs/impedance.md). Cost about 0.05-0.2 s per resample and condition."
+        properties:
+          resamples: {type: integer, minimum: 0, default: 20, description: "Bootstrap resamples per joint and condition (0: no bands, only sensitivity and active constraints)."}
+          level: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.95, description: "Confidence level of the bands."}
+          undetermined_fraction: {type: number, exclusiveMinimum: 0, default: 0.5,
+                                  description: "A band wider than this share of its bound range is flagged 'not determined by the data'."}
+          seed: {type: integer, minimum: 0, default: 0, description: "Seed of the bootstrap's random numbers."}
   stats:
     type: object
     default: {}

@@ -29,6 +29,10 @@ TABLES = {
     "family_weights": "PCA weights of K and D per condition and their weight functions (table 4.2 form)",
     "family_basis": "PCA basis functions of K and D over normalised stance (table A.3 form, per kg)",
     "torque_fits": "data and fitted torque per sample (fig. A.1)",
+    "continuous_bands": "per condition and stance sample: K, D, theta_ref with bootstrap bands, widths, "
+                        "'not determined' flags and the bound each sits on",
+    "continuous_identifiability": "per condition: condition number, least-resolved direction, active constraints, "
+                                  "band widths and undetermined shares",
 }
 #: Figure modules drawn from the tables (gaitstats.figures.<module>).
 FIGURE_MODULES = ("ankle_impedance_by_set_rederived", "continuous_parameter_functions_rederived",
@@ -75,15 +79,31 @@ def derive_impedance(config: Mapping) -> dict[str, pd.DataFrame]:
     dict of str to DataFrame
         The tables of :data:`TABLES`.
     """
+    import numpy as np
+
     cfg = config["impedance"]
     table = ref.read_reference(cfg["reference"])
     label = _label(cfg["reference"])
-    fits, weights, basis, torques = [], [], [], []
+    fit_cfg, unc = cfg["fit"], cfg["uncertainty"]
+    bounds_Nm = {"K_Nm_per_rad": fit_cfg["K_bounds_Nm_per_rad"], "D_Nms_per_rad": fit_cfg["D_bounds_Nms_per_rad"]}
+    options = {"end_constraints": fit_cfg["end_constraints"], "slope_c_rad": fit_cfg["slope_c_rad"]}
+    if fit_cfg["smoothness"] != "none":
+        options["smoothness"] = float(fit_cfg["smoothness"])
+    rng = np.random.default_rng(unc["seed"])
+    fits, weights, basis, torques, bands, ident = [], [], [], [], [], []
     for joint in _JOINTS:
-        fit_table, family, results = ref.family_map(
-            table, joint, mass_kg=cfg["mass_kg"], theta_ref_deg=cfg["theta_ref_bounds_deg"][joint],
-            n_components=cfg["components"], weight_form=cfg["weight_form"], label=label)
+        common = {"mass_kg": cfg["mass_kg"], "theta_ref_deg": cfg["theta_ref_bounds_deg"][joint],
+                  "bounds_Nm": bounds_Nm, "fit_options": options, "label": label}
+        fit_table, family, results = ref.family_map(table, joint, n_components=cfg["components"],
+                                                    weight_form=cfg["weight_form"], **common)
         fits.append(fit_table)
+        band_table, summary = ref.condition_uncertainty(table, joint, results, rng=rng, resamples=unc["resamples"],
+                                                        level=unc["level"], fraction=unc["undetermined_fraction"],
+                                                        **common)
+        summary.insert(4, "smoothness", str(fit_cfg["smoothness"]))
+        summary.insert(5, "end_constraints", bool(fit_cfg["end_constraints"]))
+        bands.append(band_table)
+        ident.append(summary)
         for param, w, e, coeffs in (("K", family.weights_K, family.explained_K, family.weight_coeffs_K),
                                     ("D", family.weights_D, family.explained_D, family.weight_coeffs_D)):
             for j in range(w.shape[1]):
@@ -108,7 +128,9 @@ def derive_impedance(config: Mapping) -> dict[str, pd.DataFrame]:
         torques.append(_torques(label, "ankle", condition, "discrete", name, fit))
     return {"continuous_fits": pd.concat(fits, ignore_index=True), "discrete_fits": discrete,
             "family_weights": pd.concat(weights, ignore_index=True), "family_basis": pd.concat(basis, ignore_index=True),
-            "torque_fits": pd.concat(torques, ignore_index=True)}
+            "torque_fits": pd.concat(torques, ignore_index=True),
+            "continuous_bands": pd.concat(bands, ignore_index=True),
+            "continuous_identifiability": pd.concat(ident, ignore_index=True)}
 
 
 def _torques(label, joint, condition, scheme, set_name, fit) -> pd.DataFrame:
