@@ -96,7 +96,7 @@ def test_bands_from_noisy_cycles_cover_the_truth_at_90_pct_of_stance():
         fit = fit_continuous(t, theta.mean(0), omega.mean(0), tau.mean(0), joint="ankle", bounds=b,
                              cost_tol=uncertainty.BOOTSTRAP_COST_TOL)
 
-        def refit(*c, fit=fit):
+        def refit(*c, fit=fit, b=b):
             return fit_continuous(*c, joint="ankle", bounds=b, initial_ref_rad=fit.ref_angles_rad,
                                   cost_tol=uncertainty.BOOTSTRAP_COST_TOL)
         _, bands = uncertainty.bootstrap_bands(refit, t, theta, omega, tau, rng=rng, resamples=40, fit=fit)
