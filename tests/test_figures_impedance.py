@@ -112,3 +112,24 @@ def test_fit_torque_figure_reports_the_rms_error_as_pct_of_peak():
     assert list(data["panel"].unique()) == ["ankle, set A"]
     assert data["rms_error_pct_of_peak"].iloc[0] == pytest.approx(1.0)   # 0.01 over a peak of 1
     assert isinstance(impedance_fit_torque.build(data), Figure)
+
+
+def test_fig3_5_draws_the_bands_times_the_mass_and_names_band_method_and_regularisation():
+    pct = np.array([0.0, 10.0, 20.0])
+    bands = pd.DataFrame({"reference": "r", "joint": "ankle", "condition": "Free", "condition_value": 0.43,
+                          "cycle_pct": pct, "K_Nm_per_rad": 2.0, "K_lower_Nm_per_rad": 1.0,
+                          "K_upper_Nm_per_rad": 3.0, "K_undetermined": [False, True, False],
+                          **{f"{n}{s}_{u}": v for n, u in (("D", "Nms_per_rad"), ("theta_ref", "deg"))
+                             for s, v in (("", 0.5), ("_lower", 0.4), ("_upper", 0.6))},
+                          "D_undetermined": False, "theta_ref_undetermined": False})
+    ident = pd.DataFrame({"smoothness": ["none"], "end_constraints": [True], "band_method": ["residual block bootstrap"],
+                          "level": [0.95], "resamples": [20]})
+    data = continuous_parameter_functions_rederived.figure_data(
+        {"continuous_fits": _continuous_fits(), "continuous_bands": bands, "continuous_identifiability": ident},
+        mass_kg=MASS)
+    k = data[(data["source"] == "band") & (data["parameter"] == "stiffness")]
+    assert_allclose(k[["lower", "value", "upper"]].to_numpy()[0], [MASS, 2 * MASS, 3 * MASS])   # per kg x mass
+    assert k["undetermined"].tolist() == [False, True, False]
+    note = k["note"].iloc[0]
+    assert "95 % residual block bootstrap (20 resamples)" in note and "no regularisation" in note
+    assert len(continuous_parameter_functions_rederived.build(data).axes) == 6
