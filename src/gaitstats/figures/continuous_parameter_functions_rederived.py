@@ -102,7 +102,7 @@ def _note(ident: pd.DataFrame) -> str:
     if "band_method" not in ident.columns:
         return f"no bands; {reg}; {ends}"
     return (f"shaded: {100 * float(first['level']):g} % {first['band_method']} ({int(first['resamples'])} "
-            f"resamples); hatched: band > half the bound range, not determined by the data; {reg}; {ends}")
+            f"resamples); hatched: band > half the bound range, not determined by the data\n{reg}; {ends}")
 
 
 def build(data: pd.DataFrame):
@@ -148,7 +148,7 @@ def build(data: pd.DataFrame):
         handles = [Line2D([], [], color="black", label="published (table A.2)")]
         handles += [Line2D([], [], color=COLORS[i % len(COLORS)], linestyle=REDERIVED_STYLE, label=condition)
                     for i, condition in enumerate(conditions)]
-        fig.legend(handles=handles, loc="outside upper center", ncols=min(6, len(handles)), frameon=False)
-        if "note" in data.columns and data["note"].notna().any():
-            fig.text(0.5, 0.0, str(data["note"].dropna().iloc[0]), ha="center", va="bottom", fontsize=5.5)
+        note = str(data["note"].dropna().iloc[0]) if "note" in data.columns and data["note"].notna().any() else None
+        fig.legend(handles=handles, loc="outside upper center", ncols=min(6, len(handles)), frameon=False,
+                   title=note, title_fontsize=5.5)
     return fig
