@@ -177,13 +177,12 @@ def c3d_summary(path, *, threshold_N=None, body_mass_kg=None, config=None):
     trial = read_c3d(path, strict=False)
     spec = config["markers"]
     marker_map = find_marker_map(trial.markers, preset=spec["preset"], explicit=spec["map"], source=str(path))
-    labels = list(trial.markers)
+    as_read = trial
     trial = replace(trial, markers=canonical_markers(trial.markers, marker_map))   # as the pipeline reads them
     t0 = float(trial.analog_time_s[0]) if trial.analog_time_s.size else 0.0
     detection, plates, estimate = _plate_summaries(trial, t0, threshold_N=threshold_N, body_mass_kg=body_mass_kg,
                                                    config=config)
-    summary = _summary(trial, (detection, plates))
-    summary["markers"] = labels   # the file's own labels, not the canonical names the roles are also under
+    summary = _summary(as_read, (detection, plates))   # the file's own labels, not the roles' canonical names
     summary["marker_map"] = marker_map.summary()
     summary["body_mass_estimate"] = _estimate_summary(estimate, config, file_mass_kg=trial.body_mass_kg)
     summary["plate_verdicts"] = _plate_verdicts(trial, *_verdict_body_weight(trial, body_mass_kg, estimate),
