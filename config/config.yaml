@@ -53,6 +53,18 @@ stats:
   lsd: paired                                # paired (SPSS / emmeans multivariate) or pooled (textbook MSE)
   correction: none                           # p that protects the LSD: none (as the thesis), greenhouse-geisser, huynh-feldt
 
+spm:                                         # whole-curve statistics, spm1d (optional extra gaitstats[spm]; docs/spm.md)
+  enabled: true                              # false: no results/stats/<study>/spm_*, no spm1d needed
+  min_subjects: 6                            # subjects with every level for a test across subjects; fewer: per subject, on cycles
+  nonparametric: auto                        # auto: permutations when n < min_sample, non-normal residuals or no sphericity
+  min_sample: 10                             # observations (cycles or subjects) per condition below which auto permutes
+  iterations: 1000                           # permutations of a nonparametric test (all of them when fewer exist)
+  seed: 0                                    # of the permutations
+  studies:                                   # signals tested per study; brace: no gait cycles (strap forces only)
+    reference_angle_sets: {signals: [ankle_angle_deg, ankle_moment_Nm_per_kg, ankle_power_W_per_kg]}
+    continuous_vs_discrete: {signals: [ankle_angle_deg, ankle_moment_Nm_per_kg, ankle_power_W_per_kg, knee_angle_deg, knee_moment_Nm_per_kg]}
+    slopes: {signals: [ankle_angle_deg, ankle_moment_Nm_per_kg, knee_angle_deg, knee_moment_Nm_per_kg], by: [device]}
+
 studies:
   reference_angle_sets:
     title: Ankle reference-angle sets A-D (thesis §3.2)

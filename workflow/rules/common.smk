@@ -27,6 +27,15 @@ try:
         for s in SUBJECTS
         for t in SUBJECT_INFO[s].trials
     }
+    jobs.check_spm_config(
+        config,
+        {
+            t.study
+            for s in SUBJECTS
+            for t in SUBJECT_INFO[s].trials
+            if KIND[(s, t.id)] == "gait"
+        },
+    )
 except GaitDataError as exc:  # bad raw data or config: one clear message, no traceback
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")
 
@@ -63,7 +72,7 @@ def subject_output_files(subject_id):
 # The settings each job reads, passed as a param: Snakemake re-runs a job when its params
 # change, so editing config/config.yaml re-runs exactly the jobs whose settings changed.
 # Canonical JSON (sorted keys), so reordering the YAML re-runs nothing.
-_STUDY_KEYS = ("studies", "stats", "healthy_reference", "impedance")
+_STUDY_KEYS = ("studies", "stats", "healthy_reference", "impedance", "spm")
 
 
 def _canonical(settings):
@@ -89,6 +98,7 @@ def study_settings(study):
             "studies": {study: config["studies"][study]},
             "stats": config.get("stats"),
             "healthy_reference": config.get("healthy_reference"),
+            **({"spm": config["spm"]} if jobs.spm_wanted(study, config) else {}),
         }
     )
 
@@ -144,6 +154,8 @@ _STUDY_REPORT = {
     "anova": ("../report/stats_table.rst", "Statistics", "RM-ANOVA"),
     "posthoc": ("../report/stats_table.rst", "Statistics", "Fisher LSD"),
     "shapiro": ("../report/stats_table.rst", "Statistics", "Shapiro-Wilk"),
+    "clusters": ("../report/spm_table.rst", "Statistics", "SPM clusters"),
+    "tests": ("../report/spm_table.rst", "Statistics", "SPM tests"),
 }
 
 
@@ -222,6 +234,21 @@ def _study_figure_outputs(study):
     )
 
 
+def spm_figure_outputs(study):
+    """PDF, PNG (in the report) and data CSV of the SPM figure of each signal a study tests."""
+    files = []
+    for signal, paths in jobs.spm_figure_files(study, config).items():
+        png = _report(
+            paths["png"],
+            caption="../report/spm_figure.rst",
+            category="Figures",
+            subcategory="SPM",
+            labels={"study": study, "signal": signal},
+        )
+        files += [paths["pdf"], png, paths["data"]]
+    return files
+
+
 def figure_set_inputs(name):
     """The tables the figure(s) of figure job ``name`` (OWN_FIGURE_JOBS) are drawn from."""
     return sorted(
@@ -273,6 +300,12 @@ def step_files():
     files = {}
     paths = [p for s in SUBJECTS for p in subject_output_files(s)] + study_files()
     paths += figure_files() + impedance_files()
+    paths += [
+        p
+        for st in STUDIES
+        for f in jobs.spm_figure_files(st, config).values()
+        for p in f.values()
+    ]
     for path in paths:
         files.setdefault(path.split("/")[1], []).append(path)
     return files

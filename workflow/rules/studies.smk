@@ -15,6 +15,7 @@ for _study in STUDIES:
         output:
             study_output_files(_study),
             _study_figure_outputs(_study),
+            spm_figure_outputs(_study),
         log:
             f"results/logs/analyse_study/{_study}.log",
         benchmark:

@@ -472,6 +472,32 @@ properties:
       lsd: {enum: [paired, pooled], default: paired, description: "Fisher LSD definition (see README)."}
       correction: {enum: [none, greenhouse-geisser, huynh-feldt], default: none,
                    description: "Sphericity correction whose p protects the LSD post-hoc; all are reported."}
+  spm:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "Statistical parametric mapping of the gait-cycle curves with spm1d (issue #33; results/stats/<study>/spm_*.csv)."
+    properties:
+      enabled: {type: boolean, default: false,
+                description: "Run the SPM step; needs spm1d (pip install 'gaitstats[spm]'). false: none of its files, no spm1d."}
+      min_subjects: {type: integer, minimum: 2, default: 6,
+                     description: "Fewest subjects with every level for a test across subjects (paired t / RM-ANOVA); fewer: each subject and side tested on its own cycles."}
+      nonparametric: {enum: [auto, never, always], default: auto,
+                      description: "auto: permutation test when a condition has fewer than min_sample observations, the residuals fail spm1d's normality test, or (RM-ANOVA) Mauchly's test rejects at the node of largest F."}
+      min_sample: {type: integer, minimum: 2, default: 10, description: "Observations per condition below which auto uses permutations."}
+      iterations: {type: integer, minimum: 20, default: 1000, description: "Permutations per nonparametric test (all of them when fewer exist)."}
+      seed: {type: integer, minimum: 0, default: 0, description: "Seed of the permutations (the same seed gives the same tables)."}
+      studies:
+        type: object
+        default: {}
+        description: "Study name -> the curve signals it tests (columns of results/curves/<study>.csv) and the conditions tested separately (by)."
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [signals]
+          properties:
+            signals: {type: array, items: {type: string}, minItems: 1, uniqueItems: true}
+            by: {type: array, items: {type: string}, default: [], description: "Conditions whose levels are tested separately (e.g. device)."}
   studies:
     type: object
     minProperties: 1

@@ -56,6 +56,10 @@ def analyse_study(smk) -> None:
             from gaitstats.workflow.figures import render_figures as draw
 
             written += draw(smk.params.figures)
+        if jobs.spm_figure_files(study, config):
+            from gaitstats.workflow.figures import render_spm_figures
+
+            written += render_spm_figures(study, config)
         jobs.check_declared(written, smk.output, job=f"analyse_{study}")
 
 

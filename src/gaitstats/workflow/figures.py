@@ -16,7 +16,7 @@ import pandas as pd
 from gaitstats.figures import save_figure
 from gaitstats.workflow.products import write_table
 
-__all__ = ["render_figure", "render_figures"]
+__all__ = ["render_figure", "render_figures", "render_spm_figures"]
 
 
 def render_figure(module: str, inputs: Mapping[str, str | Path], *, pdf_path: Path, png_path: Path,
@@ -63,5 +63,27 @@ def render_figures(names) -> list[str]:
         spec, files = specs[name], catalog.figure_files(specs[name])
         render_figure(spec.module, catalog.figure_inputs(spec), pdf_path=files["pdf"], png_path=files["png"],
                       data_path=files["data"])
+        written += [files["pdf"], files["png"], files["data"]]
+    return written
+
+
+def render_spm_figures(study: str, config: Mapping) -> list[str]:
+    """Draw the SPM figure of each signal of a study (:func:`gaitstats.workflow.jobs.spm_figure_files`).
+
+    Each is drawn by :mod:`gaitstats.figures.spm_curves` from the study's SPM tables, read back
+    from the files the study's job has just written.
+
+    Returns
+    -------
+    list of str
+        The files written, PDF, PNG and CSV of each figure.
+    """
+    from gaitstats.workflow import jobs
+
+    tables = {name: f"{jobs.RESULTS}/stats/{study}/spm_{name}.csv" for name in jobs.SPM_TABLES}
+    written = []
+    for signal, files in jobs.spm_figure_files(study, config).items():
+        render_figure("spm_curves", tables, pdf_path=files["pdf"], png_path=files["png"], data_path=files["data"],
+                      params={"signal": signal})
         written += [files["pdf"], files["png"], files["data"]]
     return written

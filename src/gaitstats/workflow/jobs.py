@@ -47,10 +47,13 @@ from gaitstats.manifest import Subject, Trial, trial_kind
 __all__ = [
     "analyse_study",
     "check_declared",
+    "check_spm_config",
     "lyapunov_wanted",
     "process_subject",
     "process_trial",
     "read_study_inputs",
+    "spm_figure_files",
+    "spm_wanted",
     "study_inputs",
     "study_outputs",
     "subject_outputs",
@@ -174,12 +177,46 @@ def read_study_inputs(config: Mapping, pairs) -> list[tuple[Subject, Trial, dict
     return out
 
 
+#: The SPM tables of a study (:func:`gaitstats.stats.spm.spm_tables`), ``results/stats/<study>/spm_<table>.csv``.
+SPM_TABLES = ("tests", "clusters", "curves", "means")
+
+
+def spm_wanted(study: str, config: Mapping) -> bool:
+    """Whether the SPM step tests the curves of ``study`` (config ``spm.enabled`` and ``spm.studies``)."""
+    return bool(config["spm"]["enabled"]) and study in config["spm"]["studies"]
+
+
+def check_spm_config(config: Mapping, gait_studies) -> None:
+    """Each study named under ``spm.studies`` exists and has gait trials (curves to test)."""
+    if not config["spm"]["enabled"]:
+        return
+    for study in config["spm"]["studies"]:
+        where = f"config/config.yaml: spm.studies.{study}"
+        if study not in config["studies"]:
+            raise GaitDataError(f"{where}: no such study; the studies are {sorted(config['studies'])}.")
+        if study not in gait_studies:
+            raise GaitDataError(f"{where}: the study has no gait trials, so no gait-cycle curves to test "
+                                "(the brace study logs strap forces without gait events); remove it.")
+
+
+def spm_figure_files(study: str, config: Mapping) -> dict[str, dict[str, str]]:
+    """Signal -> the PDF, PNG and data CSV of its SPM figure (``results/figures/spm_<study>_<signal>.*``)."""
+    if not spm_wanted(study, config):
+        return {}
+    out = {}
+    for signal in config["spm"]["studies"][study]["signals"]:
+        stem = f"{RESULTS}/figures/spm_{study}_{signal}"
+        out[signal] = {"pdf": f"{stem}.pdf", "png": f"{stem}.png", "data": f"{stem}.csv"}
+    return out
+
+
 def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str, str]:
     """The files of a study's job: product name -> path.
 
     ``metrics``; with gait trials ``curves``; when the study asks for it ``lyapunov`` and
     ``portrait``; and for each tested metric ``stats.<metric>.<table>`` with the tables
-    ``json``, ``anova``, ``posthoc``, ``shapiro``.
+    ``json``, ``anova``, ``posthoc``, ``shapiro``; with gait trials and :func:`spm_wanted`
+    ``spm.<table>`` for the tables of :data:`SPM_TABLES`.
     """
     cfg = config["studies"][study]
     out = {"metrics": f"{RESULTS}/metrics/{study}.csv"}
@@ -187,6 +224,8 @@ def study_outputs(study: str, config: Mapping, trials: list[Trial]) -> dict[str,
         out["curves"] = f"{RESULTS}/curves/{study}.csv"
         if cfg["lyapunov"]:
             out.update(lyapunov=f"{RESULTS}/lyapunov/{study}.csv", portrait=f"{RESULTS}/portrait/{study}.csv")
+        if spm_wanted(study, config):
+            out.update({f"spm.{t}": f"{RESULTS}/stats/{study}/spm_{t}.csv" for t in SPM_TABLES})
     for metric in cfg["stats_metrics"]:
         stem = f"{RESULTS}/stats/{study}/{metric}"
         out.update({f"stats.{metric}.json": f"{stem}.json", f"stats.{metric}.anova": f"{stem}.csv",
@@ -224,6 +263,9 @@ def analyse_study(study: str, config: Mapping, trials: list[tuple[Subject, Trial
         if config["studies"][study]["lyapunov"]:
             out["lyapunov"] = P.collect_lyapunov([p["lyapunov"] for _, _, p in gait])
             out["portrait"] = pd.concat([p["portrait"] for _, _, p in gait], ignore_index=True)
+        if spm_wanted(study, config):
+            tables = P.compute_study_spm([(s, t, p["cycles"], p["cycle_table"]) for s, t, p in gait], study, config)
+            out.update({f"spm.{name}": table for name, table in tables.items()})
     for metric in config["studies"][study]["stats_metrics"]:
         report = P.compute_study_stats(out["metrics"], study, metric, config)
         tables = stats.summary_tables(report)

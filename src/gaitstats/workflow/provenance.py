@@ -16,7 +16,7 @@ from typing import Iterable, Mapping
 __all__ = ["config_hash", "excluded_table", "file_checksums", "file_sha256", "methods_text", "provenance", "software_versions",
            "with_outputs"]
 
-_PACKAGES = ("gaitstats", "numpy", "pandas", "pyarrow", "scipy", "statsmodels", "nolds", "ezc3d", "matplotlib", "snakemake")
+_PACKAGES = ("gaitstats", "numpy", "pandas", "pyarrow", "scipy", "statsmodels", "nolds", "ezc3d", "matplotlib", "snakemake", "spm1d")
 
 
 def software_versions() -> dict[str, str]:
@@ -135,7 +135,21 @@ def methods_text(config: Mapping) -> str:
         + ", and the exponent is the least-squares slope of the log distance between paired toe-off points "
         "against cycle number (per gait cycle), with its standard error and 95 % confidence interval.",
         methods_paragraph(config["stats"]),
+        *_spm_methods(config),
     ])
+
+
+def _spm_methods(config: Mapping) -> list[str]:
+    """The SPM paragraph when config ``spm`` tests any study (none otherwise: the text is as before)."""
+    scfg = config["spm"]
+    if not scfg["enabled"] or not scfg["studies"]:
+        return []
+    from gaitstats.stats.spm import SpmSettings, methods_paragraph as spm_paragraph
+
+    settings = SpmSettings(alpha=config["stats"]["alpha"], min_subjects=scfg["min_subjects"],
+                           nonparametric=scfg["nonparametric"], min_sample=scfg["min_sample"],
+                           iterations=scfg["iterations"], seed=scfg["seed"])
+    return [spm_paragraph(settings, [config["studies"][s]["title"] for s in scfg["studies"]])]
 
 
 def excluded_table(rows):

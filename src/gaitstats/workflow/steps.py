@@ -866,6 +866,48 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
     return pd.concat(out, ignore_index=True)
 
 
+
+def collect_cycle_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]], study: str,
+                         config: Mapping, *, signals: list[str]) -> pd.DataFrame:
+    """Every analysed cycle of a study's trials, one row per cycle and node, the ``signals`` as columns.
+
+    The cycles and units of :func:`collect_curves` (the mean curves of ``results/curves/``), kept
+    cycle by cycle for :func:`gaitstats.stats.spm.spm_tables`.
+    """
+    from gaitstats.metrics.gait import curve_signals
+
+    out = []
+    for subject, trial, cycles, table in items:
+        for side in table["side"].unique():
+            chosen = _analysed(table[table["side"] == side], config["studies"][study],
+                               f"{_source(subject, trial)} {side}")
+            sel = cycles[(cycles["side"] == side) & cycles["cycle"].isin(chosen["cycle"])]
+            found = curve_signals(sel, mass_kg=subject.mass_kg)
+            frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
+                                  **{name: found[name] for name in signals if name in found}})
+            out.append(_label(frame, subject, trial, side=side))
+    if not out:
+        raise GaitDataError(f"study {study!r}: no gait trials.")
+    return pd.concat(out, ignore_index=True)
+
+
+def compute_study_spm(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]], study: str,
+                      config: Mapping) -> dict[str, pd.DataFrame]:
+    """SPM of the curves config ``spm.studies.<study>`` names (:func:`gaitstats.stats.spm.spm_tables`)."""
+    from gaitstats.stats.spm import SpmSettings, spm_tables
+
+    scfg, study_cfg = config["spm"], config["studies"][study]
+    wanted = scfg["studies"][study]
+    within = study_cfg["within"]
+    cycles = collect_cycle_curves(items, study, config, signals=wanted["signals"])
+    levels = study_cfg["conditions"][within].get("levels") or sorted(cycles[within].unique().tolist())
+    settings = SpmSettings(alpha=config["stats"]["alpha"], min_subjects=scfg["min_subjects"],
+                           nonparametric=scfg["nonparametric"], min_sample=scfg["min_sample"],
+                           iterations=scfg["iterations"], seed=scfg["seed"])
+    return spm_tables(cycles, signals=wanted["signals"], within=within, levels=levels, by=wanted["by"],
+                      settings=settings, source=f"study {study} (config spm.studies.{study})")
+
+
 # --------------------------------------------------------------------------- glue for the job functions
 def stats_conditions(config: Mapping, study: str) -> list:
     """The within-subject levels the statistics compare: the declared levels minus the baseline."""
