@@ -44,7 +44,7 @@ case "$cmd" in
         exec "$VENV/bin/python" -m pytest -m "not slow and not slurm" "$@" ;;
     lock)
         [ -x "$VENV/bin/pip-compile" ] || { make_env; "$VENV/bin/python" -m pip install --quiet pip-tools; }
-        exec "$VENV/bin/pip-compile" --quiet --generate-hashes --allow-unsafe --extra test --extra slurm --strip-extras \
+        exec "$VENV/bin/pip-compile" --quiet --generate-hashes --allow-unsafe --extra test --extra slurm --extra spm --strip-extras \
             --output-file environment.lock pyproject.toml ;;
     *)
         sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'

@@ -245,3 +245,61 @@ def test_too_few_permutations_is_an_error():
     a, b = smooth_gaussian(rng, 3, fwhm_nodes=20), smooth_gaussian(rng, 3, fwhm_nodes=20)
     with pytest.raises(GaitDataError, match="only 8 distinct permutations"):
         spm.spm_paired_t(a, b, method="nonparametric")
+
+
+# ------------------------------------------------------------------------------ config and the study step
+
+
+def _config(**spm_cfg):
+    from gaitstats.config import load_config
+
+    config = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
+    config["spm"].update(spm_cfg)
+    return config
+
+
+def test_spm_of_a_study_without_gait_cycles_is_a_config_error_naming_the_field():
+    from gaitstats.workflow.jobs import check_spm_config
+
+    config = _config(studies={"brace": {"signals": ["ankle_angle_deg"], "by": []}})
+    with pytest.raises(GaitDataError, match=r"config/config.yaml: spm.studies.brace: the study has no gait trials"):
+        check_spm_config(config, {"slopes"})
+    config = _config(studies={"slope": {"signals": ["ankle_angle_deg"], "by": []}})
+    with pytest.raises(GaitDataError, match=r"spm.studies.slope: no such study"):
+        check_spm_config(config, {"slopes"})
+
+
+def test_switched_off_spm_declares_no_files():
+    from gaitstats.workflow.jobs import spm_figure_files, spm_wanted
+
+    config = _config(enabled=False)
+    assert not spm_wanted("slopes", config) and spm_figure_files("slopes", config) == {}
+
+
+def _study_cycles(rng, *, n_cycles=12, signal="ankle_angle_deg"):
+    rows = []
+    for level, shift in (("A", 0.0), ("B", 3.0), ("C", 0.0)):
+        y = np.sin(np.linspace(0, 2 * np.pi, 101)) + smooth_gaussian(rng, n_cycles, fwhm_nodes=20)
+        y[:, 40:60] += shift
+        for c in range(n_cycles):
+            rows.append(pd.DataFrame({"subject": "S1", "trial": f"t{level}", "side": "right", "set": level,
+                                      "cycle": c, "cycle_pct": np.arange(101.0), signal: y[c]}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def test_study_tables_name_the_design_and_find_the_shifted_condition():
+    tables = spm.spm_tables(_study_cycles(np.random.default_rng(21)), signals=["ankle_angle_deg"], within="set",
+                            levels=["A", "B", "C"], by=[], settings=spm.SpmSettings(nonparametric="never"),
+                            source="test")
+    omnibus = tables["tests"].set_index("test").loc["omnibus"]
+    assert omnibus["design"] == "one_way_anova" and omnibus["group"] == "S1 / right"
+    clusters = tables["clusters"][tables["clusters"]["test"] == "omnibus"]
+    assert len(clusters) == 1 and clusters["start_pct"].iloc[0] < 45 and clusters["end_pct"].iloc[0] > 55
+    assert set(tables["tests"]["test"]) == {"omnibus", "A - B", "A - C", "B - C"}
+    assert tables["clusters"]["test"].isin(["A - C"]).sum() == 0   # A and C do not differ
+
+
+def test_study_tables_with_a_missing_signal_say_which_and_how_to_fix():
+    with pytest.raises(GaitDataError, match=r"study x: no column\(s\) \['knee_angle_deg'\] for SPM.*spm.studies"):
+        spm.spm_tables(_study_cycles(np.random.default_rng(22)), signals=["knee_angle_deg"], within="set",
+                       levels=["A", "B", "C"], by=[], settings=spm.SpmSettings(), source="study x")
