@@ -35,6 +35,7 @@ try:
             for t in SUBJECT_INFO[s].trials
             if KIND[(s, t.id)] == "gait"
         },
+        {t.study for s in SUBJECTS for t in SUBJECT_INFO[s].trials},
     )
 except GaitDataError as exc:  # bad raw data or config: one clear message, no traceback
     sys.exit(f"gaitstats: the raw data or config cannot be used:\n{exc}")

@@ -186,14 +186,20 @@ def spm_wanted(study: str, config: Mapping) -> bool:
     return bool(config["spm"]["enabled"]) and study in config["spm"]["studies"]
 
 
-def check_spm_config(config: Mapping, gait_studies) -> None:
-    """Each study named under ``spm.studies`` exists and has gait trials (curves to test)."""
+def check_spm_config(config: Mapping, gait_studies, run_studies=None) -> None:
+    """Each study named under ``spm.studies`` exists and, when this run has its trials, has gait trials.
+
+    ``run_studies``: the studies with trials in this run (None: every study named); a study
+    without trials in the run has no job and is not checked further.
+    """
     if not config["spm"]["enabled"]:
         return
     for study in config["spm"]["studies"]:
         where = f"config/config.yaml: spm.studies.{study}"
         if study not in config["studies"]:
             raise GaitDataError(f"{where}: no such study; the studies are {sorted(config['studies'])}.")
+        if run_studies is not None and study not in run_studies:
+            continue
         if study not in gait_studies:
             raise GaitDataError(f"{where}: the study has no gait trials, so no gait-cycle curves to test "
                                 "(the brace study logs strap forces without gait events); remove it.")
