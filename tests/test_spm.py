@@ -303,3 +303,14 @@ def test_study_tables_with_a_missing_signal_say_which_and_how_to_fix():
     with pytest.raises(GaitDataError, match=r"study x: no column\(s\) \['knee_angle_deg'\] for SPM.*spm.studies"):
         spm.spm_tables(_study_cycles(np.random.default_rng(22)), signals=["knee_angle_deg"], within="set",
                        levels=["A", "B", "C"], by=[], settings=spm.SpmSettings(), source="study x")
+
+
+def test_post_hoc_permutation_tests_that_cannot_reach_sidak_alpha_are_reported_not_computed():
+    # 3 levels of 3 cycles: the omnibus has 9! / 3!^3 = 1680 labellings (>= 1 / 0.05), each pair only
+    # C(6, 3) = 20, fewer than the 59 that Sidak's alpha 0.01695 for 3 pairs needs
+    tables = spm.spm_tables(_study_cycles(np.random.default_rng(23), n_cycles=3), signals=["ankle_angle_deg"],
+                            within="set", levels=["A", "B", "C"], by=[],
+                            settings=spm.SpmSettings(nonparametric="always", iterations=200), source="test")
+    rows = tables["tests"].set_index("test")
+    assert rows.loc["omnibus", "status"] == "computed"
+    assert rows.loc["A - B", "status"].startswith("not computed: two sample t: only 20 distinct permutations")

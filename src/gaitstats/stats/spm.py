@@ -52,6 +52,7 @@ __all__ = [
     "SpmCluster",
     "SpmResult",
     "SpmSettings",
+    "TooFewPermutations",
     "choose_design",
     "choose_method",
     "compare_conditions",
@@ -358,10 +359,14 @@ def _clusters(z: np.ndarray, spm_clusters, *, two_tailed: bool, spacing_pct: flo
     return tuple(sorted(out, key=lambda c: c.start_pct))
 
 
+class TooFewPermutations(GaitDataError):
+    """A permutation test cannot reach its alpha: fewer distinct permutations than 1 / alpha."""
+
+
 def _iterations(n_total: float, wanted: int, alpha: float, *, label: str) -> int:
     """Permutations to draw: all of them when there are no more than wanted (spm1d's -1)."""
     if n_total < 1.0 / alpha:
-        raise GaitDataError(f"{label}: only {int(n_total)} distinct permutations; a permutation test at "
+        raise TooFewPermutations(f"{label}: only {int(n_total)} distinct permutations; a permutation test at "
                             f"alpha = {alpha:g} needs at least {math.ceil(1 / alpha)} (more observations).")
     return -1 if n_total <= wanted else int(wanted)
 
@@ -658,8 +663,15 @@ def compare_conditions(design: str, curves: dict, *, alpha: float, method: str, 
 
     Returns
     -------
-    dict of str to SpmResult
-        ``"omnibus"``, then ``"A - B"`` for each pair (A before B in ``curves`` order).
+    dict of str to SpmResult or str
+        ``"omnibus"``, then ``"A - B"`` for each pair (A before B in ``curves`` order); a post-hoc
+        permutation test with fewer distinct permutations than 1 / (Šidák alpha) is the string
+        ``"not computed: <reason>"`` instead.
+
+    Raises
+    ------
+    TooFewPermutations
+        When the omnibus permutation test cannot reach ``alpha``.
     """
     if design not in _TESTS:
         raise ValueError(f"design must be one of {list(_TESTS)}; got {design!r}")
@@ -671,7 +683,10 @@ def compare_conditions(design: str, curves: dict, *, alpha: float, method: str, 
         pairs = list(itertools.combinations(labels, 2))
         a_pc = sidak_alpha(alpha, len(pairs))
         for a, b in pairs:
-            out[f"{a} - {b}"] = _POSTHOC[design](curves[a], curves[b], alpha=a_pc, **kw)
+            try:
+                out[f"{a} - {b}"] = _POSTHOC[design](curves[a], curves[b], alpha=a_pc, **kw)
+            except TooFewPermutations as exc:
+                out[f"{a} - {b}"] = f"not computed: {exc}"
         return out
     return {"omnibus": _TESTS[design](*arrays, alpha=alpha, **kw)}
 
@@ -805,12 +820,18 @@ def spm_tables(cycles, *, signals, within: str, levels: list, by: list[str], set
                 results = compare_conditions(design, data, alpha=settings.alpha, method=method,
                                              iterations=settings.iterations, seed=settings.seed,
                                              node_spacing_pct=spacing)
+            except TooFewPermutations as exc:
+                tests.append({**key, "test": "omnibus", "status": f"not computed: {exc}"})
+                continue
             except GaitDataError as exc:
                 raise GaitDataError(f"{where}: {exc}") from None
             for lvl, y in data.items():
                 means.append(pd.DataFrame({**key, "condition": lvl, "cycle_pct": pct, "mean": y.mean(axis=0),
                                            "sd": y.std(axis=0, ddof=1), "n": len(y)}))
             for test, r in results.items():
+                if isinstance(r, str):
+                    tests.append({**key, "test": test, "status": r, "method": method, "method_reason": reason})
+                    continue
                 row = {**key, "test": test, "status": "computed", "design": r.design, "statistic": r.statistic,
                        "method": r.method, "method_reason": reason, "alpha": r.alpha,
                        "conditions": " | ".join(map(str, present if test == "omnibus" else test.split(" - "))),
