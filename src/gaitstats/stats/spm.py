@@ -533,7 +533,7 @@ def _permutation_test(design: str, arrays: list[np.ndarray], s: _Settings) -> Sp
     Permutations: sign flips of the paired differences (paired t), relabelling of the pooled
     curves (two-sample t, one-way ANOVA), reordering of the conditions within each subject
     (RM-ANOVA); the observed labelling is the first.  The threshold is the (1 - alpha)
-    quantile (``higher``) of the largest statistic over the cycle (of |t| for the two-tailed
+    quantile (``midpoint``, as spm1d) of the largest statistic over the cycle (of |t| for the two-tailed
     t); a cluster's p is the fraction of permutations whose largest statistic reaches the
     cluster's peak.
     """
@@ -574,7 +574,9 @@ def _permutation_test(design: str, arrays: list[np.ndarray], s: _Settings) -> Sp
             z = _f_one_way(y, labels, k)
             maxima = np.array([_f_one_way(y, lab, k).max() for lab in perms])
     two_tailed = design in ("paired_t", "two_sample_t")
-    threshold = float(np.quantile(maxima, 1.0 - s.alpha, method="higher"))
+    # midpoint (as spm1d): with N permutations the observed labelling exceeds it when it ranks in the top
+    # alpha * N, so the test's size is alpha; "higher" would reject only in the top alpha * N - 1
+    threshold = float(np.quantile(maxima, 1.0 - s.alpha, method="midpoint"))
     clusters = []
     score = np.abs(z) if two_tailed else z
     for start, stop in _runs(score > threshold):
