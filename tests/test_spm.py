@@ -314,3 +314,11 @@ def test_post_hoc_permutation_tests_that_cannot_reach_sidak_alpha_are_reported_n
     rows = tables["tests"].set_index("test")
     assert rows.loc["omnibus", "status"] == "computed"
     assert rows.loc["A - B", "status"].startswith("not computed: two sample t: only 20 distinct permutations")
+
+
+def test_few_cycles_enumerate_every_distinct_labelling_quickly():
+    # 6 + 6 cycles: C(12, 6) = 924 labellings (fewer than 1000 iterations, so all of them), from 12! = 479 million orders
+    rng = np.random.default_rng(24)
+    a, b = smooth_gaussian(rng, 6, fwhm_nodes=20), smooth_gaussian(rng, 6, fwhm_nodes=20) + 3.0
+    result = spm.spm_two_sample_t(a, b, method="nonparametric", iterations=1000)
+    assert result.iterations == 924 and result.significant

@@ -527,6 +527,25 @@ def _f_one_way(y: np.ndarray, labels: np.ndarray, k: int) -> np.ndarray:
     return (between / (k - 1)) / (within / (len(y) - k))
 
 
+def _distinct_assignments(n: tuple[int, ...]):
+    """Every distinct labelling of sum(n) curves with n[i] of label i (multinomial many; never n! tuples)."""
+    counts = list(n)
+    out = [0] * sum(n)
+
+    def fill(pos):
+        if pos == len(out):
+            yield tuple(out)
+            return
+        for label, left in enumerate(counts):
+            if left:
+                counts[label] -= 1
+                out[pos] = label
+                yield from fill(pos + 1)
+                counts[label] += 1
+
+    return fill(0)
+
+
 def _permutation_test(design: str, arrays: list[np.ndarray], s: _Settings) -> SpmResult:
     """Maximum-statistic permutation test of a design (Nichols & Holmes 2002).
 
@@ -564,7 +583,7 @@ def _permutation_test(design: str, arrays: list[np.ndarray], s: _Settings) -> Sp
         total = math.factorial(sum(n)) / math.prod(math.factorial(m) for m in n)
         it = _iterations(total, s.iterations, s.alpha, label=design.replace("_", " "))
         if it == -1:   # few enough to list: every distinct assignment of the labels
-            perms = np.array(sorted(set(itertools.permutations(labels))))
+            perms = np.array(list(_distinct_assignments(n)))
         else:
             perms = np.vstack([labels, [rng.permutation(labels) for _ in range(it - 1)]])
         if design == "two_sample_t":
