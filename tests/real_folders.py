@@ -77,9 +77,10 @@ def import_fukuchi(raw: Path) -> Path:
 
 
 def write_config(dest: Path, **events) -> Path:
-    """The bundled config with the two real-data studies instead of the thesis's, impedance off."""
+    """The bundled config with the two real-data studies instead of the thesis's, impedance and SPM off."""
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = STUDIES
+    config["spm"]["studies"] = {}          # the thesis studies it names are not these
     config["impedance"]["reference"] = None
     config["events"].update(events)
     path = dest / "config" / "config.yaml"
