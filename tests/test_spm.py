@@ -254,7 +254,7 @@ def _config(**spm_cfg):
     from gaitstats.config import load_config
 
     config = load_config(Path(__file__).resolve().parents[1] / "config" / "config.yaml")
-    config["spm"].update(spm_cfg)
+    config["spm"].update({"enabled": True, **spm_cfg})   # the bundled config has it off (its demo cost)
     return config
 
 
