@@ -89,14 +89,19 @@ def write_config(dest: Path, **events) -> Path:
     return path
 
 
-def build(dest: Path, **events) -> Path:
-    """A work folder: the workflow, raw/ with the five real subjects, and config/config.yaml."""
+def _copy_workflow(dest: Path) -> None:
+    """What a user's clone holds besides raw/ and config/: Snakefile, workflow/, profiles/, the schemas."""
     ignore = shutil.ignore_patterns("__pycache__", ".snakemake")
     dest.mkdir(parents=True, exist_ok=True)
     shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
     shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True, ignore=ignore)
     shutil.copytree(ROOT / "profiles", dest / "profiles", ignore=ignore)
     shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
+
+
+def build(dest: Path, **events) -> Path:
+    """A work folder: the workflow, raw/ with the five real subjects, and config/config.yaml."""
+    _copy_workflow(dest)
     raw = dest / "raw"
     raw.mkdir()
     for subject in VICON:
@@ -181,12 +186,7 @@ def write_other_lab_subject(raw: Path, subject: str, table: dict | None = None) 
 
 def build_other_labs(dest: Path, subjects=None) -> Path:
     """A work folder: the workflow, raw/ with the :data:`OTHER_LABS` subjects, a config with their study."""
-    ignore = shutil.ignore_patterns("__pycache__", ".snakemake")
-    dest.mkdir(parents=True, exist_ok=True)
-    shutil.copy2(ROOT / "Snakefile", dest / "Snakefile")
-    shutil.copytree(ROOT / "workflow", dest / "workflow", symlinks=True, ignore=ignore)
-    shutil.copytree(ROOT / "profiles", dest / "profiles", ignore=ignore)
-    shutil.copytree(ROOT / "src" / "gaitstats" / "schemas", dest / "src" / "gaitstats" / "schemas")
+    _copy_workflow(dest)
     for subject in subjects or OTHER_LABS:
         write_other_lab_subject(dest / "raw", subject)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())

@@ -1007,6 +1007,20 @@ def collect_lyapunov(summaries: list[Mapping]) -> pd.DataFrame:
     return pd.DataFrame(list(summaries))[keep]
 
 
+def _analysed_sides(items, study: str, config: Mapping):
+    """Each (subject, trial, per-cycle table, cycle table) of ``items``, side by side, with the study's analysed cycles.
+
+    Yields ``(subject, trial, side, rows)``: ``rows`` is the part of the item's per-cycle table
+    (its third element) of that side and the cycles the study analyses (config
+    ``studies.<study>.cycles``, :func:`_analysed` on the cycle table).
+    """
+    for subject, trial, rows, table in items:
+        for side in table["side"].unique():
+            chosen = _analysed(table[table["side"] == side], config["studies"][study],
+                               f"{_source(subject, trial)} {side}")
+            yield subject, trial, side, rows[(rows["side"] == side) & rows["cycle"].isin(chosen["cycle"])]
+
+
 def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]], study: str,
                    config: Mapping) -> pd.DataFrame:
     """Mean and SD curves over the analysed cycles of every trial of a study (long table).
@@ -1017,21 +1031,17 @@ def collect_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.DataFrame]
     from gaitstats.signals.cycles import cycle_mean_sd
 
     out = []
-    for subject, trial, cycles, table in items:
-        for side in table["side"].unique():
-            chosen = _analysed(table[table["side"] == side], config["studies"][study],
-                               f"{_source(subject, trial)} {side}")
-            sel = cycles[(cycles["side"] == side) & cycles["cycle"].isin(chosen["cycle"])]
-            signals = curve_signals(sel, mass_kg=subject.mass_kg)
-            frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
-                                  **signals})
-            stats = cycle_mean_sd(frame, list(signals))
-            counts = frame.groupby("cycle_pct", sort=True)[list(signals)].count()   # kinetics: clean strikes only
-            rows = [pd.DataFrame({"signal": name, "cycle_pct": stats["cycle_pct"], "mean": stats[f"{name}_mean"],
-                                  "sd": stats[f"{name}_sd"], "n_cycles": counts[name].to_numpy()})
-                    for name in signals if counts[name].max() > 0]
-            if rows:   # a side with no signal in any analysed cycle (no angles, no clean strike) has no curves
-                out.append(_label(pd.concat(rows, ignore_index=True), subject, trial, side=side))
+    for subject, trial, side, sel in _analysed_sides(items, study, config):
+        signals = curve_signals(sel, mass_kg=subject.mass_kg)
+        frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
+                              **signals})
+        stats = cycle_mean_sd(frame, list(signals))
+        counts = frame.groupby("cycle_pct", sort=True)[list(signals)].count()   # kinetics: clean strikes only
+        rows = [pd.DataFrame({"signal": name, "cycle_pct": stats["cycle_pct"], "mean": stats[f"{name}_mean"],
+                              "sd": stats[f"{name}_sd"], "n_cycles": counts[name].to_numpy()})
+                for name in signals if counts[name].max() > 0]
+        if rows:   # a side with no signal in any analysed cycle (no angles, no clean strike) has no curves
+            out.append(_label(pd.concat(rows, ignore_index=True), subject, trial, side=side))
     if not items:
         raise GaitDataError(f"study {study!r}: no gait trials.")
     if not out:
@@ -1050,19 +1060,15 @@ def collect_spatiotemporal(items: list[tuple[Subject, Trial, pd.DataFrame, pd.Da
     from gaitstats.metrics.spatiotemporal import SPATIOTEMPORAL_COLUMNS
 
     rows = []
-    for subject, trial, table, cycles in items:
-        for side in cycles["side"].unique():
-            chosen = _analysed(cycles[cycles["side"] == side], config["studies"][study],
-                               f"{_source(subject, trial)} {side}")
-            mine = table[(table["side"] == side) & table["cycle"].isin(chosen["cycle"])]
-            for name in SPATIOTEMPORAL_COLUMNS:
-                values = mine[name].to_numpy(dtype=float)
-                values = values[np.isfinite(values)]
-                rows.append({"subject": subject.id, "trial": trial.id, "study": study, **trial.conditions,
-                             "side": side, "parameter": name,
-                             "mean": float(values.mean()) if values.size else np.nan,
-                             "sd": float(values.std(ddof=1)) if values.size > 1 else np.nan,
-                             "n_cycles": int(values.size)})
+    for subject, trial, side, mine in _analysed_sides(items, study, config):
+        for name in SPATIOTEMPORAL_COLUMNS:
+            values = mine[name].to_numpy(dtype=float)
+            values = values[np.isfinite(values)]
+            rows.append({"subject": subject.id, "trial": trial.id, "study": study, **trial.conditions,
+                         "side": side, "parameter": name,
+                         "mean": float(values.mean()) if values.size else np.nan,
+                         "sd": float(values.std(ddof=1)) if values.size > 1 else np.nan,
+                         "n_cycles": int(values.size)})
     return pd.DataFrame(rows)
 
 
@@ -1076,15 +1082,11 @@ def collect_cycle_curves(items: list[tuple[Subject, Trial, pd.DataFrame, pd.Data
     from gaitstats.metrics.gait import curve_signals
 
     out = []
-    for subject, trial, cycles, table in items:
-        for side in table["side"].unique():
-            chosen = _analysed(table[table["side"] == side], config["studies"][study],
-                               f"{_source(subject, trial)} {side}")
-            sel = cycles[(cycles["side"] == side) & cycles["cycle"].isin(chosen["cycle"])]
-            found = curve_signals(sel, mass_kg=subject.mass_kg)
-            frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
-                                  **{name: found[name] for name in signals if name in found}})
-            out.append(_label(frame, subject, trial, side=side))
+    for subject, trial, side, sel in _analysed_sides(items, study, config):
+        found = curve_signals(sel, mass_kg=subject.mass_kg)
+        frame = pd.DataFrame({"cycle": sel["cycle"].to_numpy(), "cycle_pct": sel["cycle_pct"].to_numpy(),
+                              **{name: found[name] for name in signals if name in found}})
+        out.append(_label(frame, subject, trial, side=side))
     if not out:
         raise GaitDataError(f"study {study!r}: no gait trials.")
     return pd.concat(out, ignore_index=True)
