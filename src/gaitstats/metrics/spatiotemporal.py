@@ -47,9 +47,9 @@ def heel_at(time_s: np.ndarray, heel_m: np.ndarray, at_s: float) -> np.ndarray:
     xyz = np.asarray(heel_m, dtype=float)
     if not time.size or not time[0] <= at_s <= time[-1]:
         return np.full(3, np.nan)
-    k = int(np.clip(np.searchsorted(time, at_s) - 1, 0, time.size - 2)) if time.size > 1 else 0
     if time.size == 1:
         return xyz[0].copy()
+    k = int(np.clip(np.searchsorted(time, at_s) - 1, 0, time.size - 2))
     w = (at_s - time[k]) / (time[k + 1] - time[k])
     return (1.0 - w) * xyz[k] + w * xyz[k + 1]
 
